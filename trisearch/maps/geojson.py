@@ -1,0 +1,177 @@
+"""GeoJSON maps: a FeatureCollection whose features carry ``properties.role``.
+
+Roles: ``area`` (exactly one Polygon: A), ``obstacle`` (Polygon or MultiPolygon: O_i, one per
+part), ``start`` (Point or MultiPoint, in robot order), ``target`` (Point or MultiPoint).
+Optional top-level member ``trisearch``::
+
+    {"name": "...", "description": "...", "units": "m",
+     "grid": {"origin": [x, y], "orientation_deg": 0}}
+
+Coordinates are metres in a planar frame.  RFC 7946 GeoJSON is longitude/latitude; such a file
+is refused with a clear message (reproject it to a metric CRS first).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+from shapely.geometry import MultiPolygon, Polygon, mapping, shape
+
+from trisearch.errors import MapError
+from trisearch.maps.model import SearchMap
+
+__all__ = ["load_geojson", "loads_geojson", "to_geojson", "dump_geojson"]
+
+ROLES = ("area", "obstacle", "start", "target")
+
+
+def _check_coords(obj: Any, where: str) -> None:
+    """Reject NaN/inf and non-numeric coordinates anywhere in a GeoJSON geometry."""
+    if isinstance(obj, (list, tuple)):
+        if obj and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in obj):
+            for c in obj:
+                if not math.isfinite(c):
+                    raise MapError(f"{where}: coordinate {list(obj)} is NaN or infinite")
+            return
+        for item in obj:
+            _check_coords(item, where)
+    elif obj is not None and not isinstance(obj, (int, float)):
+        raise MapError(f"{where}: coordinates must be numbers, got {obj!r}")
+
+
+def _looks_like_degrees(search_map: SearchMap) -> bool:
+    minx, miny, maxx, maxy = search_map.area.bounds
+    in_range = -180 <= minx and maxx <= 180 and -90 <= miny and maxy <= 90
+    return in_range and math.hypot(maxx - minx, maxy - miny) < 1.0
+
+
+def loads_geojson(text: str, *, source: str = "<string>") -> SearchMap:
+    """Parse GeoJSON text into a validated :class:`SearchMap`."""
+    try:
+        data = json.loads(text, parse_constant=lambda c: float("nan"))
+    except json.JSONDecodeError as exc:
+        raise MapError(f"{source}: not valid JSON (line {exc.lineno}, column {exc.colno}: "
+                       f"{exc.msg})") from None
+    if not isinstance(data, dict) or data.get("type") != "FeatureCollection":
+        raise MapError(f"{source}: expected a GeoJSON FeatureCollection")
+    meta = data.get("trisearch") or {}
+    if not isinstance(meta, dict):
+        raise MapError(f"{source}: member 'trisearch' must be an object")
+    crs = json.dumps(data.get("crs", "")).lower()
+    units = str(meta.get("units", "")).lower()
+    if "4326" in crs or "crs84" in crs or units in ("deg", "degree", "degrees"):
+        raise MapError(f"{source}: coordinates are longitude/latitude degrees; trisearch needs "
+                       f"metres in a planar frame (reproject, e.g. to UTM)")
+    feats = data.get("features")
+    if not isinstance(feats, list):
+        raise MapError(f"{source}: 'features' must be a list")
+    area: Polygon | None = None
+    obstacles: list[Polygon] = []
+    names: list[str] = []
+    starts: list[tuple[float, float]] = []
+    targets: list[tuple[float, float]] = []
+    for k, feat in enumerate(feats):
+        props = (feat or {}).get("properties") or {}
+        label = props.get("name") or f"feature {k}"
+        where = f"{source}: feature {k}" + (f" ({props['name']})" if props.get("name") else "")
+        role = props.get("role")
+        if role not in ROLES:
+            raise MapError(f"{where}: properties.role must be one of {', '.join(ROLES)}, "
+                           f"got {role!r}")
+        geom_json = feat.get("geometry")
+        if not isinstance(geom_json, dict):
+            raise MapError(f"{where}: missing geometry")
+        _check_coords(geom_json.get("coordinates"), where)
+        try:
+            geom = shape(geom_json)
+        except Exception as exc:  # shapely raises several types for malformed input
+            raise MapError(f"{where}: unreadable geometry ({exc})") from None
+        if role == "area":
+            if area is not None:
+                raise MapError(f"{where}: a second 'area' feature; a map has exactly one area")
+            if not isinstance(geom, Polygon):
+                raise MapError(f"{where}: the area must be a Polygon, got {geom.geom_type}")
+            area = geom
+        elif role == "obstacle":
+            parts = list(geom.geoms) if isinstance(geom, MultiPolygon) else [geom]
+            for n, part in enumerate(parts):
+                if not isinstance(part, Polygon):
+                    raise MapError(f"{where}: an obstacle must be a Polygon, got "
+                                   f"{part.geom_type}")
+                obstacles.append(part)
+                names.append(f"{label}" if len(parts) == 1 else f"{label} part {n}")
+        else:
+            if geom.geom_type == "Point":
+                pts = [(geom.x, geom.y)]
+            elif geom.geom_type == "MultiPoint":
+                pts = [(p.x, p.y) for p in geom.geoms]
+            else:
+                raise MapError(f"{where}: a {role} must be a Point or MultiPoint, got "
+                               f"{geom.geom_type}")
+            (starts if role == "start" else targets).extend(pts)
+    if area is None:
+        raise MapError(f"{source}: no feature with properties.role = 'area'")
+    grid = meta.get("grid") or {}
+    origin = grid.get("origin")
+    if origin is not None:
+        _check_coords(origin, f"{source}: trisearch.grid.origin")
+        origin = (float(origin[0]), float(origin[1]))
+    orientation = math.radians(float(grid.get("orientation_deg", 0.0)))
+    m = SearchMap(
+        area=area,
+        obstacles=tuple(obstacles),
+        starts=tuple(starts),
+        targets=tuple(targets),
+        name=str(meta.get("name") or Path(source).stem),
+        description=str(meta.get("description", "")),
+        source=source,
+        grid_origin=origin,
+        grid_orientation=orientation,
+        obstacle_names=tuple(names),
+    )
+    if units not in ("m", "metre", "metres", "meter", "meters") and _looks_like_degrees(m):
+        raise MapError(f"{source}: the area spans less than 1 unit and lies within "
+                       f"longitude/latitude ranges: these look like degrees, but trisearch "
+                       f"needs metres (reproject, or declare \"trisearch\": {{\"units\": \"m\"}})")
+    return m.validate()
+
+
+def load_geojson(path: str | Path) -> SearchMap:
+    """Load a GeoJSON map file."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise MapError(f"{p}: cannot read ({exc.strerror})") from None
+    except UnicodeDecodeError:
+        raise MapError(f"{p}: not a UTF-8 text file") from None
+    return loads_geojson(text, source=str(p))
+
+
+def to_geojson(search_map: SearchMap) -> dict[str, Any]:
+    """The map as a GeoJSON FeatureCollection (the format :func:`loads_geojson` reads)."""
+    feats: list[dict[str, Any]] = [
+        {"type": "Feature", "properties": {"role": "area"}, "geometry": mapping(search_map.area)}
+    ]
+    for k, ob in enumerate(search_map.obstacles):
+        feats.append({"type": "Feature",
+                      "properties": {"role": "obstacle", "name": search_map.obstacle_label(k)},
+                      "geometry": mapping(ob)})
+    for role, pts in (("start", search_map.starts), ("target", search_map.targets)):
+        for k, (x, y) in enumerate(pts):
+            feats.append({"type": "Feature", "properties": {"role": role, "name": f"{role} {k}"},
+                          "geometry": {"type": "Point", "coordinates": [x, y]}})
+    meta: dict[str, Any] = {"name": search_map.name, "description": search_map.description,
+                            "units": "m",
+                            "grid": {"orientation_deg": math.degrees(search_map.grid_orientation)}}
+    if search_map.grid_origin is not None:
+        meta["grid"]["origin"] = list(search_map.grid_origin)
+    return {"type": "FeatureCollection", "trisearch": meta, "features": feats}
+
+
+def dump_geojson(search_map: SearchMap, path: str | Path) -> None:
+    """Write the map as GeoJSON."""
+    Path(path).write_text(json.dumps(to_geojson(search_map), indent=1), encoding="utf-8")

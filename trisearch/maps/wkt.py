@@ -1,0 +1,97 @@
+"""WKT maps.
+
+A ``.wkt`` file holds one geometry per line, each preceded by its role::
+
+    # comment
+    area POLYGON ((0 0, 10 0, 10 8, 0 8, 0 0))
+    obstacle POLYGON ((4 3, 6 3, 6 5, 4 5, 4 3))
+    start POINT (1 1)
+    target POINT (8 6)
+
+A file with a single bare ``POLYGON`` is read as the area (its holes act as obstacles).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import shapely
+from shapely.errors import ShapelyError
+from shapely.geometry import MultiPolygon, Polygon
+
+from trisearch.errors import MapError
+from trisearch.maps.model import SearchMap
+
+__all__ = ["load_wkt", "loads_wkt"]
+
+ROLES = ("area", "obstacle", "start", "target")
+
+
+def _parse(text: str, where: str) -> shapely.Geometry:
+    try:
+        return shapely.from_wkt(text)
+    except (ShapelyError, ValueError) as exc:
+        raise MapError(f"{where}: not valid WKT ({str(exc).splitlines()[0]})") from None
+
+
+def loads_wkt(text: str, *, source: str = "<string>") -> SearchMap:
+    """Parse WKT map text into a validated :class:`SearchMap`."""
+    lines = [(n + 1, ln.strip()) for n, ln in enumerate(text.splitlines())]
+    lines = [(n, ln) for n, ln in lines if ln and not ln.startswith("#")]
+    if not lines:
+        raise MapError(f"{source}: empty WKT file")
+    if len(lines) == 1 and lines[0][1].split(None, 1)[0].lower() not in ROLES:
+        geom = _parse(lines[0][1], f"{source}: line {lines[0][0]}")
+        if not isinstance(geom, Polygon):
+            raise MapError(f"{source}: a bare WKT map must be one POLYGON, got {geom.geom_type}")
+        return SearchMap(area=geom, source=source, name=Path(source).stem).validate()
+    area = None
+    obstacles: list[Polygon] = []
+    names: list[str] = []
+    starts: list[tuple[float, float]] = []
+    targets: list[tuple[float, float]] = []
+    for n, ln in lines:
+        where = f"{source}: line {n}"
+        parts = ln.split(None, 1)
+        role = parts[0].lower()
+        if role not in ROLES or len(parts) < 2:
+            raise MapError(f"{where}: expected '<role> <WKT>' with role one of {', '.join(ROLES)}")
+        geom = _parse(parts[1], where)
+        if role == "area":
+            if area is not None:
+                raise MapError(f"{where}: a second area; a map has exactly one")
+            if not isinstance(geom, Polygon):
+                raise MapError(f"{where}: the area must be a POLYGON, got {geom.geom_type}")
+            area = geom
+        elif role == "obstacle":
+            polys = list(geom.geoms) if isinstance(geom, MultiPolygon) else [geom]
+            for p in polys:
+                if not isinstance(p, Polygon):
+                    raise MapError(f"{where}: an obstacle must be a POLYGON, got {p.geom_type}")
+                obstacles.append(p)
+                names.append(f"obstacle on line {n}")
+        else:
+            if geom.geom_type == "Point":
+                pts = [(geom.x, geom.y)]
+            elif geom.geom_type == "MultiPoint":
+                pts = [(p.x, p.y) for p in geom.geoms]
+            else:
+                raise MapError(f"{where}: a {role} must be a POINT, got {geom.geom_type}")
+            (starts if role == "start" else targets).extend(pts)
+    if area is None:
+        raise MapError(f"{source}: no 'area' line")
+    return SearchMap(area=area, obstacles=tuple(obstacles), starts=tuple(starts),
+                     targets=tuple(targets), source=source, name=Path(source).stem,
+                     obstacle_names=tuple(names)).validate()
+
+
+def load_wkt(path: str | Path) -> SearchMap:
+    """Load a WKT map file."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise MapError(f"{p}: cannot read ({exc.strerror})") from None
+    except UnicodeDecodeError:
+        raise MapError(f"{p}: not a UTF-8 text file") from None
+    return loads_wkt(text, source=str(p))

@@ -1,0 +1,151 @@
+"""One typed parameter object for the paper's ranges, radii and motion limits (§2, §3.3).
+
+Defaults and their sources
+--------------------------
+The paper gives no numbers; it says its parameters are "based on the Pioneer 3-DX robot as in
+[Yang, 2017d]" (§4.1).  We take:
+
+* ``r_rob = 0.25 m``: the P3-DX radius given in public ARIA material.
+* ``e = 0.05 m``: an error margin (our choice; the paper names e but gives no value).
+* ``r_safe = r_rob + e = 0.30 m``: the smallest value Def. 2.2 allows.
+* ``a = 1.0 m``: grid side (our choice; one move is one edge).
+* ``r_st = r_so = a + r_safe = 1.30 m``: the smallest values Ass. 2.5 and 2.6 allow.
+* ``r_c = 2a + e = 2.05 m``: the smallest value Ass. 2.7 allows.
+* ``t_c = 0.1 s``: time for the 'choose' step ("small", §2; our choice).
+* translation ``1.2 m/s``, ``0.3 m/s^2``; rotation ``60 deg/s``, ``90 deg/s^2``: figures seen for a
+  P3-DX (see ``PAPER-NOTES``); used for the trapezoidal profiles of §3.3.
+* ``max_bfs_checks = None``: the t_c - t_p budget of §3.2 as a number of vertex checks per loop;
+  ``None`` means unbounded (the search always finishes within the loop).
+
+Example
+-------
+>>> p = Params()
+>>> p.r_safe
+0.3
+>>> Params.from_mapping({"a": 2.0}).a
+2.0
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import asdict, dataclass, fields, replace
+from pathlib import Path
+from typing import Any
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+from trisearch.errors import InputError
+
+__all__ = ["Params", "PARAM_DOCS"]
+
+#: One line per parameter: what the paper calls it and the unit.
+PARAM_DOCS: dict[str, str] = {
+    "a": "side length of the T grid, one move (m)",
+    "r_rob": "robot radius r_rob (m)",
+    "e": "error margin e (m)",
+    "r_safe": "safe distance r_safe >= r_rob + e, Def. 2.2 (m)",
+    "r_st": "sensing range for targets r_st (m)",
+    "r_so": "sensing range for obstacles r_so (m)",
+    "r_c": "communication range r_c (m)",
+    "t_c": "time for the 'choose' step t_c (s)",
+    "v_max": "maximum translation speed (m/s)",
+    "acc_max": "translation acceleration (m/s^2)",
+    "omega_max": "maximum rotation speed (rad/s)",
+    "alpha_max": "rotation acceleration (rad/s^2)",
+    "max_bfs_checks": "vertex checks the BFS may do per loop, the t_c - t_p budget (none = unbounded)",
+}
+
+
+@dataclass(frozen=True)
+class Params:
+    """The paper's parameters.  All lengths in metres, times in seconds, angles in radians."""
+
+    a: float = 1.0
+    r_rob: float = 0.25
+    e: float = 0.05
+    r_safe: float = 0.30
+    r_st: float = 1.30
+    r_so: float = 1.30
+    r_c: float = 2.05
+    t_c: float = 0.1
+    v_max: float = 1.2
+    acc_max: float = 0.3
+    omega_max: float = math.radians(60.0)
+    alpha_max: float = math.radians(90.0)
+    max_bfs_checks: int | None = None
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.name == "max_bfs_checks":
+                if value is not None and (
+                    isinstance(value, bool) or not isinstance(value, int) or value < 1
+                ):
+                    raise InputError(
+                        f"parameter max_bfs_checks must be a positive integer or none, "
+                        f"got {value!r}"
+                    )
+                continue
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise InputError(f"parameter {f.name} must be a number, got {value!r}")
+            if not math.isfinite(value):
+                raise InputError(f"parameter {f.name} must be finite, got {value!r}")
+            if f.name == "e" or f.name == "t_c":
+                if value < 0:
+                    raise InputError(f"parameter {f.name} must be >= 0, got {value!r}")
+            elif value <= 0:
+                raise InputError(f"parameter {f.name} must be > 0, got {value!r}")
+
+    # -- construction -----------------------------------------------------------------------
+    @classmethod
+    def from_mapping(cls, data: dict[str, Any], *, source: str = "parameters") -> Params:
+        """Build from a mapping; unknown keys are an error naming ``source``."""
+        names = {f.name for f in fields(cls)}
+        unknown = sorted(set(data) - names)
+        if unknown:
+            raise InputError(
+                f"{source}: unknown parameter(s) {', '.join(unknown)}; "
+                f"known: {', '.join(sorted(names))}"
+            )
+        clean = dict(data)
+        if clean.get("max_bfs_checks") in ("none", "None", 0):
+            clean["max_bfs_checks"] = None
+        return cls(**clean)
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> Params:
+        """Load from a TOML file: top-level keys, or a ``[params]`` table."""
+        p = Path(path)
+        try:
+            text = p.read_text(encoding="utf-8")
+        except OSError as exc:
+            raise InputError(f"{p}: cannot read parameter file ({exc.strerror})") from None
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise InputError(f"{p}: not valid TOML ({exc})") from None
+        if "params" in data and isinstance(data["params"], dict):
+            data = data["params"]
+        return cls.from_mapping(data, source=str(p))
+
+    def replace(self, **changes: Any) -> Params:
+        """A copy with some parameters changed (``None`` values are ignored)."""
+        return replace(self, **{k: v for k, v in changes.items() if v is not None})
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain dictionary of all parameters."""
+        return asdict(self)
+
+    def to_toml(self) -> str:
+        """The parameters as a TOML ``[params]`` table (``max_bfs_checks`` omitted when none)."""
+        lines = ["[params]"]
+        for k, v in self.to_dict().items():
+            if v is None:
+                continue
+            lines.append(f"{k} = {v!r}")
+        return "\n".join(lines) + "\n"
