@@ -21,7 +21,7 @@ from typing import Any
 from shapely.geometry import MultiPolygon, Polygon, mapping, shape
 
 from trisearch.errors import MapError
-from trisearch.maps.model import SearchMap
+from trisearch.maps.model import SearchMap, check_polygon
 
 __all__ = ["load_geojson", "loads_geojson", "to_geojson", "dump_geojson"]
 
@@ -94,6 +94,7 @@ def loads_geojson(text: str, *, source: str = "<string>") -> SearchMap:
                 raise MapError(f"{where}: a second 'area' feature; a map has exactly one area")
             if not isinstance(geom, Polygon):
                 raise MapError(f"{where}: the area must be a Polygon, got {geom.geom_type}")
+            check_polygon(geom, where)
             area = geom
         elif role == "obstacle":
             parts = list(geom.geoms) if isinstance(geom, MultiPolygon) else [geom]
@@ -101,6 +102,7 @@ def loads_geojson(text: str, *, source: str = "<string>") -> SearchMap:
                 if not isinstance(part, Polygon):
                     raise MapError(f"{where}: an obstacle must be a Polygon, got "
                                    f"{part.geom_type}")
+                check_polygon(part, where)
                 obstacles.append(part)
                 names.append(f"{label}" if len(parts) == 1 else f"{label} part {n}")
         else:

@@ -20,11 +20,13 @@ from shapely.errors import ShapelyError
 from shapely.geometry import MultiPolygon, Polygon
 
 from trisearch.errors import MapError
-from trisearch.maps.model import SearchMap
+from trisearch.maps.model import SearchMap, check_polygon
 
 __all__ = ["load_wkt", "loads_wkt"]
 
 ROLES = ("area", "obstacle", "start", "target")
+_WKT_TYPES = {"POINT", "LINESTRING", "POLYGON", "MULTIPOINT", "MULTILINESTRING", "MULTIPOLYGON",
+              "GEOMETRYCOLLECTION", "LINEARRING"}
 
 
 def _parse(text: str, where: str) -> shapely.Geometry:
@@ -40,7 +42,8 @@ def loads_wkt(text: str, *, source: str = "<string>") -> SearchMap:
     lines = [(n, ln) for n, ln in lines if ln and not ln.startswith("#")]
     if not lines:
         raise MapError(f"{source}: empty WKT file")
-    if len(lines) == 1 and lines[0][1].split(None, 1)[0].lower() not in ROLES:
+    first_word = lines[0][1].split(None, 1)[0].upper().split("(")[0]
+    if len(lines) == 1 and first_word in _WKT_TYPES:
         geom = _parse(lines[0][1], f"{source}: line {lines[0][0]}")
         if not isinstance(geom, Polygon):
             raise MapError(f"{source}: a bare WKT map must be one POLYGON, got {geom.geom_type}")
@@ -62,12 +65,14 @@ def loads_wkt(text: str, *, source: str = "<string>") -> SearchMap:
                 raise MapError(f"{where}: a second area; a map has exactly one")
             if not isinstance(geom, Polygon):
                 raise MapError(f"{where}: the area must be a POLYGON, got {geom.geom_type}")
+            check_polygon(geom, where)
             area = geom
         elif role == "obstacle":
             polys = list(geom.geoms) if isinstance(geom, MultiPolygon) else [geom]
             for p in polys:
                 if not isinstance(p, Polygon):
                     raise MapError(f"{where}: an obstacle must be a POLYGON, got {p.geom_type}")
+                check_polygon(p, where)
                 obstacles.append(p)
                 names.append(f"obstacle on line {n}")
         else:

@@ -1,0 +1,49 @@
+"""Arguments shared by the subcommands: the map, the parameters, output switches."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from trisearch.errors import InputError
+from trisearch.maps import BUILTIN_MAPS, SearchMap, load_builtin, load_map
+from trisearch.params import PARAM_DOCS, Params
+
+__all__ = ["add_map_arguments", "add_param_arguments", "map_from_args", "params_from_args"]
+
+_FLAG_PARAMS = ("a", "r_rob", "e", "r_safe", "r_st", "r_so", "r_c", "t_c")
+
+
+def add_map_arguments(parser: argparse.ArgumentParser) -> None:
+    """``MAP`` (a .geojson, .wkt or ROS .yaml file) or ``--builtin NAME``."""
+    parser.add_argument("map", nargs="?", metavar="MAP",
+                        help="map file: .geojson/.json, .wkt, or ROS map_server .yaml")
+    parser.add_argument("--builtin", metavar="NAME", choices=sorted(BUILTIN_MAPS),
+                        help=f"use a built-in map instead: {', '.join(sorted(BUILTIN_MAPS))}")
+    parser.add_argument("--max-vertices", type=int, default=1_000_000, metavar="N",
+                        help="refuse maps needing more grid vertices than N (default 1000000)")
+
+
+def add_param_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--config FILE.toml`` and one flag per parameter (``--a``, ``--r-rob`` ...)."""
+    group = parser.add_argument_group(
+        "parameters", "defaults: see `trisearch params`; a flag overrides --config")
+    group.add_argument("--config", metavar="FILE.toml", type=Path,
+                       help="TOML file of parameters (top-level keys or a [params] table)")
+    for name in _FLAG_PARAMS:
+        group.add_argument(f"--{name.replace('_', '-')}", dest=f"param_{name}", type=float,
+                           metavar="X", help=PARAM_DOCS[name])
+
+
+def map_from_args(args: argparse.Namespace) -> SearchMap:
+    """Load the map named by ``MAP`` or ``--builtin`` (exactly one of them)."""
+    if bool(args.map) == bool(args.builtin):
+        raise InputError("give exactly one of MAP or --builtin NAME")
+    return load_builtin(args.builtin) if args.builtin else load_map(args.map)
+
+
+def params_from_args(args: argparse.Namespace) -> Params:
+    """Parameters from ``--config`` then the per-parameter flags."""
+    params = Params.from_toml(args.config) if getattr(args, "config", None) else Params()
+    overrides = {n: getattr(args, f"param_{n}", None) for n in _FLAG_PARAMS}
+    return params.replace(**overrides)

@@ -1,0 +1,80 @@
+"""The ``trisearch`` console script.
+
+Exit status: 0 success (``check``: every assumption holds), 1 an assumption is violated or a
+property fails, 2 bad input or usage (one line on stderr, never a traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from trisearch import __version__
+from trisearch.errors import InputError
+
+__all__ = ["main", "build_parser"]
+
+#: Subcommand modules, each with ``register(subparsers)`` setting ``func`` on its parser.
+SUBCOMMANDS = ("check", "run", "params")
+
+EPILOG = """\
+examples:
+  trisearch check --builtin paper-fig1          do the paper's assumptions hold on this map?
+  trisearch check my_building.yaml --plot v.png a ROS map; violations drawn on a picture
+  trisearch run --builtin paper-fig1 --robots 3 --plot routes.png
+                                                run S3 and draw the routes (like Figure 6)
+  trisearch params                              the parameters, their defaults and sources
+
+exit status: 0 ok, 1 an assumption violated, 2 bad input or usage
+"""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # usage errors: one line, exit 2
+        self.print_usage(sys.stderr)
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every available subcommand."""
+    parser = _Parser(
+        prog="trisearch",
+        description="Yang's distributed multi-robot search (S3) on the triangular grid: "
+        "check a map against the paper's assumptions, run the search, verify the claims.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--version", action="version", version=f"trisearch {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name in SUBCOMMANDS:
+        try:
+            module = importlib.import_module(f"trisearch.cli.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name == f"trisearch.cli.{name}":
+                continue  # subcommand not built yet
+            raise
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except InputError as exc:
+        print(f"trisearch {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("trisearch: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
