@@ -82,9 +82,9 @@ def accessibility(
         ok = dist >= params.r_safe - 1e-12
     else:
         ok = np.zeros(0, dtype=bool)
-    accessible = [v for v, flag in zip(candidates, ok) if flag]
+    accessible = [v for v, flag in zip(candidates, ok, strict=True) if flag]
     acc_set = frozenset(accessible)
-    pos = {v: (float(p[0]), float(p[1])) for v, p, flag in zip(candidates, pts, ok) if flag}
+    pos = {v: (float(p[0]), float(p[1])) for v, p, flag in zip(candidates, pts, ok, strict=True) if flag}
 
     # Edges between accessible vertices whose r_safe capsule stays in A_d.
     pairs: list[tuple[Vertex, Vertex]] = []
@@ -101,7 +101,7 @@ def accessibility(
     g = nx.Graph()
     for v in accessible:
         g.add_node(v, pos=pos[v])
-    g.add_edges_from(p for p, flag in zip(pairs, edge_ok) if flag)
+    g.add_edges_from(p for p, flag in zip(pairs, edge_ok, strict=True) if flag)
 
     starts = start_vertices(search_map, grid)
     start_nodes = [s for s in starts if s is not None and s in acc_set]
@@ -128,7 +128,7 @@ def accessibility(
 def require_start_vertices(acc: Accessibility, search_map: SearchMap) -> list[Vertex]:
     """The start vertices, or :class:`InputError` naming a start that is not in V_a."""
     out: list[Vertex] = []
-    for k, (pt, v) in enumerate(zip(search_map.starts, acc.starts)):
+    for k, (pt, v) in enumerate(zip(search_map.starts, acc.starts, strict=True)):
         if v is None:
             raise InputError(
                 f"{search_map.source or search_map.name}: start {k} at ({pt[0]:.6g}, {pt[1]:.6g})"

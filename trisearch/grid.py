@@ -170,7 +170,7 @@ class TriGrid:
         vs = list(dict.fromkeys(vertices))
         g = nx.Graph()
         pts = self.points(vs) if vs else np.zeros((0, 2))
-        for v, p in zip(vs, pts):
+        for v, p in zip(vs, pts, strict=True):
             g.add_node(v, pos=(float(p[0]), float(p[1])))
         present = set(vs)
         for v in vs:

@@ -57,7 +57,8 @@ PARAM_DOCS: dict[str, str] = {
     "acc_max": "translation acceleration (m/s^2)",
     "omega_max": "maximum rotation speed (rad/s)",
     "alpha_max": "rotation acceleration (rad/s^2)",
-    "max_bfs_checks": "vertex checks the BFS may do per loop, the t_c - t_p budget (none = unbounded)",
+    "max_bfs_checks": "vertex checks the BFS may do per loop: the t_c - t_p budget "
+    "(none = unbounded)",
 }
 
 

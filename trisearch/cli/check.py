@@ -1,0 +1,100 @@
+"""``trisearch check``: do the paper's assumptions 2.1-2.8 hold on a map?"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from trisearch.accessibility import accessibility
+from trisearch.cli.common import (
+    add_map_arguments,
+    add_param_arguments,
+    map_from_args,
+    params_from_args,
+)
+from trisearch.errors import InputError
+
+__all__ = ["register", "run"]
+
+DESCRIPTION = """\
+Check a map against the paper's assumptions 2.1-2.8 and the coverage certificate (every point
+of the free area A_d within r_st of an accessible vertex). For each: holds or not, the measured
+and required value, where it fails, and a one-line explanation.
+
+exit status: 0 all hold, 1 at least one violated, 2 bad input or usage
+"""
+
+EPILOG = """\
+examples:
+  trisearch check --builtin paper-fig1
+  trisearch check building.yaml --plot violations.png     (a ROS map_server map)
+  trisearch check floor.geojson --r-st 1.5 --json
+"""
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("check", help="check a map against the paper's assumptions",
+                       description=DESCRIPTION, epilog=EPILOG,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_map_arguments(p)
+    add_param_arguments(p)
+    p.add_argument("--json", action="store_true",
+                   help="print a JSON list of results (id, holds, measured, required, "
+                   "witnesses, detail)")
+    p.add_argument("--plot", metavar="FILE.png", type=Path,
+                   help="draw the map, grid, accessible vertices and violations")
+    p.set_defaults(func=run)
+
+
+def _fmt(value: object) -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return "inf" if math.isinf(value) else f"{value:.4g}"
+    return str(value)
+
+
+def run(args: argparse.Namespace) -> int:
+    search_map = map_from_args(args)
+    params = params_from_args(args)
+    if args.max_vertices < 1:
+        raise InputError(f"--max-vertices must be >= 1, got {args.max_vertices}")
+    if args.plot is not None:
+        parent = args.plot.parent if str(args.plot.parent) else Path(".")
+        if not parent.is_dir():
+            raise InputError(f"--plot {args.plot}: directory {parent} does not exist")
+    from trisearch.assumptions import check_all  # the checker is the slow import
+
+    acc = accessibility(search_map, params, max_vertices=args.max_vertices)
+    results = check_all(search_map, params, acc=acc)
+    if args.plot is not None:
+        from trisearch.plotting.check import plot_check
+
+        plot_check(search_map, acc, results, args.plot)
+    ok = all(r.holds for r in results)
+    if args.json:
+        json.dump([r.to_json() for r in results], sys.stdout, indent=1, allow_nan=False)
+        print()
+    else:
+        print(f"map {search_map.name} ({search_map.source or 'in memory'})")
+        if search_map.description:
+            print(f"  {search_map.description}")
+        print(f"  grid a = {params.a} m; {len(acc.candidate_vertices)} vertices in A_d, "
+              f"{len(acc.accessible_vertices)} accessible, |V_a| = {len(acc.V_a)}; "
+              f"{len(search_map.starts)} starts, {len(search_map.targets)} targets")
+        print(f"  {'check':9} {'holds':5} {'measured':>10} {'required':>10}  detail")
+        for r in results:
+            unit = getattr(r, "unit", "") or ""
+            print(f"  {r.id:9} {_fmt(r.holds):5} {_fmt(r.measured):>10} "
+                  f"{_fmt(r.required):>10}  {r.detail}{' [' + unit + ']' if unit else ''}")
+        failed = [r.id for r in results if not r.holds]
+        print(f"{len(results) - len(failed)}/{len(results)} hold"
+              + (f"; violated: {', '.join(failed)}" if failed else ""))
+        if args.plot is not None:
+            print(f"picture written to {args.plot}")
+    return 0 if ok else 1

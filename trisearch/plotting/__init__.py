@@ -1,0 +1,1 @@
+"""Pictures (matplotlib, Agg).  An outer room: the core never imports it."""
