@@ -84,7 +84,11 @@ def accessibility(
         ok = np.zeros(0, dtype=bool)
     accessible = [v for v, flag in zip(candidates, ok, strict=True) if flag]
     acc_set = frozenset(accessible)
-    pos = {v: (float(p[0]), float(p[1])) for v, p, flag in zip(candidates, pts, ok, strict=True) if flag}
+    pos = {
+        v: (float(p[0]), float(p[1]))
+        for v, p, flag in zip(candidates, pts, ok, strict=True)
+        if flag
+    }
 
     # Edges between accessible vertices whose r_safe capsule stays in A_d.
     pairs: list[tuple[Vertex, Vertex]] = []
