@@ -1,0 +1,519 @@
+"""ROS map_server occupancy grids (a YAML file plus a PGM/PNG image) as a :class:`SearchMap`.
+
+Reading the cells
+-----------------
+The rules follow nav2's map_server (``nav2_map_server/src/map_io.cpp``, ``loadMapYaml`` and
+``loadMapFromFile`` in ros-navigation/navigation2; mode names from ``map_mode.cpp``):
+
+* YAML keys ``image``, ``resolution``, ``origin`` (``[x, y, yaw]``, exactly three numbers),
+  ``negate`` (integer or boolean), ``occupied_thresh`` and ``free_thresh`` are required; ``mode``
+  is optional: ``trinary`` (default), ``scale`` or ``raw``, case-insensitive.  A relative
+  ``image`` path is relative to the YAML file's directory.
+* Every pixel's *shade* is the mean of its red, green and blue channels (a grey pixel counts as
+  R = G = B), on a scale 0..1.  In **trinary** mode an image with an alpha channel also averages
+  in the alpha value (opaque = 1), as map_server does "to preserve existing behavior".
+* Occupancy ``p = (255 - value) / 255``, i.e. ``1 - shade`` (``p = shade`` when ``negate``).
+  ``p > occupied_thresh`` is occupied (100), ``p < free_thresh`` is free (0), anything else is
+  unknown (-1): both comparisons strict.  We compute ``p`` as one correctly rounded division of
+  two integers, so a pixel whose ``p`` equals a threshold as a rational number (e.g. value 204
+  and ``free_thresh: 0.2``) compares equal, as the mathematics says; nav2 computes
+  ``1.0 - shade`` in floating point, which can land one ulp to either side at such a value.
+* **scale** mode: like trinary, but the shade ignores alpha and any pixel that is not fully
+  opaque is unknown; values between the thresholds become ``rint(100 (p - free) / (occ - free))``
+  in the published grid.  For the geometry only ``p < free_thresh`` (and opaque) counts as free.
+* **raw** mode: the cell value is ``round(255 * shade)`` (alpha and ``negate`` ignored, as in
+  nav2); 0..100 is an occupancy in percent, anything else unknown.  map_server itself applies no
+  thresholds here; we call a raw cell free when ``value / 100 < free_thresh`` (so with the usual
+  ``free_thresh`` values 0..19 or 0..24 are free), the same rule as the other modes.
+* 16-bit images use 65535 in place of 255.  PGMs whose maxval is not 255/65535 are rescaled by
+  Pillow when read.
+* ``origin`` is the pose of the lower-left corner of the bottom-left pixel.  A non-zero yaw is
+  *honoured*: the map is rotated about that corner by ``yaw`` (counter-clockwise), which is what
+  the ``OccupancyGrid`` message map_server publishes means (many consumers ignore it).
+
+From cells to polygons
+----------------------
+Unknown and occupied cells are obstacles.  Pixel ``(col, row)`` (row 0 is the *top* image row)
+covers ``x`` in ``[ox + col res, ox + (col + 1) res]`` and ``y`` in
+``[oy + (H - 1 - row) res, oy + (H - row) res]`` (with yaw 0).  Free space is split into
+4-connected components of free pixels (labelled on horizontal runs); the component holding
+``start`` is kept, else the largest.  Its exact pixel outline is the union of its runs (merged
+into rectangles), computed in integer pixel coordinates.  The outline is then simplified with a
+topology-preserving Douglas-Peucker of tolerance ``resolution / 2`` by default (every vertex
+stays a pixel corner; every dropped corner lies within the tolerance of the result).  The outer
+ring becomes the area A, each hole an obstacle ``hole k near (x, y)``.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import shapely
+import yaml
+from PIL import Image, UnidentifiedImageError
+from shapely.geometry import Point, Polygon
+
+from trisearch.errors import MapError
+from trisearch.maps.model import SearchMap
+
+__all__ = [
+    "MODES",
+    "RosMapMeta",
+    "free_cells",
+    "load_rosmap",
+    "occupancy_grid",
+    "read_rosmap_yaml",
+]
+
+#: The map_server modes, lower case.
+MODES = ("trinary", "scale", "raw")
+
+_REQUIRED = ("image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh")
+
+
+@dataclass(frozen=True)
+class RosMapMeta:
+    """The contents of a map_server YAML file, checked.
+
+    Attributes
+    ----------
+    yaml_path, image_path : Path
+        The YAML file and the image it names (resolved against the YAML's directory).
+    resolution : float
+        Metres per pixel, > 0.
+    origin : (x, y, yaw)
+        Pose of the lower-left corner of the bottom-left pixel (metres, radians).
+    negate : bool
+        Whether white means occupied.
+    occupied_thresh, free_thresh : float
+        Thresholds in [0, 1], ``free_thresh <= occupied_thresh``.
+    mode : str
+        One of :data:`MODES`.
+    """
+
+    yaml_path: Path
+    image_path: Path
+    resolution: float
+    origin: tuple[float, float, float]
+    negate: bool
+    occupied_thresh: float
+    free_thresh: float
+    mode: str = "trinary"
+
+
+# -- YAML ------------------------------------------------------------------------------------
+
+
+def _number(value: Any, key: str, where: Path) -> float:
+    """A YAML scalar as a float (numbers, or strings that parse as numbers, like yaml-cpp)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        raise MapError(f"{where}: '{key}' must be a number, got {value!r}")
+    try:
+        return float(value)
+    except ValueError:
+        raise MapError(f"{where}: '{key}' must be a number, got {value!r}") from None
+
+
+def read_rosmap_yaml(path: str | Path) -> RosMapMeta:
+    """Read and check a map_server YAML file.
+
+    Raises :class:`MapError` naming the file for: an unreadable file, invalid YAML, a missing
+    key, a resolution that is not a positive finite number, an origin that is not three finite
+    numbers, thresholds outside [0, 1] or ``free_thresh > occupied_thresh``, a bad ``negate``,
+    an unknown ``mode`` or an empty ``image``.
+    """
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise MapError(f"{p}: cannot read ({exc.strerror or exc})") from None
+    except UnicodeDecodeError:
+        raise MapError(f"{p}: not a UTF-8 text file") from None
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        raise MapError(f"{p}: not valid YAML ({problem}{at})") from None
+    if not isinstance(doc, dict):
+        raise MapError(f"{p}: expected a map_server YAML mapping (image, resolution, origin, ...)"
+                       f", got {type(doc).__name__}")
+    missing = [k for k in _REQUIRED if k not in doc]
+    if missing:
+        raise MapError(f"{p}: missing key{'s' if len(missing) > 1 else ''} "
+                       f"{', '.join(repr(k) for k in missing)} (map_server needs "
+                       f"{', '.join(_REQUIRED)})")
+    image = doc["image"]
+    if not isinstance(image, str) or not image.strip():
+        raise MapError(f"{p}: 'image' must be a non-empty file name, got {image!r}")
+    resolution = _number(doc["resolution"], "resolution", p)
+    if not (math.isfinite(resolution) and resolution > 0):
+        raise MapError(f"{p}: 'resolution' must be a positive number of metres per pixel, "
+                       f"got {doc['resolution']!r}")
+    origin_raw = doc["origin"]
+    if not isinstance(origin_raw, (list, tuple)) or len(origin_raw) != 3:
+        raise MapError(f"{p}: 'origin' must be a list of three numbers [x, y, yaw], "
+                       f"got {origin_raw!r}")
+    origin = tuple(_number(v, "origin", p) for v in origin_raw)
+    if not all(math.isfinite(v) for v in origin):
+        raise MapError(f"{p}: 'origin' {list(origin_raw)!r} holds NaN or infinity")
+    thresholds = {}
+    for key in ("occupied_thresh", "free_thresh"):
+        t = _number(doc[key], key, p)
+        if not (0.0 <= t <= 1.0):  # also refuses NaN
+            raise MapError(f"{p}: '{key}' must lie in [0, 1], got {doc[key]!r}")
+        thresholds[key] = t
+    if thresholds["free_thresh"] > thresholds["occupied_thresh"]:
+        raise MapError(f"{p}: free_thresh {thresholds['free_thresh']} is greater than "
+                       f"occupied_thresh {thresholds['occupied_thresh']}")
+    negate_raw = doc["negate"]
+    if isinstance(negate_raw, str) and negate_raw.strip().lstrip("+-").isdigit():
+        negate_raw = int(negate_raw)
+    if not isinstance(negate_raw, (bool, int)):
+        raise MapError(f"{p}: 'negate' must be 0, 1, true or false, got {negate_raw!r}")
+    mode_raw = doc.get("mode", "trinary")
+    mode = mode_raw.lower() if isinstance(mode_raw, str) else None
+    if mode not in MODES:
+        raise MapError(f"{p}: unknown mode {mode_raw!r} (expected trinary, scale or raw)")
+    return RosMapMeta(
+        yaml_path=p,
+        image_path=p.parent / image,
+        resolution=resolution,
+        origin=(origin[0], origin[1], origin[2]),
+        negate=bool(negate_raw),
+        occupied_thresh=thresholds["occupied_thresh"],
+        free_thresh=thresholds["free_thresh"],
+        mode=mode,
+    )
+
+
+# -- image -----------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _Pixels:
+    """Channel sums of an image: ``rgb`` = R + G + B (grey counts three times) and ``alpha``."""
+
+    rgb: np.ndarray  # int32, H x W
+    alpha: np.ndarray | None  # int32, H x W, maxval = opaque
+    maxval: int  # 255 or 65535
+
+
+def _read_image(meta: RosMapMeta) -> _Pixels:
+    """Read the image as map_server sees it (R, G, B and alpha channels)."""
+    where = f"{meta.yaml_path}: image {str(meta.image_path)!r}"
+    if not meta.image_path.exists():
+        raise MapError(f"{where} does not exist")
+    if meta.image_path.is_dir():
+        raise MapError(f"{where} is a directory, not an image")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", Image.DecompressionBombWarning)
+            with Image.open(meta.image_path) as im:
+                im.load()
+                return _channels(im, where)
+    except MapError:
+        raise
+    except Image.DecompressionBombError:
+        raise MapError(f"{where} has too many pixels to load") from None
+    except (UnidentifiedImageError, OSError, ValueError, SyntaxError) as exc:
+        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise MapError(f"{where} cannot be read as an image ({msg})") from None
+
+
+def _channels(im: Image.Image, where: str) -> _Pixels:
+    """Channel sums for a loaded Pillow image."""
+    mode = im.mode
+    if mode in ("I", "I;16", "I;16B", "I;16L", "I;16N"):
+        a = np.asarray(im)
+        if a.size and (int(a.min()) < 0 or int(a.max()) > 65535):
+            raise MapError(f"{where}: pixel values outside 0..65535 are not supported")
+        return _Pixels(rgb=3 * a.astype(np.int32), alpha=None, maxval=65535)
+    if mode == "1":
+        im = im.convert("L")
+    elif mode == "P" or mode == "PA":
+        has_alpha = mode == "PA" or "transparency" in im.info or (
+            im.palette is not None and im.palette.mode == "RGBA")
+        im = im.convert("RGBA" if has_alpha else "RGB")
+    elif mode in ("L", "RGB") and "transparency" in im.info:
+        im = im.convert("LA" if mode == "L" else "RGBA")
+    elif mode == "La":
+        im = im.convert("LA")
+    elif mode == "RGBa":
+        im = im.convert("RGBA")
+    elif mode not in ("L", "LA", "RGB", "RGBA", "RGBX"):
+        if mode in ("F", "I;16S", "I;32", "I;32B", "I;32L"):
+            raise MapError(f"{where}: unsupported pixel format {mode!r}")
+        im = im.convert("RGB")
+    a = np.asarray(im).astype(np.int32)
+    if im.mode == "L":
+        return _Pixels(rgb=3 * a, alpha=None, maxval=255)
+    if im.mode == "LA":
+        return _Pixels(rgb=3 * a[..., 0], alpha=a[..., 1], maxval=255)
+    rgb = a[..., 0] + a[..., 1] + a[..., 2]
+    alpha = a[..., 3] if im.mode == "RGBA" else None
+    return _Pixels(rgb=rgb, alpha=alpha, maxval=255)
+
+
+def _occupancy_lut(total: int, negate: bool) -> np.ndarray:
+    """``p`` for every channel sum ``0..total`` (``total`` = channels x maxval), exactly rounded."""
+    s = np.arange(total + 1, dtype=np.float64)
+    return (s if negate else total - s) / float(total)
+
+
+def _classify(meta: RosMapMeta, px: _Pixels) -> tuple[np.ndarray, np.ndarray]:
+    """``(values, free)``: map_server's cell values (int8, image row order) and our free mask."""
+    m = px.maxval
+    if meta.mode == "raw":
+        # round(255 * shade), shade = rgb / (3 m), rounded half up with integers.
+        value = (2 * 255 * px.rgb.astype(np.int64) + 3 * m) // (6 * m)
+        in_range = value <= 100
+        values = np.where(in_range, value, -1).astype(np.int8)
+        free = in_range & (value / 100.0 < meta.free_thresh)
+        return values, free
+    if meta.mode == "trinary" and px.alpha is not None:
+        sums, total = px.rgb + px.alpha, 4 * m
+    else:
+        sums, total = px.rgb, 3 * m
+    occ = _occupancy_lut(total, meta.negate)
+    lut = np.full(total + 1, -1, dtype=np.int8)
+    lut[occ > meta.occupied_thresh] = 100
+    lut[occ < meta.free_thresh] = 0
+    if meta.mode == "scale":
+        mid = (occ >= meta.free_thresh) & (occ <= meta.occupied_thresh)
+        span = meta.occupied_thresh - meta.free_thresh
+        if span > 0:
+            lut[mid] = np.rint((occ[mid] - meta.free_thresh) / span * 100.0).astype(np.int8)
+    free_lut = occ < meta.free_thresh
+    values = lut[sums]
+    free = free_lut[sums]
+    if meta.mode == "scale" and px.alpha is not None:
+        opaque = px.alpha == m
+        values = np.where(opaque, values, np.int8(-1))
+        free &= opaque
+    return values, free
+
+
+def occupancy_grid(meta: RosMapMeta) -> np.ndarray:
+    """The cell values map_server publishes, as an int8 array in *image* row order.
+
+    0 is free, 100 occupied, -1 unknown; scale mode has 1..99 between the thresholds and raw
+    mode the pixel values 0..100.  Row 0 is the top image row (the published
+    ``OccupancyGrid.data`` runs bottom row first).
+    """
+    return _classify(meta, _read_image(meta))[0]
+
+
+def free_cells(meta: RosMapMeta) -> np.ndarray:
+    """Boolean mask (image row order) of the cells that count as free space (see module doc)."""
+    return _classify(meta, _read_image(meta))[1]
+
+
+# -- free components -------------------------------------------------------------------------
+
+
+def _runs(free: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Horizontal runs of free pixels: ``(row, first col, end col exclusive)``, row-major."""
+    h, w = free.shape
+    pad = np.zeros((h, w + 2), dtype=np.int8)
+    pad[:, 1:-1] = free
+    d = np.diff(pad, axis=1)
+    row, c0 = np.nonzero(d == 1)
+    _, c1 = np.nonzero(d == -1)
+    return row.astype(np.int64), c0.astype(np.int64), c1.astype(np.int64)
+
+
+def _label_runs(row: np.ndarray, c0: np.ndarray, c1: np.ndarray, width: int) -> np.ndarray:
+    """Label runs by 4-connected component (runs in adjacent rows whose columns overlap).
+
+    Returns, for each run, the index of the smallest run in its component.
+    """
+    n = len(row)
+    stride = width + 1
+    key0 = row * stride + c0
+    key1 = row * stride + c1
+    base = (row - 1) * stride
+    # Runs i of the row above with c1_i > c0_j and c0_i < c1_j form the contiguous block [lo, hi).
+    lo = np.searchsorted(key1, base + c0, side="right")
+    hi = np.searchsorted(key0, base + c1, side="left")
+    cnt = np.maximum(hi - lo, 0)
+    total = int(cnt.sum())
+    below = np.repeat(np.arange(n), cnt)
+    offsets = np.arange(total) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+    above = np.repeat(lo, cnt) + offsets
+    parent = np.arange(n)
+    while True:
+        pu, pv = parent[above], parent[below]
+        differ = pu != pv
+        if not differ.any():
+            return parent
+        above, below = above[differ], below[differ]
+        pu, pv = pu[differ], pv[differ]
+        np.minimum.at(parent, np.maximum(pu, pv), np.minimum(pu, pv))
+        while True:  # pointer jumping until every run points at a root
+            nxt = parent[parent]
+            if np.array_equal(nxt, parent):
+                break
+            parent = nxt
+
+
+def _component_polygon(row: np.ndarray, c0: np.ndarray, c1: np.ndarray, height: int) -> Polygon:
+    """Exact outline (integer pixel coordinates, y up) of one 4-connected set of runs."""
+    order = np.lexsort((row, c1, c0))
+    r, a, b = row[order], c0[order], c1[order]
+    new = np.ones(len(r), dtype=bool)
+    new[1:] = (a[1:] != a[:-1]) | (b[1:] != b[:-1]) | (r[1:] != r[:-1] + 1)
+    starts = np.flatnonzero(new)
+    ends = np.append(starts[1:], len(r)) - 1
+    top, bottom = r[starts], r[ends]
+    rects = shapely.box(a[starts], height - 1 - bottom, b[starts], height - top)
+    geom = shapely.union_all(rects)
+    if not isinstance(geom, Polygon):  # pragma: no cover - a 4-connected set has one part
+        raise RuntimeError(f"free component traced as {geom.geom_type}, expected one Polygon")
+    return geom
+
+
+def _pixel_of(meta: RosMapMeta, height: int, x: float, y: float) -> list[tuple[int, int]]:
+    """The (row, col) of every pixel whose closed square holds the world point ``(x, y)``."""
+    ox, oy, yaw = meta.origin
+    dx, dy = x - ox, y - oy
+    c, s = math.cos(yaw), math.sin(yaw)
+    u = (c * dx + s * dy) / meta.resolution
+    v = (-s * dx + c * dy) / meta.resolution
+    eps = 1e-9 * max(1.0, abs(u), abs(v))
+    cols = {math.floor(u - eps), math.floor(u + eps)}
+    rows_up = {math.floor(v - eps), math.floor(v + eps)}
+    return [(height - 1 - ru, cc) for ru in sorted(rows_up) for cc in sorted(cols)]
+
+
+def _to_world(geom: Polygon, meta: RosMapMeta) -> Polygon:
+    """Map integer pixel coordinates (x right, y up from the bottom edge) to world metres."""
+    ox, oy, yaw = meta.origin
+    res = meta.resolution
+    if yaw == 0.0:
+        return shapely.transform(geom, lambda p: np.column_stack(
+            (ox + p[:, 0] * res, oy + p[:, 1] * res)))
+    c, s = math.cos(yaw), math.sin(yaw)
+    return shapely.transform(geom, lambda p: np.column_stack(
+        (ox + (c * p[:, 0] - s * p[:, 1]) * res, oy + (s * p[:, 0] + c * p[:, 1]) * res)))
+
+
+def _simplified(poly: Polygon, tol_px: float, start_px: Point | None) -> Polygon:
+    """Topology-preserving simplification that stays a valid polygon and keeps ``start``.
+
+    Tries ``tol_px``, then halves it twice, then 0 (only collinear vertices dropped), and
+    falls back to the exact outline.
+    """
+    for tol in (tol_px, tol_px / 2, tol_px / 4, 0.0):
+        if tol < 0:
+            continue
+        cand = shapely.simplify(poly, tol, preserve_topology=True)
+        if (isinstance(cand, Polygon) and not cand.is_empty and cand.is_valid
+                and (start_px is None or cand.covers(start_px))):
+            return cand
+    return poly
+
+
+def load_rosmap(
+    path: str | Path,
+    *,
+    start: tuple[float, float] | None = None,
+    simplify_tolerance: float | None = None,
+) -> SearchMap:
+    """Load a ROS map_server map (YAML + image) as a validated :class:`SearchMap`.
+
+    Parameters
+    ----------
+    path : str or Path
+        The map_server YAML file.
+    start : (x, y), optional
+        A point in world metres.  The free component holding it is kept and it becomes the
+        map's only start.  Without it the largest free component (by area) is kept and the
+        map has no starts.
+    simplify_tolerance : float, optional
+        Douglas-Peucker tolerance in metres for the traced outline; default
+        ``resolution / 2``.  ``0`` keeps the exact pixel outline (minus collinear vertices).
+        The simplification preserves topology; if it would make the polygon invalid or drop
+        ``start``, a smaller tolerance is used.
+
+    Returns
+    -------
+    SearchMap
+        ``area`` = outer ring of the component, one obstacle per hole (``hole k near (x,
+        y)``), ``raster_resolution`` = the map's resolution, ``name`` = the YAML stem,
+        ``source`` = the YAML path.
+
+    Raises
+    ------
+    MapError
+        Bad YAML or image (see :func:`read_rosmap_yaml`), no free cell, or ``start`` not in a
+        free cell.  The message names the YAML file.
+    """
+    meta = read_rosmap_yaml(path)
+    src = str(meta.yaml_path)
+    if simplify_tolerance is None:
+        simplify_tolerance = meta.resolution / 2.0
+    if not (math.isfinite(simplify_tolerance) and simplify_tolerance >= 0):
+        raise MapError(f"{src}: simplify_tolerance must be a finite number >= 0, "
+                       f"got {simplify_tolerance!r}")
+    if start is not None:
+        start = (float(start[0]), float(start[1]))
+        if not (math.isfinite(start[0]) and math.isfinite(start[1])):
+            raise MapError(f"{src}: start {start} is NaN or infinite")
+    free = free_cells(meta)
+    height, width = free.shape
+    row, c0, c1 = _runs(free)
+    if len(row) == 0:
+        raise MapError(f"{src}: no free cells in image {str(meta.image_path)!r} (mode "
+                       f"{meta.mode}, free_thresh {meta.free_thresh}, negate "
+                       f"{int(meta.negate)})")
+    labels = _label_runs(row, c0, c1, width)
+    sizes = np.bincount(labels, weights=(c1 - c0).astype(np.float64), minlength=len(row))
+    start_px: Point | None = None
+    if start is not None:
+        chosen = -1
+        for r, c in _pixel_of(meta, height, *start):
+            if 0 <= r < height and 0 <= c < width and free[r, c]:
+                k = np.flatnonzero((row == r) & (c0 <= c) & (c < c1))
+                lab = int(labels[k[0]])
+                if chosen < 0 or sizes[lab] > sizes[chosen]:
+                    chosen = lab
+        if chosen < 0:
+            raise MapError(f"{src}: start ({start[0]:.6g}, {start[1]:.6g}) is not in a free "
+                           f"cell of the map")
+        ox, oy, yaw = meta.origin
+        dx, dy = start[0] - ox, start[1] - oy
+        cy, sy = math.cos(yaw), math.sin(yaw)
+        start_px = Point((cy * dx + sy * dy) / meta.resolution,
+                         (-sy * dx + cy * dy) / meta.resolution)
+    else:
+        chosen = int(np.argmax(sizes))
+    mine = labels == chosen
+    poly_px = _component_polygon(row[mine], c0[mine], c1[mine], height)
+    poly_px = _simplified(poly_px, simplify_tolerance / meta.resolution, start_px)
+    poly = _to_world(poly_px, meta)
+    if start is not None and not poly.intersects(Point(start)):
+        # Only a start exactly on a pixel edge of a rotated map can get here (rounding).
+        raise MapError(f"{src}: start ({start[0]:.6g}, {start[1]:.6g}) lies on the edge of the "
+                       f"free cells and rounding puts it outside; move it into a free cell")
+    holes = [Polygon(ring) for ring in poly.interiors]
+    reps = [h.representative_point() for h in holes]
+    order = sorted(range(len(holes)), key=lambda k: (-round(reps[k].y, 9), round(reps[k].x, 9)))
+    obstacles = tuple(holes[k] for k in order)
+    names = tuple(f"hole {n} near ({reps[k].x:.6g}, {reps[k].y:.6g})"
+                  for n, k in enumerate(order))
+    return SearchMap(
+        area=Polygon(poly.exterior),
+        obstacles=obstacles,
+        obstacle_names=names,
+        starts=(start,) if start is not None else (),
+        name=meta.yaml_path.stem,
+        source=src,
+        raster_resolution=meta.resolution,
+    ).validate()

@@ -1,0 +1,138 @@
+"""The sweep database: one SQLite row per finished run, one transaction per run.
+
+A killed sweep (even ``kill -9``) loses at most the runs in flight; started again with the same
+arguments it skips what is stored.  The ``meta`` table pins the database to one map, one
+parameter set and one code version: a run with other ones is refused with a clear message and
+nothing stored is touched.
+"""
+
+from __future__ import annotations
+
+import sqlite3
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+from trisearch.errors import InputError
+
+__all__ = ["RESULT_COLUMNS", "RunRow", "SweepStore", "StoreError"]
+
+SCHEMA_VERSION = "1"
+
+#: Result columns of a run row, after the key columns.
+RESULT_COLUMNS = ("seed", "loops", "seconds", "collisions", "targets_found", "coverage",
+                  "terminated", "wall_time")
+
+
+class StoreError(InputError):
+    """The database cannot be used for this sweep (other version/map/parameters, disk full)."""
+
+
+@dataclass(frozen=True)
+class RunRow:
+    """A stored run."""
+
+    algorithm: str
+    robots: int
+    situation: int
+    run_index: int
+    seed: int
+    loops: int
+    seconds: float
+    collisions: int
+    targets_found: int
+    coverage: float
+    terminated: bool
+    wall_time: float
+
+
+class SweepStore:
+    """An SQLite database of runs, pinned to (map hash, params hash, code version)."""
+
+    def __init__(self, path: str | Path, *, map_name: str, map_hash: str, params_hash: str,
+                 code_version: str) -> None:
+        self.path = Path(path)
+        if self.path.parent and not self.path.parent.exists():
+            raise StoreError(f"--db {self.path}: directory {self.path.parent} does not exist")
+        try:
+            self.conn = sqlite3.connect(self.path, timeout=60, isolation_level=None)
+            self.conn.execute("PRAGMA journal_mode=WAL")
+            self.conn.execute("PRAGMA synchronous=FULL")
+            self._init(map_name, map_hash, params_hash, code_version)
+        except sqlite3.DatabaseError as exc:
+            raise StoreError(f"--db {self.path}: not a usable SQLite database ({exc})") from None
+
+    def _init(self, map_name: str, map_hash: str, params_hash: str, code_version: str) -> None:
+        c = self.conn
+        c.execute("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)")
+        c.execute(
+            "CREATE TABLE IF NOT EXISTS runs ("
+            " algorithm TEXT NOT NULL, robots INTEGER NOT NULL, situation INTEGER NOT NULL,"
+            " run_index INTEGER NOT NULL, map TEXT NOT NULL, map_hash TEXT NOT NULL,"
+            " params_hash TEXT NOT NULL, code_version TEXT NOT NULL,"
+            " seed INTEGER NOT NULL, loops INTEGER NOT NULL, seconds REAL NOT NULL,"
+            " collisions INTEGER NOT NULL, targets_found INTEGER NOT NULL,"
+            " coverage REAL NOT NULL, terminated INTEGER NOT NULL, wall_time REAL NOT NULL,"
+            " PRIMARY KEY (algorithm, robots, situation, run_index))")
+        want = {"schema_version": SCHEMA_VERSION, "map": map_name, "map_hash": map_hash,
+                "params_hash": params_hash, "code_version": code_version}
+        have = dict(c.execute("SELECT key, value FROM meta").fetchall())
+        if not have:
+            c.execute("BEGIN IMMEDIATE")
+            c.executemany("INSERT OR IGNORE INTO meta VALUES (?, ?)", sorted(want.items()))
+            c.execute("COMMIT")
+            have = dict(c.execute("SELECT key, value FROM meta").fetchall())
+        for key, value in want.items():
+            if have.get(key) != value:
+                what = {"schema_version": "database schema", "map": "map",
+                        "map_hash": "map geometry", "params_hash": "parameters",
+                        "code_version": "trisearch version"}[key]
+                raise StoreError(
+                    f"--db {self.path} holds runs of another {what} ({key} "
+                    f"{have.get(key)!r}, this sweep {value!r}); nothing was changed: use "
+                    f"another --db file")
+        self.map_name, self.map_hash, self.params_hash = map_name, map_hash, params_hash
+        self.code_version = code_version
+
+    def done_keys(self) -> set[tuple[str, int, int, int]]:
+        """Keys (algorithm, robots, situation, run_index) of the stored runs."""
+        rows = self.conn.execute("SELECT algorithm, robots, situation, run_index FROM runs")
+        return {tuple(r) for r in rows}  # type: ignore[misc]
+
+    def add(self, row: RunRow) -> None:
+        """Store one run in its own transaction (a stored key is never overwritten)."""
+        try:
+            self.conn.execute("BEGIN IMMEDIATE")
+            self.conn.execute(
+                "INSERT OR IGNORE INTO runs VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+                (row.algorithm, row.robots, row.situation, row.run_index, self.map_name,
+                 self.map_hash, self.params_hash, self.code_version, row.seed, row.loops,
+                 row.seconds, row.collisions, row.targets_found, row.coverage,
+                 int(row.terminated), row.wall_time))
+            self.conn.execute("COMMIT")
+        except sqlite3.OperationalError as exc:
+            if self.conn.in_transaction:
+                self.conn.execute("ROLLBACK")
+            if "full" in str(exc).lower():
+                raise StoreError(f"--db {self.path}: the disk is full; the runs stored so far "
+                                 f"are kept, start the sweep again when there is space") from None
+            raise StoreError(f"--db {self.path}: cannot store a run ({exc})") from None
+
+    def rows(self, *, situation: int | None = None) -> list[RunRow]:
+        """Stored runs, in key order."""
+        sql = ("SELECT algorithm, robots, situation, run_index, seed, loops, seconds, collisions,"
+               " targets_found, coverage, terminated, wall_time FROM runs")
+        args: Iterable[object] = ()
+        if situation is not None:
+            sql += " WHERE situation = ?"
+            args = (situation,)
+        sql += " ORDER BY situation, algorithm, robots, run_index"
+        return [RunRow(*r[:10], bool(r[10]), r[11]) for r in self.conn.execute(sql, tuple(args))]
+
+    def table(self) -> list[tuple[object, ...]]:
+        """All stored result values except wall time (what must not depend on --jobs)."""
+        return [(r.algorithm, r.robots, r.situation, r.run_index, r.seed, r.loops, r.seconds,
+                 r.collisions, r.targets_found, r.coverage, r.terminated) for r in self.rows()]
+
+    def close(self) -> None:
+        self.conn.close()
