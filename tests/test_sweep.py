@@ -1,0 +1,161 @@
+"""``trisearch compare``: resumable after kill -9, independent of --jobs, Dask, bad input."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from trisearch.cli.compare import parse_algorithms
+from trisearch.cli.main import main
+from trisearch.errors import InputError
+from trisearch.sweep.plan import parse_robot_range, run_seed
+from trisearch.sweep.store import RunRow, StoreError, SweepStore
+
+ARGS = ["compare", "--builtin", "paper-fig1", "--algorithms", "s3,s1", "--robots", "1-2",
+        "--runs", "3", "--no-progress"]
+
+
+def table(db: Path) -> list[tuple]:
+    with sqlite3.connect(db) as c:
+        return c.execute("SELECT algorithm, robots, situation, run_index, seed, loops, seconds,"
+                         " collisions, targets_found, coverage, terminated FROM runs ORDER BY "
+                         "algorithm, robots, situation, run_index").fetchall()
+
+
+def test_results_do_not_depend_on_jobs(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    assert main([*ARGS, "--db", str(tmp_path / "a.sqlite")]) == 0
+    assert main([*ARGS, "--db", str(tmp_path / "b.sqlite"), "--jobs", "2"]) == 0
+    a, b = table(tmp_path / "a.sqlite"), table(tmp_path / "b.sqlite")
+    assert len(a) == 12 and a == b
+    out = capsys.readouterr().out
+    assert "verdict" not in out or "situation I" in out
+
+
+def test_restart_skips_finished_runs(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    db = tmp_path / "r.sqlite"
+    assert main([*ARGS, "--db", str(db), "--json"]) == 0
+    first = json.loads(capsys.readouterr().out)
+    assert first["runs_done_now"] == 12
+    assert main([*ARGS, "--db", str(db), "--json"]) == 0
+    again = json.loads(capsys.readouterr().out)
+    assert again["runs_done_now"] == 0 and again["runs_skipped"] == 12
+    assert again["cells"] == first["cells"]
+
+
+def test_kill_minus_9_then_resume_equals_uninterrupted(tmp_path: Path) -> None:
+    args = ["compare", "--builtin", "paper-fig1", "--algorithms", "s1,s2,s3", "--robots",
+            "1-2", "--runs", "8", "--no-progress", "--situation", "2"]
+    ref = tmp_path / "ref.sqlite"
+    assert main([*args, "--db", str(ref)]) == 0
+    db = tmp_path / "killed.sqlite"
+    cmd = [sys.executable, "-m", "trisearch.cli.main", *args, "--db", str(db)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 60
+    stored = 0
+    while time.time() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+        if db.exists():
+            try:
+                with sqlite3.connect(db, timeout=1) as c:
+                    stored = c.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
+            except sqlite3.OperationalError:
+                continue
+            if stored >= 5:
+                break
+    if proc.poll() is None:
+        os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    partial = len(table(db))
+    assert 0 < partial < 48, "the sweep should have been killed part way"
+    assert main([*args, "--db", str(db)]) == 0
+    assert table(db) == table(ref)
+
+
+def test_dask_local_cluster_gives_the_same_table(tmp_path: Path) -> None:
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        assert main([*ARGS, "--db", str(tmp_path / "d.sqlite"), "--scheduler",
+                     cluster.scheduler_address]) == 0
+    assert main([*ARGS, "--db", str(tmp_path / "s.sqlite")]) == 0
+    assert table(tmp_path / "d.sqlite") == table(tmp_path / "s.sqlite")
+
+
+def test_out_dir_has_figures_and_verdicts(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    assert main([*ARGS, "--db", str(tmp_path / "o.sqlite"), "--out", str(out)]) == 0
+    text = (out / "README.md").read_text()
+    assert "S3 < S1" in text and "| 1 | S3 |" in text
+    for name in ("situation1_loops.png", "situation1_seconds.png", "runs.csv", "summary.json"):
+        assert (out / name).stat().st_size > 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert {v["verdict"] for v in summary["verdicts"]} <= {"holds", "fails", "not significant"}
+
+
+@pytest.mark.parametrize("flags,message", [
+    (["--algorithms", "s3,foo"], "unknown foo"),
+    (["--algorithms", ","], "no algorithm"),
+    (["--robots", "5-2"], "empty"),
+    (["--robots", "0"], "below 1"),
+    (["--robots", "x"], "expected counts"),
+    (["--robots", "1-20"], "only 13 start places"),
+    (["--runs", "0"], "--runs must be >= 1"),
+    (["--jobs", "0"], "--jobs must be >= 1"),
+])
+def test_bad_input_exits_2(flags: list[str], message: str, tmp_path: Path,
+                           capsys: pytest.CaptureFixture) -> None:
+    code = main(["compare", "--builtin", "paper-fig1", "--no-progress",
+                 "--db", str(tmp_path / "x.sqlite"), *flags])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and err.count("\n") == 1
+
+
+def test_other_parameters_or_version_refused_and_nothing_lost(tmp_path: Path,
+                                                              capsys: pytest.CaptureFixture
+                                                              ) -> None:
+    db = tmp_path / "p.sqlite"
+    assert main([*ARGS, "--db", str(db)]) == 0
+    before = table(db)
+    code = main([*ARGS, "--db", str(db), "--r-st", "1.5"])
+    assert code == 2 and "another parameters" in capsys.readouterr().err
+    with pytest.raises(StoreError, match="another trisearch version"):
+        SweepStore(db, map_name="paper-fig1", map_hash=_meta(db, "map_hash"),
+                   params_hash=_meta(db, "params_hash"), code_version="0.0.0-other")
+    assert table(db) == before
+    (tmp_path / "junk.sqlite").write_text("not a database at all" * 100)
+    code = main([*ARGS, "--db", str(tmp_path / "junk.sqlite")])
+    assert code == 2 and "not a usable SQLite database" in capsys.readouterr().err
+
+
+def _meta(db: Path, key: str) -> str:
+    with sqlite3.connect(db) as c:
+        return c.execute("SELECT value FROM meta WHERE key = ?", (key,)).fetchone()[0]
+
+
+def test_full_disk_is_a_clear_error(tmp_path: Path) -> None:
+    store = SweepStore(tmp_path / "f.sqlite", map_name="m", map_hash="h", params_hash="p",
+                       code_version="v")
+    row = RunRow("s3", 1, 1, 0, 1, 10, 1.0, 0, 1, 1.0, True, 0.1)
+    store.add(row)
+    store.conn.execute("PRAGMA max_page_count = 1")  # simulate a full disk: no page to grow
+    with pytest.raises(StoreError, match="disk is full"):
+        for k in range(1, 200):
+            store.add(RunRow("s3", 1, 1, k, k, 10, 1.0, 0, 1, 1.0, True, 0.1))
+    assert (store.rows()[0]) == row
+
+
+def test_plan_helpers() -> None:
+    assert parse_robot_range("1-3,8") == [1, 2, 3, 8]
+    assert parse_algorithms("all")[0] == "s3" and parse_algorithms("S2, s3") == ["s2", "s3"]
+    with pytest.raises(InputError):
+        parse_robot_range("")
+    assert run_seed("k", "s3", 1, 1, 0) == run_seed("k", "s3", 1, 1, 0)
+    assert run_seed("k", "s3", 1, 1, 0) != run_seed("k", "s3", 1, 1, 1)

@@ -1,0 +1,181 @@
+"""``trisearch compare``: the paper's comparison (§4.2) as a resumable, parallel sweep."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from trisearch import __version__
+from trisearch.cli.common import (
+    add_map_arguments,
+    add_param_arguments,
+    map_from_args,
+    params_from_args,
+)
+from trisearch.errors import InputError
+from trisearch.maps.geojson import to_geojson
+from trisearch.sweep.plan import map_hash, params_hash, parse_robot_range, plan_runs
+from trisearch.sweep.runner import ALGORITHMS, RunContext
+from trisearch.sweep.store import RunRow, SweepStore
+
+__all__ = ["register", "run", "parse_algorithms"]
+
+DESCRIPTION = """\
+Run many seeded searches per (algorithm, robot count, situation) and compare mean search time,
+as in §4.2 and Figures 7-9 of the paper. Every finished run is one row of an SQLite database
+(--db), committed on its own: a sweep that is stopped (even with kill -9) and started again
+with the same arguments skips what is done. Seeds come from the map, the parameters and the
+run's coordinates, so the table does not depend on --jobs or --scheduler.
+"""
+
+EPILOG = """\
+examples:
+  trisearch compare --builtin paper-fig1 --algorithms all --robots 1-3 --runs 5 --jobs 2
+  trisearch compare --builtin paper-fig1 --algorithms s2,s3 --situation 2 --robots 1-13 \\
+      --runs 100 --db sit2.sqlite --out reports/paper/situation2
+  trisearch compare my.geojson --algorithms s3 --scheduler tcp://10.0.0.5:8786
+
+algorithms: s3 s2 s1 (the paper's), lfp ru lf rw r (the baselines), or all
+"""
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("compare", help="compare algorithms over many seeded runs (Figs. 7-9)",
+                       description=DESCRIPTION, epilog=EPILOG,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_map_arguments(p)
+    add_param_arguments(p)
+    p.add_argument("--algorithms", default="all", metavar="LIST",
+                   help="comma-separated list or 'all' (default all)")
+    p.add_argument("--robots", default="1-13", metavar="RANGE",
+                   help="robot counts: 1-13, 3, 1,3,5 (default 1-13)")
+    p.add_argument("--runs", type=int, default=100, metavar="N",
+                   help="runs per point (default 100, as the paper)")
+    p.add_argument("--situation", default="1", choices=["1", "2", "1,2"],
+                   help="1: known number of targets, 2: unknown (cover everything)")
+    p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run on a Dask distributed cluster at ADDRESS instead of locally")
+    p.add_argument("--db", type=Path, default=Path("compare.sqlite"), metavar="FILE",
+                   help="SQLite database of runs (default compare.sqlite)")
+    p.add_argument("--out", type=Path, metavar="DIR",
+                   help="write figures, the ranking and the verdicts to DIR")
+    p.add_argument("--max-loops", type=int, metavar="N",
+                   help="stop a run after N loops and record it as not terminated")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def parse_algorithms(text: str) -> list[str]:
+    """``all`` or a comma-separated list of known algorithm names (order kept)."""
+    if text.strip().lower() == "all":
+        return list(ALGORITHMS)
+    names = [t.strip().lower() for t in text.split(",") if t.strip()]
+    if not names:
+        raise InputError("--algorithms: no algorithm given")
+    unknown = [n for n in names if n not in ALGORITHMS]
+    if unknown:
+        raise InputError(f"--algorithms: unknown {', '.join(unknown)}; known: "
+                         f"{', '.join(ALGORITHMS)} or all")
+    return list(dict.fromkeys(names))
+
+
+def run(args: argparse.Namespace) -> int:
+    from trisearch.sweep.executors import execute
+
+    algorithms = parse_algorithms(args.algorithms)
+    baselines = [a for a in algorithms if a not in ("s1", "s2", "s3")]
+    if baselines:
+        try:
+            import trisearch.baselines  # noqa: F401
+        except ModuleNotFoundError:
+            raise InputError(f"--algorithms: the baselines ({', '.join(baselines)}) are not "
+                             f"built yet; use s1,s2,s3") from None
+    robots = parse_robot_range(args.robots)
+    situations = [int(s) for s in args.situation.split(",")]
+    if args.runs < 1:
+        raise InputError(f"--runs must be >= 1, got {args.runs}")
+    if args.jobs < 1:
+        raise InputError(f"--jobs must be >= 1, got {args.jobs}")
+    search_map = map_from_args(args)
+    params = params_from_args(args)
+    mh, ph = map_hash(search_map), params_hash(params)
+    from trisearch.algorithm.world import World
+
+    World.build(search_map, params, robots=max(robots))  # bad starts etc. fail here, early
+    if search_map.starts and max(robots) > len(search_map.starts):
+        raise InputError(f"--robots {args.robots}: the map has only {len(search_map.starts)} "
+                         f"start places")
+    store = SweepStore(args.db, map_name=search_map.name, map_hash=mh, params_hash=ph,
+                       code_version=__version__)
+    specs = plan_runs(f"{mh}|{ph}", algorithms, robots, situations, args.runs)
+    done = store.done_keys()
+    todo = [s for s in specs if s.key not in done]
+    ctx = RunContext(json.dumps(to_geojson(search_map)), params.to_dict(), mh, args.max_loops)
+    bar = None
+    if not args.no_progress and todo:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(specs), initial=len(specs) - len(todo), unit="run",
+                   desc="compare", file=sys.stderr, dynamic_ncols=True)
+
+    def on_result(row: RunRow) -> None:
+        store.add(row)
+        if bar is not None:
+            bar.update(1)
+
+    t0 = time.perf_counter()
+    try:
+        execute(ctx, todo, on_result, jobs=args.jobs, scheduler=args.scheduler)
+    finally:
+        if bar is not None:
+            bar.close()
+    wall = time.perf_counter() - t0
+    rows = [r for r in store.rows() if (r.algorithm, r.robots, r.situation, r.run_index)
+            in {s.key for s in specs}]
+    store.close()
+    from trisearch.sweep.analysis import cells, paper_verdicts
+
+    table = cells(rows)
+    verdicts = paper_verdicts(rows)
+    if args.out:
+        from trisearch.sweep.outputs import write_outputs
+
+        write_outputs(args.out, rows, table, verdicts, search_map=search_map, params=params,
+                      command=" ".join(["trisearch", *sys.argv[2:]]) if sys.argv else "",
+                      wall_time=wall, ran=len(todo), jobs=args.jobs)
+    summary = {
+        "map": search_map.name, "db": str(args.db), "runs_total": len(specs),
+        "runs_done_now": len(todo), "runs_skipped": len(specs) - len(todo),
+        "wall_time_s": round(wall, 3),
+        "cells": [{"situation": c.situation, "algorithm": c.algorithm, "robots": c.robots,
+                   "n": c.n, "mean_loops": round(c.mean_loops, 4),
+                   "ci95_loops": [round(x, 4) for x in c.ci("loops")],
+                   "mean_seconds": round(c.mean_seconds, 4),
+                   "ci95_seconds": [round(x, 4) for x in c.ci("seconds")],
+                   "mean_collisions": round(c.collisions, 4), "unterminated": c.unterminated}
+                  for c in table.values()],
+        "verdicts": [{"claim": v.claim, "metric": v.metric, "verdict": v.verdict,
+                      "detail": v.detail} for v in verdicts],
+    }
+    if args.json:
+        print(json.dumps(summary, indent=1))
+    else:
+        print(f"{len(specs)} runs ({len(todo)} now, {len(specs) - len(todo)} already in "
+              f"{args.db}) in {wall:.1f} s")
+        print(f"{'sit':>3} {'alg':>4} {'robots':>6} {'n':>4} {'mean loops':>11} "
+              f"{'95% CI':>19} {'mean s':>10} {'collisions':>10}")
+        for c in table.values():
+            lo, hi = c.ci("loops")
+            print(f"{c.situation:>3} {c.algorithm:>4} {c.robots:>6} {c.n:>4} "
+                  f"{c.mean_loops:>11.1f} [{lo:>8.1f},{hi:>8.1f}] {c.mean_seconds:>10.1f} "
+                  f"{c.collisions:>10.2f}")
+        for v in verdicts:
+            print(f"{v.verdict:>16}  {v.claim} ({v.metric}): {v.detail}")
+        if args.out:
+            print(f"figures and tables written to {args.out}")
+    return 0
