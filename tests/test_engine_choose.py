@@ -1,0 +1,199 @@
+"""eq. (1), Def. 2.3 and the choosing order of §3.1 step 1, on hand-made cases."""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import pytest
+
+from trisearch.algorithm.choose import ChoiceView, choose, split_neighbours
+from trisearch.algorithm.priority import choosing_order, has_priority
+from trisearch.algorithm.repulsion import (
+    average_position,
+    repulsion_distances_sq,
+    repulsion_maximisers,
+)
+from trisearch.algorithm.variants import VARIANTS, get_variant
+from trisearch.errors import InputError
+from trisearch.grid import TriGrid
+
+S1, S2, S3 = VARIANTS["s1"], VARIANTS["s2"], VARIANTS["s3"]
+LIT = VARIANTS["s3-literal"]
+C = (0, 0)
+RING = tuple(TriGrid.neighbours(C))  # (1,0) (0,1) (-1,1) (-1,0) (0,-1) (1,-1)
+
+
+def hexagon_adjacency(radius: int = 3) -> dict:
+    """Full T grid adjacency on a hexagon of lattice radius ``radius`` around (0, 0)."""
+    verts = {(i, j) for i in range(-radius, radius + 1) for j in range(-radius, radius + 1)
+             if abs(i + j) <= radius}
+    return {v: tuple(w for w in TriGrid.neighbours(v) if w in verts) for v in verts}
+
+
+ADJ = hexagon_adjacency()
+
+
+def view(**kw) -> ChoiceView:
+    base = dict(position=C, free=RING, visited={C}, adjacency=ADJ)
+    base.update(kw)
+    return ChoiceView(**base)
+
+
+# -- eq. (1), first case: c_u with probability 1/|V_u| ----------------------------------------
+def test_eq1_unvisited_uniform_without_robot_obstacles() -> None:
+    c = choose(view(visited={C, (1, 0)}), S3)
+    assert c.branch == "u"
+    assert c.support == ((0, 1), (-1, 1), (-1, 0), (0, -1), (1, -1))
+    assert {p for _, p in c.distribution} == {Fraction(1, 5)}
+    assert c.flag is False
+
+
+def test_s1_ignores_robot_obstacles_for_repulsion() -> None:
+    c = choose(view(repulsion_points=((2, 0),)), S1)
+    assert c.branch == "u" and c.support == RING
+
+
+# -- eq. (1), second case and Def. 2.3: c_u from V_umax ----------------------------------------
+def test_def23_single_neighbour_east_pushes_west() -> None:
+    # distances^2 (units a^2) from (2, 0): (1,0) 1, (0,1) 3, (-1,1) 7, (-1,0) 9, (0,-1) 7, (1,-1) 3
+    assert repulsion_distances_sq(RING, [(2, 0)]) == [1, 3, 7, 9, 7, 3]
+    c = choose(view(repulsion_points=((2, 0),)), S2)
+    assert c.branch == "umax" and c.support == ((-1, 0),)
+
+
+def test_def23_two_points_tie_by_hand() -> None:
+    # p_ave = mean of (2,0) and (0,2) = lattice (1, 1); n = 2, S = (2, 2); Q(2v - S):
+    # (1,0) 4, (0,1) 4, (-1,1) 16, (-1,0) 28, (0,-1) 28, (1,-1) 16  -> max 28 = 4 * 7
+    assert repulsion_distances_sq(RING, [(2, 0), (0, 2)]) == [4, 4, 16, 28, 28, 16]
+    assert average_position([(2, 0), (0, 2)]) == (1, 1)
+    got = repulsion_maximisers(RING, [(2, 0), (0, 2)])
+    assert got == ((-1, 0), (0, -1))
+    # the same in world metres: both at distance sqrt(7) a from p_ave
+    g = TriGrid(a=1.0)
+    px, py = g.point((1, 1))
+    for v in got:
+        x, y = g.point(v)
+        assert math.isclose(math.hypot(x - px, y - py), math.sqrt(7))
+    c = choose(view(repulsion_points=((2, 0), (0, 2))), S3)
+    assert c.branch == "umax" and c.distribution == (((-1, 0), Fraction(1, 2)),
+                                                     ((0, -1), Fraction(1, 2)))
+
+
+def test_def23_symmetric_points_every_candidate_ties() -> None:
+    assert repulsion_maximisers(RING, [(2, 0), (-2, 0), (0, 2), (0, -2), (2, -2), (-2, 2)]) \
+        == RING
+
+
+def test_def23_only_unvisited_candidates_count() -> None:
+    # (-1, 0) would win, but it is visited: the maximiser is taken among V_u only
+    c = choose(view(visited={C, (-1, 0)}, repulsion_points=((2, 0),)), S3)
+    assert c.support == ((-1, 1), (0, -1))
+
+
+def test_def23_no_points_no_repulsion() -> None:
+    assert repulsion_maximisers(RING, []) == ()
+
+
+# -- eq. (1), fourth case: |N_s| = 0 ------------------------------------------------------------
+def test_eq1_no_free_neighbour_stays() -> None:
+    for variant in (S1, S2, S3):
+        c = choose(view(free=()), variant)
+        assert c.branch == "stay" and c.support == (C,)
+
+
+def test_free_neighbours_split_into_vu_and_vv() -> None:
+    v_u, v_v = split_neighbours(view(free=((1, 0), (0, 1)), visited={C, (0, 1)}))
+    assert v_u == ((1, 0),) and v_v == ((0, 1),)
+
+
+# -- S1 / S2: only visited neighbours -> c_v ---------------------------------------------------
+def test_s1_s2_visited_only_uniform_cv() -> None:
+    visited = {C, *RING}
+    for variant in (S1, S2):
+        c = choose(view(visited=visited, free=((1, 0), (0, -1))), variant)
+        assert c.branch == "v" and c.support == ((1, 0), (0, -1)) and c.flag is False
+
+
+# -- eq. (1), third case: c_r,i from the BFS route ---------------------------------------------
+def test_eq1_route_when_all_neighbours_visited() -> None:
+    visited = {C, *RING}
+    c = choose(view(visited=visited), S3)
+    # breadth 1 all visited; the first vertex of breadth 2 in BFS order is (2, 0) via (1, 0)
+    assert c.branch == "route" and c.support == ((1, 0),) and c.route == ((2, 0),)
+    assert c.flag is True  # f_i(k+1) = 1
+
+
+def test_route_is_reused_while_target_unvisited() -> None:
+    visited = {C, *RING}
+    c = choose(view(visited=visited, flag=True, route=((0, 1), (0, 2))), S3)
+    assert c.branch == "route" and c.support == ((0, 1),) and c.route == ((0, 2),)
+
+
+def test_route_recomputed_when_target_became_visited() -> None:
+    visited = {C, *RING, (0, 2)}
+    c = choose(view(visited=visited, flag=True, route=((0, 1), (0, 2))), S3)
+    assert c.support == ((1, 0),) and c.route == ((2, 0),)
+
+
+def test_route_not_complete_stays_def24() -> None:
+    visited = {C, *RING}
+    c = choose(view(visited=visited, budget=3), S3)
+    assert c.branch == "route_incomplete" and c.support == (C,) and c.flag is True
+    assert c.route == () and c.progress is not None and c.checks == 3
+    # next loop the search resumes; 6 visited breadth-1 vertices, then (2, 0) is the 7th check
+    c2 = choose(view(visited=visited, budget=3, flag=True, progress=c.progress), S3)
+    assert c2.branch == "route_incomplete" and c2.progress.checks == 6
+    c3 = choose(view(visited=visited, budget=3, flag=True, progress=c2.progress), S3)
+    assert c3.branch == "route" and c3.support == ((1, 0),) and c3.route == ((2, 0),)
+
+
+def test_head_on_fixed_replans_literal_waits() -> None:
+    visited = {C, *RING}
+    free = ((0, 1), (-1, 1), (-1, 0), (0, -1), (1, -1))  # (1, 0) is a robot obstacle
+    route = ((1, 0), (2, 0))
+    lit = choose(view(visited=visited, free=free, flag=True, route=route), LIT)
+    assert lit.branch == "route_blocked" and lit.support == (C,) and lit.route == route
+    fix = choose(view(visited=visited, free=free, flag=True, route=route), S3)
+    assert fix.branch == "route" and fix.support[0] in free
+
+
+def test_no_reachable_unvisited_vertex() -> None:
+    everything = set(ADJ)
+    fix = choose(view(visited=everything), S3)
+    assert fix.branch == "v_no_route" and fix.support == RING
+    lit = choose(view(visited=everything), LIT)
+    assert lit.branch == "no_route" and lit.support == (C,)
+
+
+def test_choose_is_pure() -> None:
+    visited = {C, *RING}
+    v = view(visited=visited, budget=2)
+    first = choose(v, S3)
+    again = choose(v, S3)
+    assert first.support == again.support and first.progress.checks == again.progress.checks
+    assert visited == {C, *RING}
+
+
+# -- §3.1 step 1: the choosing order ------------------------------------------------------------
+def test_priority_flag_first() -> None:
+    assert has_priority(True, (0.0, 0.0), False, (9.0, 9.0))
+    assert not has_priority(False, (9.0, 9.0), True, (0.0, 0.0))
+
+
+def test_priority_then_larger_x_then_larger_y() -> None:
+    assert has_priority(False, (2.0, 0.0), False, (1.0, 5.0))
+    assert has_priority(False, (1.0, 3.0), False, (1.0, 2.0))
+    assert not has_priority(False, (1.0, 2.0), False, (1.0, 3.0))
+    assert not has_priority(False, (1.0, 2.0), False, (1.0, 2.0))
+
+
+def test_choosing_order_sorts_robots() -> None:
+    flags = [False, True, False, False]
+    pts = [(0.0, 0.0), (-5.0, 0.0), (3.0, 1.0), (3.0, 2.0)]
+    assert choosing_order(flags, pts) == [1, 3, 2, 0]
+
+
+def test_unknown_variant_is_an_input_error() -> None:
+    with pytest.raises(InputError, match="unknown algorithm"):
+        get_variant("s4")

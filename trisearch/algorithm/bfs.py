@@ -1,0 +1,112 @@
+"""The breadth-first search of §3.2 and Def. 2.4: the route V_r,i(k) to a nearest unvisited vertex.
+
+Breadth 1 is the robot's free sensing neighbours N_s,i(k) (so robot obstacles and blocked
+edges next to the robot are avoided); deeper levels run over the robot's explored map: only
+visited vertices are expanded (their accessible neighbours are known), an unvisited vertex ends
+the search.  Every discovered vertex records one *father node*; the route is the father chain
+from the unvisited vertex back to p_i(k), reversed.  Robots farther away are not obstacles for
+the plan: they move.
+
+Order and ties: vertices are checked first-in first-out, breadth 1 in the order given (N_s in
+lattice neighbour order), deeper vertices in the lattice neighbour order of their father.  The
+first unvisited vertex checked is the target; so among the nearest unvisited vertices the tie is
+broken deterministically (the paper describes a single search with one father per vertex and no
+random element; determinism keeps the exact Markov chain small).
+
+The check budget (the t_c - t_p limit of §3.2): one *check* is testing the visitation state of
+one vertex.  With ``budget`` checks per loop a search may not finish; then the route is not
+complete, |V_r,i(k)| = 0 (Def. 2.4), the robot stays, and the search resumes next loop from
+:class:`BfsProgress`.
+
+Example
+-------
+>>> adj = {(0, 0): ((1, 0),), (1, 0): ((0, 0), (2, 0)), (2, 0): ((1, 0),)}
+>>> bfs_route((0, 0), [(1, 0)], {(0, 0), (1, 0)}, adj).route
+((1, 0), (2, 0))
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Container, Mapping, Sequence
+from dataclasses import dataclass
+
+from trisearch.grid import Vertex
+
+__all__ = ["BfsProgress", "BfsResult", "bfs_route", "start_bfs"]
+
+
+@dataclass
+class BfsProgress:
+    """A breadth-first search in progress (kept across loops when the budget runs out)."""
+
+    origin: Vertex
+    first: tuple[Vertex, ...]  # breadth 1: N_s,i(k) when the search started
+    father: dict[Vertex, Vertex | None]
+    queue: deque[Vertex]
+    checks: int = 0  # checks done so far, over all loops
+
+    def copy(self) -> BfsProgress:
+        """An independent copy (so that :func:`bfs_route` can stay pure)."""
+        return BfsProgress(self.origin, self.first, dict(self.father), deque(self.queue),
+                           self.checks)
+
+
+@dataclass(frozen=True)
+class BfsResult:
+    """Outcome of (a loop's share of) the search.
+
+    ``status`` is ``"found"`` (``route`` = V_r,i(k), non-empty), ``"incomplete"`` (budget used
+    up: |V_r| = 0 by Def. 2.4, ``progress`` to resume) or ``"none"`` (no unvisited vertex is
+    reachable through the free sensing neighbours and the explored map).
+    """
+
+    status: str
+    route: tuple[Vertex, ...] = ()
+    progress: BfsProgress | None = None
+    checks: int = 0  # checks used in this call
+
+
+def start_bfs(origin: Vertex, first_steps: Sequence[Vertex]) -> BfsProgress:
+    """A fresh search from ``origin`` whose breadth 1 is ``first_steps`` (N_s,i(k))."""
+    father: dict[Vertex, Vertex | None] = {origin: None}
+    queue: deque[Vertex] = deque()
+    for w in first_steps:
+        if w not in father:
+            father[w] = origin
+            queue.append(w)
+    return BfsProgress(origin, tuple(first_steps), father, queue)
+
+
+def _route(father: Mapping[Vertex, Vertex | None], end: Vertex) -> tuple[Vertex, ...]:
+    out = []
+    v: Vertex | None = end
+    while father[v] is not None:
+        out.append(v)
+        v = father[v]
+    return tuple(reversed(out))
+
+
+def bfs_route(origin: Vertex, first_steps: Sequence[Vertex], visited: Container[Vertex],
+              adjacency: Mapping[Vertex, Sequence[Vertex]], *, budget: int | None = None,
+              progress: BfsProgress | None = None) -> BfsResult:
+    """§3.2 bfs_route  # V_r,i(k): shortest route to a nearest unvisited vertex (Def. 2.4 budget).
+
+    Pure: ``progress`` (from an earlier incomplete call) is copied, never changed.
+    """
+    state = start_bfs(origin, first_steps) if progress is None else progress.copy()
+    father, queue = state.father, state.queue
+    used = 0
+    while queue:
+        if budget is not None and used >= budget:
+            state.checks += used
+            return BfsResult("incomplete", (), state, used)
+        w = queue.popleft()
+        used += 1
+        if w not in visited:
+            return BfsResult("found", _route(father, w), None, used)
+        for x in adjacency[w]:
+            if x not in father:
+                father[x] = w
+                queue.append(x)
+    return BfsResult("none", (), None, used)

@@ -1,0 +1,48 @@
+"""Independent checks of a run, computed from positions only (they do not trust the rule).
+
+Discrete collision-freedom on the grid: never two robots on one vertex, never two robots
+swapping along an edge in one loop.  (The engine's rule also forbids entering a vertex that is
+occupied at the start of the loop, i.e. "follow" moves; a follow move is not a discrete
+collision and is counted separately, so that a rule change shows up.)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from trisearch.grid import Vertex
+
+__all__ = ["discrete_collisions"]
+
+
+def discrete_collisions(paths: Sequence[Sequence[Vertex]]) -> dict[str, int]:
+    """Count same-vertex pairs, edge swaps and follow moves in robot paths p_i(0..K).
+
+    ``paths[i][k]`` is robot i's vertex at loop k; all paths have the same length.
+    """
+    m = len(paths)
+    same = swaps = follows = 0
+    if m == 0:
+        return {"same_vertex": 0, "swap": 0, "follow": 0, "total": 0}
+    n = len(paths[0])
+    for k in range(n):
+        now = [paths[i][k] for i in range(m)]
+        same += m - len(set(now))
+        if k == 0:
+            continue
+        before = [paths[i][k - 1] for i in range(m)]
+        where = {}
+        for i, p in enumerate(before):
+            where.setdefault(p, []).append(i)
+        for i in range(m):
+            if now[i] == before[i]:
+                continue
+            for j in where.get(now[i], ()):
+                if j == i:
+                    continue
+                if now[j] == before[i]:
+                    if i < j:
+                        swaps += 1
+                elif now[j] != before[j]:  # j left: i followed it in
+                    follows += 1
+    return {"same_vertex": same, "swap": swaps, "follow": follows, "total": same + swaps}

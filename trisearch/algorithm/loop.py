@@ -1,0 +1,423 @@
+"""§3.1: one synchronous loop of all robots (steps 1-7), the engine, and ``simulate``.
+
+One loop k (Figures 2 and 3):
+
+1. every robot sends p_i(k) and f_i(k) to its communication neighbours N_c,i(k) (within r_c);
+   received positions are recorded as visited; the choosing order is fixed (priority.py).
+2. every robot detects the targets within r_st of p_i(k); found targets are broadcast.
+   Situation I: if |T_ki| = |T| (eq. (2)) the search stops (all robots know: broadcast).
+3. explored maps are exchanged with communication neighbours (one hop, synchronous).
+   Situation II: a robot whose explored map has no unvisited accessible vertex (eq. (3))
+   broadcasts a stop signal and the search stops.
+4. in choosing order, each robot removes from its sensing neighbours the blocked ones (no
+   accessible edge), those occupied now by robots it senses (within r_so) and those chosen by
+   higher-priority communication neighbours, giving N_s,i(k);
+5. it chooses p_i(k+1) by eq. (1) (choose.py) and
+6. sends the choice to its communication neighbours.
+7. all robots move at once (motion.py); the loop lasts t_c + the slowest move.
+
+Collision rule: a robot never enters a vertex occupied at the start of the loop (by step 4),
+so neither swaps along an edge nor "follow" moves into a vertex being left can happen: the
+occupant may not have chosen yet, and with unequal rotation times a follower could reach the
+vertex before the leader is clear of it.  Two robots whose choices could coincide are at
+most 2a apart, hence communication neighbours by Ass. 2.7 (r_c >= 2a + e), so the later one
+always sees the earlier one's choice.
+
+Stopping also happens, honestly reported as not terminated, when the loop cap is reached, or
+in situation I when a robot's explored map is complete (every vertex of V_a visited) but some
+targets were never detected (they are not within r_st of any accessible vertex).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from trisearch.algorithm.bfs import BfsProgress
+from trisearch.algorithm.checks import discrete_collisions
+from trisearch.algorithm.choose import Choice, ChoiceView, choose
+from trisearch.algorithm.communication import (
+    broadcast_targets,
+    communication_neighbours,
+    sensed_robots,
+    share_maps,
+)
+from trisearch.algorithm.knowledge import Knowledge
+from trisearch.algorithm.motion import Move, loop_duration, plan_move
+from trisearch.algorithm.priority import choosing_order
+from trisearch.algorithm.stop import stop_rule_2, stop_rule_3
+from trisearch.algorithm.variants import Variant, get_variant
+from trisearch.algorithm.world import World
+from trisearch.errors import InputError
+from trisearch.grid import TriGrid, Vertex
+from trisearch.maps.model import SearchMap
+from trisearch.params import Params
+
+__all__ = ["Engine", "LoopRecord", "RobotState", "RunResult", "default_max_loops", "simulate"]
+
+Chooser = Callable[[int, int, Choice], Vertex]  # (loop, robot, choice) -> vertex
+
+STOP_REASONS = {
+    "targets": "all targets found (eq. (2))",
+    "explored": "explored map complete, stop signal broadcast (eq. (3))",
+    "undetectable": "every accessible vertex visited but some targets never detected",
+    "max_loops": "loop cap reached",
+}
+
+
+def default_max_loops(world: World, robots: int) -> int:
+    """The safety cap: 100 |V_a| loops (at least 1000)."""
+    return max(1000, 100 * len(world.V_a))
+
+
+@dataclass
+class RobotState:
+    """One robot: where it is, its flag f_i, route V_r, search in progress and knowledge."""
+
+    index: int
+    position: Vertex
+    knowledge: Knowledge
+    heading: float = 0.0
+    flag: bool = False
+    route: tuple[Vertex, ...] = ()
+    progress: BfsProgress | None = None
+    path: list[Vertex] = field(default_factory=list)
+    distance: float = 0.0
+
+
+@dataclass(frozen=True)
+class LoopRecord:
+    """Everything that happened in loop k (one line of a trace)."""
+
+    loop: int
+    positions: tuple[Vertex, ...]  # p_i(k)
+    flags: tuple[bool, ...]  # f_i(k)
+    order: tuple[int, ...]  # choosing order
+    comm: tuple[tuple[int, ...], ...]  # N_c,i(k)
+    learnt: tuple[int, ...]  # vertices learnt from shared maps (step 3)
+    detections: tuple[tuple[int, int], ...]  # (robot, target) first detected this loop
+    stop: str | None = None  # a key of STOP_REASONS when the search stops in this loop
+    choices: tuple[Vertex, ...] = ()  # p_i(k+1), empty when stopped
+    supports: tuple[tuple[Vertex, ...], ...] = ()
+    branches: tuple[str, ...] = ()
+    routes: tuple[tuple[Vertex, ...], ...] = ()  # V_r after the step
+    checks: tuple[int, ...] = ()
+    moves: tuple[Move, ...] = ()
+    duration: float = 0.0
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (vertices as [i, j] lists)."""
+        d: dict[str, Any] = {
+            "type": "loop", "loop": self.loop,
+            "positions": [list(p) for p in self.positions],
+            "flags": [int(f) for f in self.flags],
+            "order": list(self.order),
+            "comm": [list(c) for c in self.comm],
+            "learnt": list(self.learnt),
+            "detections": [list(d) for d in self.detections],
+            "stop": self.stop,
+        }
+        if self.stop is None:
+            d.update({
+                "choices": [list(p) for p in self.choices],
+                "supports": [[list(v) for v in s] for s in self.supports],
+                "branches": list(self.branches),
+                "routes": [[list(v) for v in r] for r in self.routes],
+                "checks": list(self.checks),
+                "moves": [[round(m.t_rot, 9), round(m.t_trans, 9)] for m in self.moves],
+                "duration": round(self.duration, 9),
+            })
+        return d
+
+
+@dataclass
+class RunResult:
+    """Outcome of one run (``summary()`` is the JSON of ``trisearch run --json``)."""
+
+    algorithm: str
+    situation: int
+    robots: int
+    seed: int | None
+    map_name: str
+    loops: int
+    search_time: float
+    terminated: bool
+    reason: str
+    targets_total: int
+    targets_found: list[dict[str, Any]]
+    visited: int
+    V_a: int
+    collisions: dict[str, int]
+    distances: list[float]
+    starts: list[Vertex]
+    starts_generated: bool
+    paths: list[list[Vertex]]
+    records: list[LoopRecord]
+    grid: TriGrid
+    params: Params
+    variant: Variant
+    max_loops: int
+    map_source: str = ""
+
+    @property
+    def visited_fraction(self) -> float:
+        """Fraction of V_a stood on by some robot."""
+        return self.visited / self.V_a if self.V_a else 0.0
+
+    def summary(self) -> dict[str, Any]:
+        """A JSON-ready summary (no per-loop data)."""
+        return {
+            "map": self.map_name, "algorithm": self.algorithm, "situation": self.situation,
+            "robots": self.robots, "seed": self.seed,
+            "terminated": self.terminated, "reason": self.reason,
+            "loops": self.loops, "search_time_s": round(self.search_time, 6),
+            "targets_total": self.targets_total, "targets_found": self.targets_found,
+            "visited_vertices": self.visited, "accessible_vertices": self.V_a,
+            "visited_fraction": round(self.visited_fraction, 6),
+            "collisions": self.collisions,
+            "distance_per_robot_m": [round(d, 6) for d in self.distances],
+            "starts": [list(s) for s in self.starts],
+            "starts_generated": self.starts_generated,
+        }
+
+    def position_at(self, robot: int, loop: int, t: float) -> tuple[float, float, float]:
+        """(x, y, heading) of ``robot`` at ``t`` seconds into ``loop`` (§3.3 timeline)."""
+        if not 0 <= loop < self.loops:
+            raise ValueError(f"loop must be in [0, {self.loops}), got {loop}")
+        rec = self.records[loop]
+        move = rec.moves[robot]
+        if t <= self.params.t_c:
+            return (move.start[0], move.start[1], move.heading0)
+        return move.pose(t - self.params.t_c)
+
+
+class Engine:
+    """The synchronous multi-robot loop (§3.1), one :meth:`step` per loop k.
+
+    Parameters
+    ----------
+    world : World
+        The precomputed true geometry.
+    robots : int
+        Number of robots m; robot i starts at ``world.starts[i]`` unless ``starts`` is given.
+    situation : 1 or 2
+        I: the number of targets is known (stop rule eq. (2)); II: unknown (eq. (3)).
+    variant : str or Variant
+        ``s1``, ``s2``, ``s3`` (default), ``s3-literal``, ``s3-unordered``.
+    rng : numpy.random.Generator
+        The run's only source of randomness.  Robots draw in choosing order, one integer per
+        choice with more than one option.
+    """
+
+    def __init__(self, world: World, *, robots: int = 3, situation: int = 1,
+                 variant: str | Variant = "s3", rng: np.random.Generator | None = None,
+                 starts: Sequence[Vertex] | None = None, max_loops: int | None = None) -> None:
+        if isinstance(robots, bool) or not isinstance(robots, int) or robots < 1:
+            raise InputError(f"robots must be a positive integer, got {robots!r}")
+        if situation not in (1, 2):
+            raise InputError(f"situation must be 1 or 2, got {situation!r}")
+        self.world = world
+        self.variant = get_variant(variant)
+        self.situation = situation
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        if starts is None:
+            if robots > len(world.starts):
+                raise InputError(f"{world.map_source or world.map_name}: {robots} robots but the "
+                                 f"map has only {len(world.starts)} start places")
+            starts = world.starts[:robots]
+        starts = list(starts)
+        if len(starts) != robots:
+            raise InputError(f"need {robots} starts, got {len(starts)}")
+        for s in starts:
+            if s not in world.V_a:
+                raise InputError(f"start {s} is not an accessible vertex of V_a")
+        if len(set(starts)) != len(starts):
+            raise InputError("two robots share a start vertex (Ass. 2.2: different vertices)")
+        self.max_loops = default_max_loops(world, robots) if max_loops is None else max_loops
+        adj = world.adjacency
+        self.robots = [RobotState(i, s, Knowledge.at(s, adj), path=[s])
+                       for i, s in enumerate(starts)]
+        self.loop = 0
+        self.time = 0.0
+        self.finished = False
+        self.stop: str | None = None
+        self.records: list[LoopRecord] = []
+        self.found: dict[int, tuple[int, int, Vertex]] = {}  # target -> (loop, robot, vertex)
+
+    # -- sampling ---------------------------------------------------------------------------
+    def sample(self, loop: int, robot: int, choice: Choice) -> Vertex:
+        """Draw p_i(k+1) from the distribution of eq. (1) with the run's generator."""
+        support = choice.support
+        if len(support) == 1:
+            return support[0]
+        return support[int(self.rng.integers(len(support)))]
+
+    # -- one loop ---------------------------------------------------------------------------
+    def step(self, chooser: Chooser | None = None) -> LoopRecord:
+        """Run loop k (§3.1 steps 1-7) and return its record."""
+        if self.finished:
+            raise RuntimeError("the search has already stopped")
+        world, params, variant = self.world, self.world.params, self.variant
+        adj = world.adjacency
+        k = self.loop
+        rob = self.robots
+        m = len(rob)
+        P = [r.position for r in rob]
+        xy = [world.xy[p] for p in P]
+        flags = [r.flag for r in rob]
+        know = [r.knowledge for r in rob]
+
+        # step 1: positions and flags to communication neighbours; choosing order
+        comm = communication_neighbours(xy, params.r_c)
+        sensed = sensed_robots(xy, params.r_so)
+        for i in range(m):
+            for j in comm[i]:
+                know[i].visit(P[j], adj)
+        order = choosing_order(flags, xy, scale=params.a)
+
+        # step 2: detect targets within r_st; broadcast
+        detections = []
+        new: set[int] = set()
+        for i in range(m):
+            for t in world.detects[P[i]]:
+                if t not in self.found and t not in new:
+                    new.add(t)
+                    detections.append((i, t))
+                    self.found[t] = (k, i, P[i])
+        broadcast_targets(know, new)
+        stop = None
+        if self.situation == 1 and any(stop_rule_2(kn, len(world.targets)) for kn in know):
+            stop = "targets"
+
+        # step 3: share explored maps; situation II stop signal
+        learnt = [0] * m
+        if stop is None:
+            learnt = share_maps(know, comm, adj)
+            complete = [stop_rule_3(kn) for kn in know]
+            if self.situation == 2 and any(complete):
+                stop = "explored"
+            elif self.situation == 1 and any(complete):
+                stop = "undetectable"
+        if stop is None and k >= self.max_loops:
+            stop = "max_loops"
+        base = dict(loop=k, positions=tuple(P), flags=tuple(flags), order=tuple(order),
+                    comm=tuple(tuple(c) for c in comm), learnt=tuple(learnt),
+                    detections=tuple(detections))
+        if stop is not None:
+            self.finished = True
+            self.stop = stop
+            rec = LoopRecord(stop=stop, **base)
+            self.records.append(rec)
+            return rec
+
+        # steps 4-6: choose in priority order
+        pick = chooser or self.sample
+        chosen: dict[int, Vertex] = {}
+        choices: list[Choice | None] = [None] * m
+        for i in order:
+            r = rob[i]
+            occupied = {P[j] for j in sensed[i]}
+            if variant.ordered:
+                taken = {chosen[j] for j in comm[i] if j in chosen}
+                points = tuple(chosen.get(j, P[j]) for j in comm[i])
+            else:
+                taken = set()
+                points = tuple(P[j] for j in comm[i])
+            free = tuple(w for w in adj[P[i]] if w not in occupied and w not in taken)
+            view = ChoiceView(position=P[i], free=free, visited=r.knowledge.visited,
+                              adjacency=adj, repulsion_points=points, flag=r.flag,
+                              route=r.route, progress=r.progress,
+                              budget=params.max_bfs_checks)
+            c = choose(view, variant)
+            v = pick(k, i, c)
+            if v not in c.support:
+                raise RuntimeError(f"loop {k} robot {i}: chooser returned {v} outside {c.support}")
+            chosen[i] = v
+            choices[i] = c
+            r.flag, r.route, r.progress = c.flag, c.route, c.progress
+
+        # step 7: move, all at once
+        moves = []
+        for i in range(m):
+            r = rob[i]
+            mv = plan_move(xy[i], world.xy[chosen[i]], r.heading, params)
+            moves.append(mv)
+        duration = loop_duration(moves, params.t_c)
+        for i in range(m):
+            r = rob[i]
+            r.heading = moves[i].heading1
+            if chosen[i] != r.position:
+                r.distance += moves[i].length
+                r.position = chosen[i]
+                r.knowledge.visit(r.position, adj)
+            r.path.append(r.position)
+        self.time += duration
+        self.loop += 1
+        rec = LoopRecord(
+            choices=tuple(chosen[i] for i in range(m)),
+            supports=tuple(c.support for c in choices if c is not None),
+            branches=tuple(c.branch for c in choices if c is not None),
+            routes=tuple(r.route for r in rob),
+            checks=tuple(c.checks for c in choices if c is not None),
+            moves=tuple(moves), duration=duration, **base)
+        self.records.append(rec)
+        return rec
+
+    def run(self, chooser: Chooser | None = None) -> RunResult:
+        """Step until the search stops (or the loop cap), then summarise."""
+        while not self.finished:
+            self.step(chooser)
+        return self.result()
+
+    # -- summary ----------------------------------------------------------------------------
+    def result(self, seed: int | None = None) -> RunResult:
+        """The :class:`RunResult` so far."""
+        world = self.world
+        paths = [list(r.path) for r in self.robots]
+        visited = set().union(*paths)
+        found = []
+        for t in sorted(self.found):
+            k, i, v = self.found[t]
+            tx, ty = world.targets[t]
+            vx, vy = world.xy[v]
+            found.append({"target": t, "loop": k, "robot": i, "vertex": list(v),
+                          "distance_m": round(float(np.hypot(tx - vx, ty - vy)), 6)})
+        stop = self.stop or "running"
+        return RunResult(
+            algorithm=self.variant.name, situation=self.situation, robots=len(self.robots),
+            seed=seed, map_name=world.map_name, loops=self.loop, search_time=self.time,
+            terminated=stop in ("targets", "explored"),
+            reason=STOP_REASONS.get(stop, stop), targets_total=len(world.targets),
+            targets_found=found, visited=len(visited & world.V_a), V_a=len(world.V_a),
+            collisions=discrete_collisions(paths),
+            distances=[r.distance for r in self.robots],
+            starts=[r.path[0] for r in self.robots], starts_generated=world.starts_generated,
+            paths=paths, records=list(self.records), grid=world.grid, params=world.params,
+            variant=self.variant, max_loops=self.max_loops, map_source=world.map_source)
+
+
+def simulate(search_map: SearchMap, params: Params | None = None, *, algorithm: str | Variant
+             = "s3", robots: int = 3, situation: int = 1, seed: int = 0,
+             max_loops: int | None = None, world: World | None = None) -> RunResult:
+    """Run one search (§3) and return its result.
+
+    ``np.random.default_rng(seed)`` is the run's only generator: the same seed gives the same
+    run.  Pass a prebuilt ``world`` (from :meth:`World.build`) to skip the geometry.
+
+    >>> from trisearch.maps import load_builtin
+    >>> r = simulate(load_builtin("paper-fig1"), robots=3, seed=1)
+    >>> r.terminated, len(r.targets_found), r.collisions["total"]
+    (True, 9, 0)
+    """
+    params = params or Params()
+    if isinstance(robots, bool) or not isinstance(robots, int) or robots < 1:
+        raise InputError(f"robots must be a positive integer, got {robots!r}")
+    if world is None:
+        world = World.build(search_map, params, robots=robots)
+    engine = Engine(world, robots=robots, situation=situation, variant=algorithm,
+                    rng=np.random.default_rng(seed), max_loops=max_loops)
+    engine.run()
+    return engine.result(seed=seed)

@@ -1,0 +1,147 @@
+"""Traces: one JSON object per line (JSON Lines), and :func:`replay`.
+
+Line 1 is a header (map, parameters, variant, robots, situation, seed, cap, starts); then one
+``"loop"`` line per loop k with positions p(k), flags f(k), the choosing order, communication
+neighbours N_c (the position/flag/map/choice messages go along these links), vertices learnt
+from shared maps, detections (broadcast), the stop reason, and, when the robots moved, the
+choices p(k+1), their supports (eq. (1)), branches, routes V_r, BFS checks and motion times;
+last a ``"result"`` line with the summary.
+
+:func:`replay` rebuilds the run *without* the random generator: it forces every robot to the
+recorded choice, checks the choice lies in the support eq. (1) gives in that state, checks every
+loop line and the summary agree, and returns the result.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+from trisearch.algorithm.choose import Choice
+from trisearch.algorithm.loop import Engine, RunResult
+from trisearch.algorithm.variants import Variant
+from trisearch.algorithm.world import World
+from trisearch.errors import InputError
+from trisearch.grid import Vertex
+from trisearch.maps.model import SearchMap
+from trisearch.params import Params
+
+__all__ = ["ReplayError", "TRACE_VERSION", "read_trace", "replay", "trace_lines", "write_trace"]
+
+TRACE_VERSION = 1
+
+
+class ReplayError(InputError):
+    """A trace that does not reproduce (or cannot be read)."""
+
+
+def trace_header(result: RunResult) -> dict[str, Any]:
+    """The first line of a trace."""
+    return {
+        "type": "header", "version": TRACE_VERSION, "map": result.map_name,
+        "map_source": result.map_source, "params": result.params.to_dict(),
+        "variant": asdict(result.variant), "robots": result.robots,
+        "situation": result.situation, "seed": result.seed, "max_loops": result.max_loops,
+        "starts": [list(s) for s in result.starts],
+    }
+
+
+def trace_lines(result: RunResult) -> list[str]:
+    """The whole trace of ``result`` as JSON strings (deterministic)."""
+    lines = [json.dumps(trace_header(result), sort_keys=True)]
+    lines += [json.dumps(r.to_dict(), sort_keys=True) for r in result.records]
+    lines.append(json.dumps({"type": "result", **result.summary()}, sort_keys=True))
+    return lines
+
+
+def write_trace(result: RunResult, path: str | Path) -> None:
+    """Write the trace of ``result`` to ``path`` (JSON Lines)."""
+    Path(path).write_text("\n".join(trace_lines(result)) + "\n", encoding="utf-8")
+
+
+def read_trace(trace: str | Path | Iterable[str] | Iterable[dict]) -> list[dict[str, Any]]:
+    """Parse a trace given as a path, a list of JSON lines or a list of dicts."""
+    if isinstance(trace, (str, Path)):
+        p = Path(trace)
+        try:
+            text = p.read_text(encoding="utf-8")
+        except OSError as exc:
+            raise ReplayError(f"{p}: cannot read trace ({exc.strerror})") from None
+        items: Iterable[Any] = [ln for ln in text.splitlines() if ln.strip()]
+    else:
+        items = trace
+    out = []
+    for n, item in enumerate(items, 1):
+        if isinstance(item, dict):
+            out.append(item)
+            continue
+        try:
+            out.append(json.loads(item))
+        except json.JSONDecodeError as exc:
+            raise ReplayError(f"trace line {n}: not JSON ({exc})") from None
+    if not out or out[0].get("type") != "header":
+        raise ReplayError("trace: the first line must be a header")
+    if out[0].get("version") != TRACE_VERSION:
+        raise ReplayError(f"trace: version {out[0].get('version')!r}, expected {TRACE_VERSION}")
+    return out
+
+
+def _load_map(header: dict[str, Any]) -> SearchMap:
+    from trisearch.maps import load_builtin, load_map
+
+    source = header.get("map_source") or ""
+    if source.startswith("builtin:"):
+        return load_builtin(source.split(":", 1)[1])
+    if source:
+        return load_map(source)
+    raise ReplayError("trace: the map is not named in the header; pass search_map=")
+
+
+def replay(trace: str | Path | Iterable[str] | Iterable[dict], *,
+           search_map: SearchMap | None = None) -> RunResult:
+    """Re-run a trace with its recorded choices; raise :class:`ReplayError` on any difference."""
+    items = read_trace(trace)
+    header = items[0]
+    loops = [d for d in items[1:] if d.get("type") == "loop"]
+    results = [d for d in items[1:] if d.get("type") == "result"]
+    params = Params.from_mapping(header["params"], source="trace header")
+    variant = Variant(**header["variant"])
+    smap = search_map if search_map is not None else _load_map(header)
+    robots = int(header["robots"])
+    world = World.build(smap, params, robots=robots)
+    starts = [tuple(s) for s in header["starts"]]
+    engine = Engine(world, robots=robots, situation=int(header["situation"]), variant=variant,
+                    starts=starts, max_loops=int(header["max_loops"]))
+
+    def chooser(k: int, i: int, choice: Choice) -> Vertex:
+        try:
+            v = tuple(loops[k]["choices"][i])
+        except (IndexError, KeyError):
+            raise ReplayError(f"trace: loop {k} has no recorded choice for robot {i}") from None
+        if v not in choice.support:
+            raise ReplayError(f"trace: loop {k} robot {i} chose {v}, but eq. (1) allows only "
+                              f"{list(choice.support)}")
+        return v  # type: ignore[return-value]
+
+    while not engine.finished:
+        k = engine.loop
+        if k >= len(loops):
+            raise ReplayError(f"trace: ends after {len(loops)} loops but the search goes on")
+        rec = engine.step(chooser).to_dict()
+        if rec != loops[k]:
+            diff = sorted(key for key in rec if rec.get(key) != loops[k].get(key))
+            raise ReplayError(f"trace: loop {k} differs in {', '.join(diff)}")
+    result = engine.result(seed=header.get("seed"))
+    if len(loops) != len(result.records):
+        raise ReplayError(f"trace: {len(loops)} loop lines, the replay stopped after "
+                          f"{len(result.records)}")
+    if results:
+        expected = {k: v for k, v in results[-1].items() if k != "type"}
+        got = json.loads(json.dumps(result.summary()))
+        if got != expected:
+            diff = sorted(key for key in got if got.get(key) != expected.get(key))
+            raise ReplayError(f"trace: the summary differs in {', '.join(diff)}")
+    return result

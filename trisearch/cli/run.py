@@ -1,0 +1,124 @@
+"""``trisearch run``: one search on a map (S1, S2 or S3), with a summary, trace and pictures."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from trisearch.algorithm import VARIANTS, World, simulate, write_trace
+from trisearch.algorithm.loop import RunResult
+from trisearch.cli.common import (
+    add_map_arguments,
+    add_param_arguments,
+    map_from_args,
+    params_from_args,
+)
+from trisearch.errors import InputError
+
+__all__ = ["register", "run", "format_summary"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "run", help="run the search (S3 by default) and summarise it",
+        description="Run the distributed search on a map and print loops, search time, "
+        "targets found, coverage, collisions and distances.  Robots are numbered from 0 "
+        "(robot 0 is the paper's rob_1).  A map without start points (e.g. a ROS map) gets "
+        "the N accessible vertices nearest the bottom-right corner of its bounding box.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="example:\n  trisearch run --builtin paper-fig1 --robots 3 --plot routes.png")
+    add_map_arguments(p)
+    p.add_argument("--algorithm", default="s3", choices=sorted(VARIANTS),
+                   help="s1, s2, s3 (default), or the test variants s3-literal, s3-unordered")
+    p.add_argument("--robots", type=int, default=3, metavar="N", help="number of robots (3)")
+    p.add_argument("--situation", type=int, default=1, choices=(1, 2),
+                   help="1: number of targets known, stop by eq. (2); 2: unknown, eq. (3)")
+    p.add_argument("--seed", type=int, default=0, metavar="N", help="random seed (0)")
+    p.add_argument("--max-loops", type=int, default=None, metavar="N",
+                   help="safety cap on loops (default 100 |V_a|, at least 1000)")
+    p.add_argument("--max-bfs-checks", type=int, default=None, metavar="N",
+                   help="BFS checks per loop, the t_c - t_p budget of §3.2 (default unbounded)")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.add_argument("--trace", type=Path, metavar="FILE", help="write a JSON Lines trace")
+    p.add_argument("--plot", type=Path, metavar="FILE.png",
+                   help="draw the routes of all robots (like Figure 6)")
+    p.add_argument("--plot-robot", nargs=2, metavar=("I", "FILE.png"),
+                   help="draw the route of robot I (like Figure 5)")
+    add_param_arguments(p)
+    p.set_defaults(func=run)
+
+
+def format_summary(r: RunResult) -> str:
+    """The human summary."""
+    sit = "I" if r.situation == 1 else "II"
+    lines = [f"map {r.map_name}: {r.algorithm.upper()}, {r.robots} robot(s), situation {sit}, "
+             f"seed {r.seed}"]
+    if r.starts_generated:
+        lines.append("starts: the map has none; used the accessible vertices nearest the "
+                     "bottom-right corner: " + ", ".join(str(tuple(s)) for s in r.starts))
+    lines.append(f"terminated: {'yes' if r.terminated else 'NO'} ({r.reason})")
+    lines.append(f"loops: {r.loops}    search time: {r.search_time:.1f} s")
+    lines.append(f"targets found: {len(r.targets_found)} of {r.targets_total}")
+    for f in r.targets_found:
+        lines.append(f"  target {f['target']}: loop {f['loop']}, robot {f['robot']} at vertex "
+                     f"{tuple(f['vertex'])}, {f['distance_m']:.2f} m away")
+    lines.append(f"visited: {r.visited} of {r.V_a} accessible vertices "
+                 f"({100 * r.visited_fraction:.1f}%)")
+    c = r.collisions
+    lines.append(f"collisions: {c['total']} (same vertex {c['same_vertex']}, swaps {c['swap']};"
+                 f" checked from positions)")
+    lines.append("distance per robot (m): " + ", ".join(f"{i}: {d:.1f}"
+                                                      for i, d in enumerate(r.distances)))
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    search_map = map_from_args(args)
+    params = params_from_args(args)
+    if args.max_bfs_checks is not None:
+        if args.max_bfs_checks < 1:
+            raise InputError(f"--max-bfs-checks must be >= 1, got {args.max_bfs_checks}")
+        params = params.replace(max_bfs_checks=args.max_bfs_checks)
+    if args.robots < 1:
+        raise InputError(f"--robots must be >= 1, got {args.robots}")
+    if args.max_loops is not None and args.max_loops < 1:
+        raise InputError(f"--max-loops must be >= 1, got {args.max_loops}")
+    robot_plot = None
+    if args.plot_robot:
+        try:
+            robot_plot = (int(args.plot_robot[0]), Path(args.plot_robot[1]))
+        except ValueError:
+            raise InputError(f"--plot-robot: I must be an integer, got "
+                             f"{args.plot_robot[0]!r}") from None
+        if not 0 <= robot_plot[0] < args.robots:
+            raise InputError(f"--plot-robot: robot must be in 0..{args.robots - 1}, "
+                             f"got {robot_plot[0]}")
+    world = World.build(search_map, params, robots=args.robots,
+                        acc=_accessibility(search_map, params, args))
+    if not world.starts_generated and args.robots > len(world.starts):
+        raise InputError(f"{search_map.source or search_map.name}: {args.robots} robots but the "
+                         f"map has only {len(world.starts)} start places")
+    result = simulate(search_map, params, algorithm=args.algorithm, robots=args.robots,
+                      situation=args.situation, seed=args.seed, max_loops=args.max_loops,
+                      world=world)
+    if args.trace:
+        write_trace(result, args.trace)
+    if args.plot or robot_plot:
+        from trisearch.plotting.routes import plot_routes
+
+        if args.plot:
+            plot_routes(search_map, result, args.plot)
+        if robot_plot:
+            plot_routes(search_map, result, robot_plot[1], robot=robot_plot[0])
+    if args.json:
+        print(json.dumps(result.summary(), indent=2))
+    else:
+        print(format_summary(result))
+    return 0
+
+
+def _accessibility(search_map, params, args):  # type: ignore[no-untyped-def]
+    from trisearch.accessibility import accessibility
+
+    return accessibility(search_map, params, max_vertices=args.max_vertices)
