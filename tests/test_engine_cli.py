@@ -58,3 +58,30 @@ def test_run_map_without_starts_mentions_it(tmp_path, capsys) -> None:
     out = capsys.readouterr()
     assert code == 0, out.err
     assert "the map has none" in out.out
+
+
+def test_replay_subcommand(tmp_path, capsys) -> None:
+    import argparse
+
+    from trisearch.cli import replay as replay_cli
+
+    trace = tmp_path / "t.jsonl"
+    assert main(["run", "--builtin", "paper-fig1", "--robots", "2", "--trace", str(trace)]) == 0
+    capsys.readouterr()
+    # through the parser once the lead lists "replay" in SUBCOMMANDS, directly until then
+    parser = argparse.ArgumentParser()
+    replay_cli.register(parser.add_subparsers())
+    args = parser.parse_args(["replay", str(trace)])
+    assert args.func(args) == 0
+    assert "reproduces" in capsys.readouterr().out
+    bad = tmp_path / "bad.jsonl"
+    bad.write_text("not json\n")
+    from trisearch.cli.main import SUBCOMMANDS
+
+    if "replay" in SUBCOMMANDS:
+        assert main(["replay", str(bad)]) == 2
+    else:
+        from trisearch.errors import InputError
+
+        with pytest.raises(InputError, match="not JSON"):
+            args.func(parser.parse_args(["replay", str(bad)]))

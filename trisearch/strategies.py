@@ -32,7 +32,7 @@ from trisearch.accessibility import accessibility
 from trisearch.maps.model import SearchMap
 from trisearch.params import Params
 
-__all__ = ["Environment", "environments", "violating", "VIOLABLE"]
+__all__ = ["Environment", "VIOLABLE", "corridor_environments", "environments", "violating"]
 
 Cell = tuple[int, int]
 
@@ -177,6 +177,85 @@ def environments(
 
         assume(env is not None)  # only when fewer accessible vertices than robots
         return env
+
+    return _env()
+
+
+@st.composite
+def _rooms(draw: st.DrawFn, n_rooms: int) -> tuple[list[Cell], list[tuple[Cell, Cell]]]:
+    """A random spanning tree of rooms on a coarse lattice: rooms and the links between them."""
+    rooms: list[Cell] = [(0, 0)]
+    links: list[tuple[Cell, Cell]] = []
+    while len(rooms) < n_rooms:
+        base = rooms[draw(st.integers(0, len(rooms) - 1))]
+        dx, dy = ((1, 0), (0, 1), (-1, 0), (0, -1))[draw(st.integers(0, 3))]
+        new = (base[0] + dx, base[1] + dy)
+        if new not in rooms:
+            rooms.append(new)
+            links.append((base, new))
+    return rooms, links
+
+
+def corridor_environments(
+    *,
+    rooms: int | tuple[int, int] = (2, 4),
+    robots: int | tuple[int, int] = (2, 3),
+    targets: int | tuple[int, int] = (1, 2),
+    corridor_length: int | tuple[int, int] = (1, 4),
+) -> st.SearchStrategy[Environment]:
+    """Rooms joined by *one-lane* corridors, satisfying Assumptions 2.1-2.8 by construction.
+
+    Ass. 2.4 asks only W_pass > a + 2 r_safe, and Ass. 2.8 rounds convex corners, which a
+    straight corridor between two rooms does not have: so the assumptions allow corridors only
+    one vertex wide, where two robots can meet head-on.  Each room is a square of side
+    ``s = 2 R + 0.2 a`` opened by radius ``R = 1.02 r_st`` (rounded corners); rooms sit on a
+    lattice of pitch ``s + L a`` and adjacent ones are joined, middle to middle, by a corridor
+    of width ``a + 2 r_safe + 0.1 a`` (one lane of vertices) and length ``L a``.  Default
+    parameters only (the one-lane width depends on them).
+    """
+    n_lo, n_hi = _check_range("rooms", rooms, 2)
+    r_lo, r_hi = _check_range("robots", robots, 1)
+    t_lo, t_hi = _check_range("targets", targets, 0)
+    l_lo, l_hi = _check_range("corridor_length", corridor_length, 1)
+    p = Params()
+
+    @st.composite
+    def _env(draw: st.DrawFn) -> Environment:
+        radius = 1.02 * p.r_st
+        side = 2 * radius + 0.2 * p.a
+        length = draw(st.integers(l_lo, l_hi)) * p.a
+        pitch = side + length
+        width = p.a + 2 * p.r_safe + 0.1 * p.a
+        cells, links = draw(_rooms(draw(st.integers(n_lo, n_hi))))
+        pieces = [box(x * pitch, y * pitch, x * pitch + side, y * pitch + side)
+                  .buffer(-radius, quad_segs=32).buffer(radius, quad_segs=32)
+                  for x, y in cells]
+        for (x0, y0), (x1, y1) in links:
+            cx0, cy0 = x0 * pitch + side / 2, y0 * pitch + side / 2
+            cx1, cy1 = x1 * pitch + side / 2, y1 * pitch + side / 2
+            if y0 == y1:
+                pieces.append(box(min(cx0, cx1), cy0 - width / 2, max(cx0, cx1), cy0 + width / 2))
+            else:
+                pieces.append(box(cx0 - width / 2, min(cy0, cy1), cx0 + width / 2, max(cy0, cy1)))
+        free = unary_union(pieces)
+        origin = (side / 2, side / 2)  # room (0, 0)'s centre: its corridors' centre lines
+        tlist = []
+        for _ in range(draw(st.integers(t_lo, t_hi))):
+            rx, ry = cells[draw(st.integers(0, len(cells) - 1))]
+            fx, fy = draw(st.floats(0.3, 0.7)), draw(st.floats(0.3, 0.7))
+            tlist.append((rx * pitch + fx * side, ry * pitch + fy * side))
+        base = SearchMap(area=Polygon(free.exterior), obstacles=tuple(Polygon(r) for r in
+                         free.interiors), targets=tuple(tlist), name="rooms-and-corridors",
+                         grid_origin=origin, source="hypothesis")
+        acc = accessibility(base, p)
+        corner = Point(cells[0][0] * pitch, cells[0][1] * pitch)
+        ranked = sorted(acc.V_a, key=lambda v: (Point(acc.grid.point(v)).distance(corner), v))
+        n_robots = draw(st.integers(r_lo, r_hi))
+        from hypothesis import assume
+
+        assume(len(ranked) >= n_robots)
+        m = base.with_(starts=tuple(acc.grid.point(v) for v in ranked[:n_robots]))
+        return Environment(m.validate(), p, n_robots, tuple(cells), side)
 
     return _env()
 

@@ -37,7 +37,8 @@ from trisearch.algorithm.repulsion import repulsion_maximisers
 from trisearch.algorithm.variants import Variant
 from trisearch.grid import Vertex
 
-__all__ = ["BRANCHES", "Choice", "ChoiceView", "choose", "split_neighbours"]
+__all__ = ["BRANCHES", "Choice", "ChoiceView", "choose", "sensing_neighbours",
+           "split_neighbours"]
 
 BRANCHES = ("u", "umax", "route", "route_incomplete", "stay", "v", "route_blocked",
             "v_no_route", "no_route")
@@ -74,6 +75,15 @@ class Choice:
         """((vertex, probability), ...) with exact probabilities."""
         p = Fraction(1, len(self.support))
         return tuple((v, p) for v in self.support)
+
+
+def sensing_neighbours(position: Vertex, adjacency: Mapping[Vertex, Sequence[Vertex]],
+                       occupied: Container[Vertex] = (),
+                       taken: Container[Vertex] = ()) -> tuple[Vertex, ...]:
+    """sensing_neighbours  # N_s,i(k) (§3.1 steps 1 and 4): grid neighbours joined by an
+    accessible edge (blocked ones removed), minus vertices occupied by sensed robots, minus
+    vertices chosen by higher-priority communication neighbours; lattice neighbour order."""
+    return tuple(w for w in adjacency[position] if w not in occupied and w not in taken)
 
 
 def split_neighbours(view: ChoiceView) -> tuple[tuple[Vertex, ...], tuple[Vertex, ...]]:

@@ -38,7 +38,7 @@ import numpy as np
 
 from trisearch.algorithm.bfs import BfsProgress
 from trisearch.algorithm.checks import discrete_collisions
-from trisearch.algorithm.choose import Choice, ChoiceView, choose
+from trisearch.algorithm.choose import Choice, ChoiceView, choose, sensing_neighbours
 from trisearch.algorithm.communication import (
     broadcast_targets,
     communication_neighbours,
@@ -214,7 +214,8 @@ class Engine:
 
     def __init__(self, world: World, *, robots: int = 3, situation: int = 1,
                  variant: str | Variant = "s3", rng: np.random.Generator | None = None,
-                 starts: Sequence[Vertex] | None = None, max_loops: int | None = None) -> None:
+                 starts: Sequence[Vertex] | None = None, max_loops: int | None = None,
+                 seed: int | None = None) -> None:
         if isinstance(robots, bool) or not isinstance(robots, int) or robots < 1:
             raise InputError(f"robots must be a positive integer, got {robots!r}")
         if situation not in (1, 2):
@@ -222,7 +223,8 @@ class Engine:
         self.world = world
         self.variant = get_variant(variant)
         self.situation = situation
-        self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.seed = seed
+        self.rng = rng if rng is not None else np.random.default_rng(seed or 0)
         if starts is None:
             if robots > len(world.starts):
                 raise InputError(f"{world.map_source or world.map_name}: {robots} robots but the "
@@ -326,7 +328,7 @@ class Engine:
             else:
                 taken = set()
                 points = tuple(P[j] for j in comm[i])
-            free = tuple(w for w in adj[P[i]] if w not in occupied and w not in taken)
+            free = sensing_neighbours(P[i], adj, occupied, taken)
             view = ChoiceView(position=P[i], free=free, visited=r.knowledge.visited,
                               adjacency=adj, repulsion_points=points, flag=r.flag,
                               route=r.route, progress=r.progress,
@@ -373,7 +375,7 @@ class Engine:
         return self.result()
 
     # -- summary ----------------------------------------------------------------------------
-    def result(self, seed: int | None = None) -> RunResult:
+    def result(self) -> RunResult:
         """The :class:`RunResult` so far."""
         world = self.world
         paths = [list(r.path) for r in self.robots]
@@ -388,7 +390,7 @@ class Engine:
         stop = self.stop or "running"
         return RunResult(
             algorithm=self.variant.name, situation=self.situation, robots=len(self.robots),
-            seed=seed, map_name=world.map_name, loops=self.loop, search_time=self.time,
+            seed=self.seed, map_name=world.map_name, loops=self.loop, search_time=self.time,
             terminated=stop in ("targets", "explored"),
             reason=STOP_REASONS.get(stop, stop), targets_total=len(world.targets),
             targets_found=found, visited=len(visited & world.V_a), V_a=len(world.V_a),
@@ -399,25 +401,30 @@ class Engine:
             variant=self.variant, max_loops=self.max_loops, map_source=world.map_source)
 
 
-def simulate(search_map: SearchMap, params: Params | None = None, *, algorithm: str | Variant
-             = "s3", robots: int = 3, situation: int = 1, seed: int = 0,
-             max_loops: int | None = None, world: World | None = None) -> RunResult:
+def simulate(search_map: SearchMap | None, params: Params | None = None, *,
+             algorithm: str | Variant = "s3", robots: int = 3, situation: int = 1,
+             seed: int = 0, max_loops: int | None = None,
+             world: World | None = None) -> RunResult:
     """Run one search (§3) and return its result.
 
     ``np.random.default_rng(seed)`` is the run's only generator: the same seed gives the same
-    run.  Pass a prebuilt ``world`` (from :meth:`World.build`) to skip the geometry.
+    run.  Pass a prebuilt ``world`` (from :meth:`World.build`) to skip the geometry; then
+    ``search_map`` may be ``None`` and the world's parameters are used (``params``, if given,
+    must equal them).
 
     >>> from trisearch.maps import load_builtin
     >>> r = simulate(load_builtin("paper-fig1"), robots=3, seed=1)
     >>> r.terminated, len(r.targets_found), r.collisions["total"]
     (True, 9, 0)
     """
-    params = params or Params()
     if isinstance(robots, bool) or not isinstance(robots, int) or robots < 1:
         raise InputError(f"robots must be a positive integer, got {robots!r}")
     if world is None:
-        world = World.build(search_map, params, robots=robots)
+        if search_map is None:
+            raise InputError("simulate: give a search_map or a prebuilt world")
+        world = World.build(search_map, params or Params(), robots=robots)
+    elif params is not None and params != world.params:
+        raise InputError("simulate: params differ from the prebuilt world's parameters")
     engine = Engine(world, robots=robots, situation=situation, variant=algorithm,
-                    rng=np.random.default_rng(seed), max_loops=max_loops)
-    engine.run()
-    return engine.result(seed=seed)
+                    rng=np.random.default_rng(seed), max_loops=max_loops, seed=seed)
+    return engine.run()

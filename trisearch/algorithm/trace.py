@@ -114,7 +114,7 @@ def replay(trace: str | Path | Iterable[str] | Iterable[dict], *,
     world = World.build(smap, params, robots=robots)
     starts = [tuple(s) for s in header["starts"]]
     engine = Engine(world, robots=robots, situation=int(header["situation"]), variant=variant,
-                    starts=starts, max_loops=int(header["max_loops"]))
+                    starts=starts, max_loops=int(header["max_loops"]), seed=header.get("seed"))
 
     def chooser(k: int, i: int, choice: Choice) -> Vertex:
         try:
@@ -134,7 +134,7 @@ def replay(trace: str | Path | Iterable[str] | Iterable[dict], *,
         if rec != loops[k]:
             diff = sorted(key for key in rec if rec.get(key) != loops[k].get(key))
             raise ReplayError(f"trace: loop {k} differs in {', '.join(diff)}")
-    result = engine.result(seed=header.get("seed"))
+    result = engine.result()
     if len(loops) != len(result.records):
         raise ReplayError(f"trace: {len(loops)} loop lines, the replay stopped after "
                           f"{len(result.records)}")

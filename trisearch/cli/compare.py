@@ -88,6 +88,12 @@ def run(args: argparse.Namespace) -> int:
     from trisearch.sweep.executors import execute
 
     algorithms = parse_algorithms(args.algorithms)
+    robots = parse_robot_range(args.robots)
+    situations = [int(s) for s in args.situation.split(",")]
+    if args.runs < 1:
+        raise InputError(f"--runs must be >= 1, got {args.runs}")
+    if args.jobs < 1:
+        raise InputError(f"--jobs must be >= 1, got {args.jobs}")
     baselines = [a for a in algorithms if a not in ("s1", "s2", "s3")]
     if baselines:
         try:
@@ -95,12 +101,6 @@ def run(args: argparse.Namespace) -> int:
         except ModuleNotFoundError:
             raise InputError(f"--algorithms: the baselines ({', '.join(baselines)}) are not "
                              f"built yet; use s1,s2,s3") from None
-    robots = parse_robot_range(args.robots)
-    situations = [int(s) for s in args.situation.split(",")]
-    if args.runs < 1:
-        raise InputError(f"--runs must be >= 1, got {args.runs}")
-    if args.jobs < 1:
-        raise InputError(f"--jobs must be >= 1, got {args.jobs}")
     search_map = map_from_args(args)
     params = params_from_args(args)
     mh, ph = map_hash(search_map), params_hash(params)

@@ -16,7 +16,7 @@ from trisearch.errors import InputError
 __all__ = ["main", "build_parser"]
 
 #: Subcommand modules, each with ``register(subparsers)`` setting ``func`` on its parser.
-SUBCOMMANDS = ("check", "run", "compare", "params")
+SUBCOMMANDS = ("check", "run", "replay", "compare", "params")
 
 EPILOG = """\
 examples:
@@ -24,6 +24,9 @@ examples:
   trisearch check my_building.yaml --plot v.png a ROS map; violations drawn on a picture
   trisearch run --builtin paper-fig1 --robots 3 --plot routes.png
                                                 run S3 and draw the routes (like Figure 6)
+  trisearch replay trace.jsonl                  re-run a trace (or a counterexample directory)
+  trisearch compare --builtin paper-fig1 --robots 1-3 --runs 5 --jobs 2
+                                                the paper's comparison (Figures 7-9)
   trisearch params                              the parameters, their defaults and sources
 
 exit status: 0 ok, 1 an assumption violated, 2 bad input or usage

@@ -1,0 +1,47 @@
+"""Shared machinery of the property suites: run a search, check a property, and on failure
+write a counterexample report (only the last, i.e. shrunk, example of each property is kept).
+
+Reports go to ``$TRISEARCH_COUNTEREXAMPLES`` (default ``reports/counterexamples``).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+from trisearch.algorithm.loop import RunResult, simulate
+from trisearch.strategies import Environment
+from trisearch.verify.checks import CHECKS
+from trisearch.verify.counterexample import write_counterexample
+
+ROOT = Path(__file__).resolve().parent.parent
+_LAST: dict[tuple[str, str], Path] = {}
+
+
+def report_root() -> Path:
+    return Path(os.environ.get("TRISEARCH_COUNTEREXAMPLES", ROOT / "reports" / "counterexamples"))
+
+
+def run_env(env: Environment, algorithm: str, situation: int, seed: int,
+            max_loops: int | None = None) -> RunResult:
+    return simulate(env.search_map, env.params, algorithm=algorithm, robots=env.robots,
+                    situation=situation, seed=seed, max_loops=max_loops)
+
+
+def check_property(prop: str, env: Environment, algorithm: str, situation: int, seed: int, *,
+                   root: Path | None = None, max_loops: int | None = None) -> RunResult:
+    """Run and check ``prop``; on failure write the report and raise AssertionError."""
+    result = run_env(env, algorithm, situation, seed, max_loops)
+    failures = CHECKS[prop](env.search_map, result)
+    if failures:
+        where = root or report_root()
+        key = (str(where), prop)
+        previous = _LAST.get(key)
+        path = write_counterexample(where, prop, env.search_map, env.params, result, failures,
+                                    algorithm=algorithm, seed=seed)
+        if previous is not None and previous != path and previous.exists():
+            shutil.rmtree(previous)  # an earlier, less shrunk example of this run
+        _LAST[key] = path
+        raise AssertionError(f"{prop} fails ({path}): " + "; ".join(failures))
+    return result

@@ -1,0 +1,93 @@
+"""Collision-freedom in continuous time: the smallest distance between robot centres.
+
+Within a loop every robot is still during t_c and its rotation, then translates along one edge
+with a trapezoidal (or triangular) velocity profile (§3.3, :mod:`trisearch.algorithm.motion`),
+so robot i is always on the segment from its start to its end vertex.
+
+For each loop and pair of robots we first take the exact distance between their two segments:
+a lower bound of their distance at every instant.  Pairs whose segments are at least
+``threshold`` apart are done.  The others are sampled at instants at most ``dt`` apart (and at
+the loop's start and end); since a robot moves at most ``v_max * dt / 2`` from the nearest
+sample, the true minimum is at least ``d_s - v_max * dt``.  :func:`min_separation` returns the
+smallest certified lower bound over the run, and where it happened.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from trisearch.algorithm.loop import RunResult
+from trisearch.maps.model import Point2
+
+__all__ = ["Separation", "min_separation", "segment_distance"]
+
+
+@dataclass(frozen=True)
+class Separation:
+    """The closest approach of any two robots over a run."""
+
+    lower_bound: float  # certified smallest distance between centres (m)
+    sampled: float  # the sampled (or exact segment) distance it came from
+    loop: int  # loop where it happened (-1: fewer than two robots)
+    time_in_loop: float
+    robots: tuple[int, int]
+    dt: float
+
+
+def _point_segment(p: Point2, a: Point2, b: Point2) -> float:
+    ax, ay = a
+    dx, dy = b[0] - ax, b[1] - ay
+    L2 = dx * dx + dy * dy
+    t = 0.0 if L2 == 0 else max(0.0, min(1.0, ((p[0] - ax) * dx + (p[1] - ay) * dy) / L2))
+    return math.hypot(p[0] - ax - t * dx, p[1] - ay - t * dy)
+
+
+def _cross(o: Point2, a: Point2, b: Point2) -> float:
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+
+def segment_distance(a0: Point2, a1: Point2, b0: Point2, b1: Point2) -> float:
+    """Exact Euclidean distance between segments a0a1 and b0b1 (0 when they cross)."""
+    d1, d2 = _cross(b0, b1, a0), _cross(b0, b1, a1)
+    d3, d4 = _cross(a0, a1, b0), _cross(a0, a1, b1)
+    if ((d1 > 0) != (d2 > 0)) and ((d3 > 0) != (d4 > 0)) and d1 and d2 and d3 and d4:
+        return 0.0
+    return min(_point_segment(a0, b0, b1), _point_segment(a1, b0, b1),
+               _point_segment(b0, a0, a1), _point_segment(b1, a0, a1))
+
+
+def min_separation(result: RunResult, *, threshold: float | None = None,
+                   dt: float = 0.01) -> Separation:
+    """Smallest certified distance between two robot centres over the run (module doc).
+
+    ``threshold`` (default ``2 r_rob + a``) decides which pairs are sampled.
+    """
+    m = result.robots
+    if m < 2:
+        return Separation(math.inf, math.inf, -1, 0.0, (-1, -1), dt)
+    p = result.params
+    thr = 2 * p.r_rob + p.a if threshold is None else threshold
+    best = Separation(math.inf, math.inf, -1, 0.0, (-1, -1), dt)
+    for rec in result.records:
+        if rec.stop is not None or not rec.moves:
+            continue
+        mv = rec.moves
+        for i in range(m):
+            for j in range(i + 1, m):
+                seg = segment_distance(mv[i].start, mv[i].end, mv[j].start, mv[j].end)
+                if seg >= thr:
+                    if seg < best.lower_bound:
+                        best = Separation(seg, seg, rec.loop, 0.0, (i, j), dt)
+                    continue
+                moving = max(mv[i].duration, mv[j].duration)
+                n = max(2, int(math.ceil(moving / dt)) + 1)
+                for k in range(n):
+                    t = moving * k / (n - 1)
+                    xi, yi, _ = mv[i].pose(t)
+                    xj, yj, _ = mv[j].pose(t)
+                    d = math.hypot(xi - xj, yi - yj)
+                    lb = d - p.v_max * dt
+                    if lb < best.lower_bound:
+                        best = Separation(lb, d, rec.loop, p.t_c + t, (i, j), dt)
+    return best

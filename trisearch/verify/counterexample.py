@@ -1,0 +1,114 @@
+"""Counterexample reports: everything needed to see and replay a failing property.
+
+``write_counterexample`` makes ``<root>/<property>-<short hash>/`` holding
+
+* ``map.geojson`` (the shrunk map), ``params.toml``, ``run.json`` (property, algorithm, robots,
+  situation, seed, the failure messages),
+* ``trace.jsonl`` (the run, loop by loop), ``picture.png`` (the routes, the failure marked),
+* ``README.md`` saying what failed and the one command that replays it:
+  ``trisearch replay DIR``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from trisearch.algorithm.loop import RunResult, simulate
+from trisearch.algorithm.trace import write_trace
+from trisearch.errors import InputError
+from trisearch.maps.geojson import dump_geojson, load_geojson, to_geojson
+from trisearch.maps.model import SearchMap
+from trisearch.params import Params
+
+__all__ = ["Counterexample", "load_counterexample", "write_counterexample"]
+
+
+@dataclass(frozen=True)
+class Counterexample:
+    """A stored counterexample, as read back from its directory."""
+
+    directory: Path
+    property: str
+    search_map: SearchMap
+    params: Params
+    algorithm: str
+    robots: int
+    situation: int
+    seed: int
+    failures: tuple[str, ...]
+
+    def rerun(self) -> RunResult:
+        """Run the same search again (same map, parameters, algorithm, seed)."""
+        return simulate(self.search_map, self.params, algorithm=self.algorithm,
+                        robots=self.robots, situation=self.situation, seed=self.seed)
+
+
+def write_counterexample(root: str | Path, prop: str, search_map: SearchMap, params: Params,
+                         result: RunResult, failures: list[str], *, algorithm: str,
+                         seed: int) -> Path:
+    """Write the report directory (atomically: built aside, then renamed) and return it."""
+    root = Path(root)
+    root.mkdir(parents=True, exist_ok=True)
+    key = json.dumps([to_geojson(search_map), params.to_dict(), algorithm, result.robots,
+                      result.situation, seed], sort_keys=True, default=str)
+    short = hashlib.sha256(key.encode()).hexdigest()[:8]
+    final = root / f"{prop}-{short}"
+    tmp = Path(tempfile.mkdtemp(prefix=f".{prop}-", dir=root))
+    try:
+        dump_geojson(search_map, tmp / "map.geojson")
+        (tmp / "params.toml").write_text(params.to_toml())
+        run = {"property": prop, "algorithm": algorithm, "robots": result.robots,
+               "situation": result.situation, "seed": seed, "failures": failures,
+               "loops": result.loops, "terminated": result.terminated}
+        (tmp / "run.json").write_text(json.dumps(run, indent=1))
+        write_trace(result, tmp / "trace.jsonl")
+        _picture(search_map, result, failures, tmp / "picture.png")
+        (tmp / "README.md").write_text(_readme(prop, run, final.name))
+        if final.exists():
+            shutil.rmtree(final)
+        tmp.rename(final)
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp)
+    return final
+
+
+def _picture(search_map: SearchMap, result: RunResult, failures: list[str], path: Path) -> None:
+    from trisearch.plotting.routes import plot_routes
+
+    plot_routes(search_map, result, path)
+
+
+def _readme(prop: str, run: dict[str, Any], name: str) -> str:
+    lines = [f"# Counterexample: `{prop}`", "",
+             f"Algorithm `{run['algorithm']}`, {run['robots']} robot(s), situation "
+             f"{run['situation']}, seed {run['seed']}: {run['loops']} loops, "
+             f"terminated {run['terminated']}.", "", "What failed:", ""]
+    lines += [f"- {f}" for f in run["failures"]]
+    lines += ["", "Replay it (re-runs the search from `map.geojson`, `params.toml` and the seed,",
+              "checks it against `trace.jsonl`, and checks the property again):", "",
+              "```", f"trisearch replay reports/counterexamples/{name}", "```", "",
+              "Files: `map.geojson` (the shrunk map), `params.toml`, `run.json`, `trace.jsonl`,"
+              " `picture.png` (the routes).", ""]
+    return "\n".join(lines)
+
+
+def load_counterexample(directory: str | Path) -> Counterexample:
+    """Read a report directory written by :func:`write_counterexample`."""
+    d = Path(directory)
+    if not (d / "run.json").is_file():
+        raise InputError(f"{d}: not a counterexample directory (no run.json)")
+    try:
+        run = json.loads((d / "run.json").read_text())
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{d / 'run.json'}: not valid JSON ({exc.msg})") from None
+    return Counterexample(d, run["property"], load_geojson(d / "map.geojson"),
+                          Params.from_toml(d / "params.toml"), run["algorithm"],
+                          int(run["robots"]), int(run["situation"]), int(run["seed"]),
+                          tuple(run.get("failures", ())))
