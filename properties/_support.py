@@ -14,6 +14,7 @@ from trisearch.algorithm.loop import RunResult, simulate
 from trisearch.strategies import Environment
 from trisearch.verify.checks import CHECKS
 from trisearch.verify.counterexample import write_counterexample
+from trisearch.verify.counters import record_example
 
 ROOT = Path(__file__).resolve().parent.parent
 _LAST: dict[tuple[str, str], Path] = {}
@@ -34,6 +35,8 @@ def check_property(prop: str, env: Environment, algorithm: str, situation: int, 
     """Run and check ``prop``; on failure write the report and raise AssertionError."""
     result = run_env(env, algorithm, situation, seed, max_loops)
     failures = CHECKS[prop](env.search_map, result)
+    if not failures:
+        record_example(False)
     if failures:
         where = root or report_root()
         key = (str(where), prop)
@@ -43,5 +46,7 @@ def check_property(prop: str, env: Environment, algorithm: str, situation: int, 
         if previous is not None and previous != path and previous.exists():
             shutil.rmtree(previous)  # an earlier, less shrunk example of this run
         _LAST[key] = path
+        record_example(True, str(path.relative_to(ROOT)) if path.is_relative_to(ROOT)
+                       else str(path))
         raise AssertionError(f"{prop} fails ({path}): " + "; ".join(failures))
     return result

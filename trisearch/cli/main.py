@@ -16,7 +16,7 @@ from trisearch.errors import InputError
 __all__ = ["main", "build_parser"]
 
 #: Subcommand modules, each with ``register(subparsers)`` setting ``func`` on its parser.
-SUBCOMMANDS = ("check", "run", "replay", "compare", "params")
+SUBCOMMANDS = ("check", "run", "replay", "verify", "compare", "params")
 
 EPILOG = """\
 examples:

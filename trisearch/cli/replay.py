@@ -1,4 +1,4 @@
-"""``trisearch replay``: re-run a trace with its recorded choices and check it reproduces."""
+"""``trisearch replay``: re-run a trace, or a counterexample directory, and check it."""
 
 from __future__ import annotations
 
@@ -11,21 +11,60 @@ from trisearch.cli.run import format_summary
 
 __all__ = ["register", "run"]
 
+DESCRIPTION = """\
+TRACE is a .jsonl trace (from `trisearch run --trace`): the run is rebuilt without the random
+generator; every recorded choice must lie in the support eq. (1) gives, and every loop and the
+summary must come out the same. Exit 0 when it reproduces, 2 when it does not.
+
+TRACE may also be a counterexample directory written by the property suites
+(reports/counterexamples/<property>-<hash>/): the search is run again from its map.geojson,
+params.toml and seed, checked against its trace.jsonl, and the property is checked again.
+Exit 1 when the property still fails, 0 when it now holds, 2 when it does not reproduce.
+"""
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
-        "replay", help="re-run a trace (from `trisearch run --trace`) and check it",
-        description="Rebuild a run from its JSON Lines trace without the random generator: "
-        "every recorded choice must lie in the support eq. (1) gives, and every loop and the "
-        "summary must come out the same.  Exit 0 when it reproduces, 2 when it does not.")
-    p.add_argument("trace", type=Path, metavar="TRACE", help="a .jsonl trace file")
+        "replay", help="re-run a trace or a counterexample directory and check it",
+        description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("trace", type=Path, metavar="TRACE|DIR",
+                   help="a .jsonl trace file, or a counterexample directory")
     p.add_argument("--map", metavar="FILE", help="the map file, if the trace names none "
                    "(built-in maps are found by name)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=run)
 
 
+def _counterexample(args: argparse.Namespace) -> int:
+    from trisearch.verify.checks import CHECKS
+    from trisearch.verify.counterexample import load_counterexample
+
+    ce = load_counterexample(args.trace)
+    fresh = ce.rerun()
+    traced = replay(ce.directory / "trace.jsonl", search_map=ce.search_map)
+    if traced.summary() != fresh.summary():
+        from trisearch.errors import InputError
+
+        raise InputError(f"{ce.directory}: re-running the seed does not give the stored trace")
+    failures = CHECKS[ce.property](ce.search_map, fresh)
+    if args.json:
+        print(json.dumps({"property": ce.property, "holds": not failures,
+                          "failures": failures, "summary": fresh.summary()}, indent=2))
+    else:
+        print(format_summary(fresh))
+        print(f"replay: {ce.directory} reproduces ({fresh.loops} loops, seed {ce.seed})")
+        if failures:
+            print(f"property {ce.property} still fails:")
+            for f in failures:
+                print(f"  - {f}")
+        else:
+            print(f"property {ce.property} now holds")
+    return 1 if failures else 0
+
+
 def run(args: argparse.Namespace) -> int:
+    if args.trace.is_dir():
+        return _counterexample(args)
     search_map = None
     if args.map:
         from trisearch.maps import load_map
