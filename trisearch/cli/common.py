@@ -9,7 +9,8 @@ from trisearch.errors import InputError
 from trisearch.maps import BUILTIN_MAPS, SearchMap, load_builtin, load_map
 from trisearch.params import PARAM_DOCS, Params
 
-__all__ = ["add_map_arguments", "add_param_arguments", "map_from_args", "params_from_args"]
+__all__ = ["add_map_arguments", "add_param_arguments", "command_line", "map_from_args",
+           "params_from_args"]
 
 _FLAG_PARAMS = ("a", "r_rob", "e", "r_safe", "r_st", "r_so", "r_c", "t_c")
 
@@ -47,3 +48,10 @@ def params_from_args(args: argparse.Namespace) -> Params:
     params = Params.from_toml(args.config) if getattr(args, "config", None) else Params()
     overrides = {n: getattr(args, f"param_{n}", None) for n in _FLAG_PARAMS}
     return params.replace(**overrides)
+
+
+def command_line(args: argparse.Namespace) -> str:
+    """The command that was run, as a shell line (for reports)."""
+    import shlex
+
+    return "trisearch " + shlex.join(getattr(args, "argv", []) or [])

@@ -4,22 +4,18 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
-import time
 from pathlib import Path
 
-from trisearch import __version__
 from trisearch.cli.common import (
     add_map_arguments,
     add_param_arguments,
+    command_line,
     map_from_args,
     params_from_args,
 )
 from trisearch.errors import InputError
-from trisearch.maps.geojson import to_geojson
-from trisearch.sweep.plan import map_hash, params_hash, parse_robot_range, plan_runs
-from trisearch.sweep.runner import ALGORITHMS, RunContext
-from trisearch.sweep.store import RunRow, SweepStore
+from trisearch.sweep.plan import parse_robot_range
+from trisearch.sweep.runner import ALGORITHMS
 
 __all__ = ["register", "run", "parse_algorithms"]
 
@@ -85,7 +81,7 @@ def parse_algorithms(text: str) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from trisearch.sweep.executors import execute
+    from trisearch.sweep.sweep import run_sweep
 
     algorithms = parse_algorithms(args.algorithms)
     robots = parse_robot_range(args.robots)
@@ -94,50 +90,13 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--runs must be >= 1, got {args.runs}")
     if args.jobs < 1:
         raise InputError(f"--jobs must be >= 1, got {args.jobs}")
-    baselines = [a for a in algorithms if a not in ("s1", "s2", "s3")]
-    if baselines:
-        try:
-            import trisearch.baselines  # noqa: F401
-        except ModuleNotFoundError:
-            raise InputError(f"--algorithms: the baselines ({', '.join(baselines)}) are not "
-                             f"built yet; use s1,s2,s3") from None
     search_map = map_from_args(args)
     params = params_from_args(args)
-    mh, ph = map_hash(search_map), params_hash(params)
-    from trisearch.algorithm.world import World
-
-    World.build(search_map, params, robots=max(robots))  # bad starts etc. fail here, early
-    if search_map.starts and max(robots) > len(search_map.starts):
-        raise InputError(f"--robots {args.robots}: the map has only {len(search_map.starts)} "
-                         f"start places")
-    store = SweepStore(args.db, map_name=search_map.name, map_hash=mh, params_hash=ph,
-                       code_version=__version__)
-    specs = plan_runs(f"{mh}|{ph}", algorithms, robots, situations, args.runs)
-    done = store.done_keys()
-    todo = [s for s in specs if s.key not in done]
-    ctx = RunContext(json.dumps(to_geojson(search_map)), params.to_dict(), mh, args.max_loops)
-    bar = None
-    if not args.no_progress and todo:
-        from tqdm import tqdm
-
-        bar = tqdm(total=len(specs), initial=len(specs) - len(todo), unit="run",
-                   desc="compare", file=sys.stderr, dynamic_ncols=True)
-
-    def on_result(row: RunRow) -> None:
-        store.add(row)
-        if bar is not None:
-            bar.update(1)
-
-    t0 = time.perf_counter()
-    try:
-        execute(ctx, todo, on_result, jobs=args.jobs, scheduler=args.scheduler)
-    finally:
-        if bar is not None:
-            bar.close()
-    wall = time.perf_counter() - t0
-    rows = [r for r in store.rows() if (r.algorithm, r.robots, r.situation, r.run_index)
-            in {s.key for s in specs}]
-    store.close()
+    outcome = run_sweep(search_map, params, algorithms=algorithms, robots=robots,
+                        situations=situations, runs=args.runs, db=args.db, jobs=args.jobs,
+                        scheduler=args.scheduler, max_loops=args.max_loops,
+                        progress=not args.no_progress)
+    rows, wall, ran, planned = outcome.rows, outcome.wall_time, outcome.ran, outcome.planned
     from trisearch.sweep.analysis import cells, paper_verdicts
 
     table = cells(rows)
@@ -146,11 +105,11 @@ def run(args: argparse.Namespace) -> int:
         from trisearch.sweep.outputs import write_outputs
 
         write_outputs(args.out, rows, table, verdicts, search_map=search_map, params=params,
-                      command=" ".join(["trisearch", *sys.argv[2:]]) if sys.argv else "",
-                      wall_time=wall, ran=len(todo), jobs=args.jobs)
+                      command=command_line(args),
+                      wall_time=wall, ran=ran, jobs=args.jobs)
     summary = {
-        "map": search_map.name, "db": str(args.db), "runs_total": len(specs),
-        "runs_done_now": len(todo), "runs_skipped": len(specs) - len(todo),
+        "map": search_map.name, "db": str(args.db), "runs_total": planned,
+        "runs_done_now": ran, "runs_skipped": planned - ran,
         "wall_time_s": round(wall, 3),
         "cells": [{"situation": c.situation, "algorithm": c.algorithm, "robots": c.robots,
                    "n": c.n, "mean_loops": round(c.mean_loops, 4),
@@ -165,7 +124,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(summary, indent=1))
     else:
-        print(f"{len(specs)} runs ({len(todo)} now, {len(specs) - len(todo)} already in "
+        print(f"{planned} runs ({ran} now, {planned - ran} already in "
               f"{args.db}) in {wall:.1f} s")
         print(f"{'sit':>3} {'alg':>4} {'robots':>6} {'n':>4} {'mean loops':>11} "
               f"{'95% CI':>19} {'mean s':>10} {'collisions':>10}")

@@ -16,7 +16,7 @@ from trisearch.errors import InputError
 __all__ = ["main", "build_parser"]
 
 #: Subcommand modules, each with ``register(subparsers)`` setting ``func`` on its parser.
-SUBCOMMANDS = ("check", "run", "replay", "verify", "compare", "params")
+SUBCOMMANDS = ("check", "run", "replay", "verify", "compare", "paper", "params")
 
 EPILOG = """\
 examples:
@@ -66,6 +66,7 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    args.argv = list(sys.argv[1:] if argv is None else argv)
     if not getattr(args, "func", None):
         parser.print_help()
         return 2

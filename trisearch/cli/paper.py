@@ -1,0 +1,93 @@
+"""``trisearch paper``: the paper's whole comparison (§4.2, Figures 7-9) in one command."""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import subprocess
+import time
+from pathlib import Path
+
+from trisearch import __version__
+from trisearch.cli.common import command_line
+from trisearch.errors import InputError
+from trisearch.maps import load_builtin
+from trisearch.params import Params
+from trisearch.sweep.plan import parse_robot_range
+from trisearch.sweep.runner import ALGORITHMS
+
+__all__ = ["register", "run"]
+
+DESCRIPTION = """\
+Reproduce §4.2 of the paper on the built-in reconstruction of Figure 1 (paper-fig1): all eight
+algorithms (S3, S2, S1, LFP, RU, LF, RW, R) in situation I, and S2 and S3 in situation II, for
+1-13 robots and --runs runs per point (the paper: at least 100), with the default parameters.
+Runs go into one SQLite database (resumable: stop it and run it again), then figures, the
+ranking per robot count and the verdicts on the paper's claims are written to --out, with the
+wall time this command took.
+"""
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("paper", help="reproduce the paper's comparison (Figs. 7-9) on paper-fig1",
+                       description=DESCRIPTION,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--runs", type=int, default=100, metavar="N", help="runs per point (100)")
+    p.add_argument("--robots", default="1-13", metavar="RANGE", help="robot counts (1-13)")
+    p.add_argument("--jobs", type=int, default=2, metavar="N", help="worker processes (2)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler instead")
+    p.add_argument("--out", type=Path, default=Path("reports/paper"), metavar="DIR",
+                   help="output directory (default reports/paper)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def _git_commit() -> str:
+    try:
+        out = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                             text=True, timeout=5, check=False)
+        return out.stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def run(args: argparse.Namespace) -> int:
+    from trisearch.sweep.analysis import cells, paper_verdicts
+    from trisearch.sweep.outputs import write_outputs
+    from trisearch.sweep.sweep import run_sweep
+
+    if args.runs < 1:
+        raise InputError(f"--runs must be >= 1, got {args.runs}")
+    robots = parse_robot_range(args.robots)
+    search_map = load_builtin("paper-fig1")
+    params = Params()
+    args.out.mkdir(parents=True, exist_ok=True)
+    db = args.out / "runs.sqlite"
+    t0 = time.perf_counter()
+    common = dict(robots=robots, runs=args.runs, db=db, jobs=args.jobs,
+                  scheduler=args.scheduler, progress=not args.no_progress)
+    first = run_sweep(search_map, params, algorithms=list(ALGORITHMS), situations=[1],
+                      desc="situation I", **common)
+    second = run_sweep(search_map, params, algorithms=["s3", "s2"], situations=[2],
+                       desc="situation II", **common)
+    wall = time.perf_counter() - t0
+    rows = first.rows + second.rows
+    table = cells(rows)
+    verdicts = paper_verdicts(rows)
+    ran = first.ran + second.ran
+    write_outputs(args.out, rows, table, verdicts, search_map=search_map, params=params,
+                  command=command_line(args), wall_time=wall, ran=ran, jobs=args.jobs)
+    note = args.out / "TIMING.md"
+    note.write_text(
+        f"# How this reproduction was made\n\n"
+        f"- command: `{command_line(args)}`\n"
+        f"- trisearch {__version__}, git commit {_git_commit()}\n"
+        f"- machine: {platform.machine()}, {platform.processor() or 'cpu'}, Python "
+        f"{platform.python_version()}, {args.jobs} job(s)\n"
+        f"- runs: {first.planned + second.planned} planned, {ran} run by this call, "
+        f"{first.planned + second.planned - ran} already in `{db.name}`\n"
+        f"- wall time of this call: {wall:.1f} s ({wall / 60:.1f} min)\n")
+    for v in verdicts:
+        print(f"{v.verdict:>16}  {v.claim} ({v.metric}): {v.detail}")
+    print(f"{ran} runs in {wall:.1f} s; written to {args.out}")
+    return 0

@@ -1,0 +1,77 @@
+"""One sweep: plan the runs, skip what the database holds, run the rest, return the rows."""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from trisearch import __version__
+from trisearch.errors import InputError
+from trisearch.maps.geojson import to_geojson
+from trisearch.maps.model import SearchMap
+from trisearch.params import Params
+from trisearch.sweep.executors import execute
+from trisearch.sweep.plan import map_hash, params_hash, plan_runs
+from trisearch.sweep.runner import RunContext
+from trisearch.sweep.store import RunRow, SweepStore
+
+__all__ = ["SweepOutcome", "run_sweep"]
+
+
+@dataclass(frozen=True)
+class SweepOutcome:
+    """The rows of a sweep (stored earlier or now), how many ran now, and the wall time."""
+
+    rows: list[RunRow]
+    planned: int
+    ran: int
+    wall_time: float
+
+
+def run_sweep(search_map: SearchMap, params: Params, *, algorithms: list[str],
+              robots: list[int], situations: list[int], runs: int, db: Path, jobs: int = 1,
+              scheduler: str | None = None, max_loops: int | None = None,
+              progress: bool = True, desc: str = "compare") -> SweepOutcome:
+    """Run every planned run not yet in ``db`` and return all of the sweep's rows."""
+    from trisearch.algorithm.world import World
+
+    World.build(search_map, params, robots=max(robots))  # bad starts etc. fail here, early
+    if search_map.starts and max(robots) > len(search_map.starts):
+        raise InputError(f"--robots: {max(robots)} robots but the map has only "
+                         f"{len(search_map.starts)} start places")
+    mh, ph = map_hash(search_map), params_hash(params)
+    store = SweepStore(db, map_name=search_map.name, map_hash=mh, params_hash=ph,
+                       code_version=__version__)
+    try:
+        specs = plan_runs(f"{mh}|{ph}", algorithms, robots, situations, runs)
+        done = store.done_keys()
+        todo = [s for s in specs if s.key not in done]
+        ctx = RunContext(json.dumps(to_geojson(search_map)), params.to_dict(), mh, max_loops)
+        bar = None
+        if progress and todo:
+            from tqdm import tqdm
+
+            bar = tqdm(total=len(specs), initial=len(specs) - len(todo), unit="run",
+                       desc=desc, file=sys.stderr, dynamic_ncols=True)
+
+        def on_result(row: RunRow) -> None:
+            store.add(row)
+            if bar is not None:
+                bar.update(1)
+
+        t0 = time.perf_counter()
+        try:
+            execute(ctx, todo, on_result, jobs=jobs, scheduler=scheduler)
+        finally:
+            if bar is not None:
+                bar.close()
+        wall = time.perf_counter() - t0
+        keys = {s.key for s in specs}
+        rows = [r for r in store.rows()
+                if (r.algorithm, r.robots, r.situation, r.run_index) in keys]
+    finally:
+        store.close()
+    return SweepOutcome(rows, len(specs), len(todo), wall)
