@@ -95,7 +95,7 @@ def _polyomino(draw: st.DrawFn, n_cells: int, ring: bool = False) -> set[Cell]:
         base = cells[draw(st.integers(0, len(cells) - 1))]
         dx, dy = ((1, 0), (0, 1), (-1, 0), (0, -1))[draw(st.integers(0, 3))]
         new = (base[0] + dx, base[1] + dy)
-        if new not in present:
+        if new not in present and not (ring and new == (1, 1)):  # keep the ring's hole
             present.add(new)
             cells.append(new)
     return _remove_pinches(present)
@@ -304,6 +304,9 @@ def violating(assumption: str, **kwargs: object) -> st.SearchStrategy[Environmen
             new = m.with_(area=Polygon(raw.exterior),
                           obstacles=tuple(Polygon(r) for r in raw.interiors))
         elif assumption == "2.1":
+            from hypothesis import assume
+
+            assume(len(m.obstacles) > 0)
             k = draw(st.integers(0, len(m.obstacles) - 1))
             ob = m.obstacles[k]
             minx, miny, maxx, maxy = ob.bounds
