@@ -16,7 +16,8 @@ from trisearch.errors import InputError
 __all__ = ["main", "build_parser"]
 
 #: Subcommand modules, each with ``register(subparsers)`` setting ``func`` on its parser.
-SUBCOMMANDS = ("check", "run", "replay", "verify", "compare", "paper", "params")
+SUBCOMMANDS = ("check", "run", "replay", "verify", "markov", "compare", "paper", "report",
+               "params")
 
 EPILOG = """\
 examples:
@@ -27,6 +28,7 @@ examples:
   trisearch replay trace.jsonl                  re-run a trace (or a counterexample directory)
   trisearch compare --builtin paper-fig1 --robots 1-3 --runs 5 --jobs 2
                                                 the paper's comparison (Figures 7-9)
+  trisearch report --builtin paper-fig1 --out r/   an HTML page: map, coverage, correctness
   trisearch params                              the parameters, their defaults and sources
 
 exit status: 0 ok, 1 an assumption violated, 2 bad input or usage

@@ -1,0 +1,180 @@
+"""``trisearch report``: a coverage and correctness report, one offline HTML page + Markdown."""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+from pathlib import Path
+
+from trisearch.cli.common import (
+    add_map_arguments,
+    add_param_arguments,
+    map_from_args,
+    params_from_args,
+)
+from trisearch.errors import InputError
+
+__all__ = ["register", "run", "parse_int_list", "parse_float_list"]
+
+DESCRIPTION = """\
+Write a report on a map into DIR: index.html (one self-contained page, pictures embedded,
+opens offline), report.md (its Markdown twin, pictures in DIR/images/) and report.json.
+
+It shows the map with every violated assumption drawn; coverage (the fraction of A_d within
+r_st of a visited vertex, exact, against loops and seconds) for S1-S3 and the robot counts
+asked for, with the uncovered regions at chosen moments and at the end; correctness (the
+property record of `trisearch verify`, links to counterexamples, the exact Markov chain where
+small enough or Monte Carlo means with 95 % CIs, the spec/ traceability table); and the
+parameters, code version and commands behind every figure.
+
+A map that fails its assumptions still gets a report, with a warning at the top.
+exit status: 0 report written, 2 bad input or usage (nothing written)
+"""
+
+EPILOG = """\
+examples:
+  trisearch report --builtin paper-fig1 --out reports/paper-fig1
+  trisearch report --builtin tb3-sandbox --config examples/tb3_burger.toml --out tb3
+  trisearch report floor.geojson --out floor --robots 1-4 --algorithms s3 --seeds 20
+  python -m trisearch.report.regenerate      (the committed reports in reports/)
+"""
+
+DEFAULT_VERIFICATION = Path("reports/verification.json")
+
+
+def parse_int_list(text: str, flag: str) -> tuple[int, ...]:
+    """``"1,3"`` or ``"1-4"`` (or a mix, ``"1,3-5"``) to sorted distinct positive ints."""
+    out: set[int] = set()
+    try:
+        for part in text.split(","):
+            part = part.strip()
+            if "-" in part:
+                lo, hi = (int(x) for x in part.split("-", 1))
+                if lo > hi:
+                    raise ValueError
+                out.update(range(lo, hi + 1))
+            else:
+                out.add(int(part))
+    except ValueError:
+        raise InputError(f"{flag} {text!r}: expected numbers like 1,3 or 1-4") from None
+    if not out or min(out) < 1:
+        raise InputError(f"{flag} {text!r}: robot counts must be >= 1")
+    return tuple(sorted(out))
+
+
+def parse_float_list(text: str, flag: str) -> tuple[float, ...]:
+    """``"0.1,0.5"`` to a tuple of floats strictly between 0 and 1."""
+    try:
+        vals = tuple(sorted({float(x) for x in text.split(",") if x.strip()}))
+    except ValueError:
+        raise InputError(f"{flag} {text!r}: expected fractions like 0.1,0.25,0.5") from None
+    if any(not (0 < v < 1) for v in vals):
+        raise InputError(f"{flag} {text!r}: fractions must lie strictly between 0 and 1")
+    return vals
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("report", help="write a coverage and correctness report (HTML + Markdown)",
+                       description=DESCRIPTION, epilog=EPILOG,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_map_arguments(p)
+    p.add_argument("--out", required=True, type=Path, metavar="DIR",
+                   help="directory to write (created; an earlier report there is replaced)")
+    p.add_argument("--robots", default="1,3", metavar="LIST",
+                   help="robot counts, e.g. 1,3 or 1-4 (default 1,3)")
+    p.add_argument("--algorithms", default="s1,s2,s3", metavar="LIST",
+                   help="algorithms among s1,s2,s3 (default all three)")
+    p.add_argument("--seeds", type=int, default=5, metavar="N",
+                   help="runs per algorithm and robot count, seeds 0..N-1 (default 5)")
+    p.add_argument("--situation", type=int, default=2, choices=(1, 2),
+                   help="1: stop when every target is found (eq. (2)); 2 (default): stop "
+                   "when the explored map is complete (eq. (3)), so coverage reaches its end")
+    p.add_argument("--moments", default="0.1,0.25,0.5", metavar="LIST",
+                   help="fractions of each run at which the uncovered region is drawn "
+                   "(default 0.1,0.25,0.5; the end is always drawn)")
+    p.add_argument("--checkpoints", type=int, default=60, metavar="N",
+                   help="exact coverage evaluations per run for the curves (default 60)")
+    p.add_argument("--max-loops", type=int, default=None, metavar="N",
+                   help="loop cap per run (default 100 |V_a|, at least 1000)")
+    p.add_argument("--verification", type=Path, metavar="FILE",
+                   help="the record of `trisearch verify --json-out FILE` (default "
+                   f"{DEFAULT_VERIFICATION} if it exists)")
+    p.add_argument("--spec", type=Path, metavar="DIR",
+                   help="the spec/ directory for the traceability table (default ./spec, "
+                   "else the checkout holding this package)")
+    p.add_argument("--markov-max-states", type=int, default=20_000, metavar="N",
+                   help="largest exact Markov chain to build per configuration (20000)")
+    p.add_argument("--markov-max-seconds", type=float, default=3.0, metavar="S",
+                   help="time limit for building each exact chain (3 s)")
+    p.add_argument("--quiet", action="store_true", help="no progress bars on stderr")
+    add_param_arguments(p)
+    p.set_defaults(func=run)
+
+
+def _map_args(args: argparse.Namespace) -> list[str]:
+    return ["--builtin", args.builtin] if args.builtin else [str(args.map)]
+
+
+def _param_args(args: argparse.Namespace) -> list[str]:
+    out: list[str] = []
+    if getattr(args, "config", None):
+        out += ["--config", str(args.config)]
+    for key, v in sorted(vars(args).items()):
+        if key.startswith("param_") and v is not None:
+            out += [f"--{key[len('param_'):].replace('_', '-')}", f"{v:g}"]
+    return out
+
+
+def default_spec_dir() -> Path | None:
+    """``./spec`` if present, else ``spec/`` of the checkout this package was imported from."""
+    here = Path("spec")
+    if here.is_dir():
+        return here
+    import trisearch
+
+    up = Path(trisearch.__file__).resolve().parent.parent / "spec"
+    return up if up.is_dir() else None
+
+
+def run(args: argparse.Namespace, *, command: str | None = None) -> int:
+    from trisearch.report.build import ReportOptions, build_report
+
+    search_map = map_from_args(args)
+    params = params_from_args(args)
+    verification = args.verification
+    if verification is None and DEFAULT_VERIFICATION.is_file():
+        verification = DEFAULT_VERIFICATION
+    spec_dir = args.spec if args.spec is not None else default_spec_dir()
+    if args.spec is not None and not args.spec.is_dir():
+        raise InputError(f"--spec {args.spec}: no such directory")
+    if command is None:
+        command = "trisearch report " + " ".join(shlex.quote(a) for a in sys.argv[2:]) \
+            if len(sys.argv) > 1 and sys.argv[1] == "report" else _rebuild_command(args)
+    opts = ReportOptions(
+        robots=parse_int_list(args.robots, "--robots"),
+        algorithms=tuple(a.strip().lower() for a in args.algorithms.split(",") if a.strip()),
+        seeds=args.seeds, situation=args.situation,
+        moments=parse_float_list(args.moments, "--moments"), checkpoints=args.checkpoints,
+        verification=verification, spec_dir=spec_dir,
+        markov_max_states=args.markov_max_states, markov_max_seconds=args.markov_max_seconds,
+        max_vertices=args.max_vertices, max_loops=args.max_loops, progress=not args.quiet,
+        command=command, map_args=_map_args(args), param_args=_param_args(args))
+    summary = build_report(search_map, params, args.out, opts)
+    ok = summary["assumptions_hold"]
+    print(f"report on {search_map.name} written to {args.out}/index.html (and report.md) in "
+          f"{summary['seconds']:.1f} s" + ("" if ok else "; the map FAILS some assumptions"))
+    return 0
+
+
+def _rebuild_command(args: argparse.Namespace) -> str:
+    """The command line equivalent to ``args`` (when not run from the console script)."""
+    parts = ["trisearch", "report", *_map_args(args), "--out", str(args.out),
+             "--robots", args.robots, "--algorithms", args.algorithms,
+             "--seeds", str(args.seeds), "--situation", str(args.situation)]
+    if args.moments != "0.1,0.25,0.5":
+        parts += ["--moments", args.moments]
+    if args.verification is not None:
+        parts += ["--verification", str(args.verification)]
+    parts += _param_args(args)
+    return " ".join(shlex.quote(p) for p in parts)
