@@ -159,3 +159,19 @@ def test_plan_helpers() -> None:
         parse_robot_range("")
     assert run_seed("k", "s3", 1, 1, 0) == run_seed("k", "s3", 1, 1, 0)
     assert run_seed("k", "s3", 1, 1, 0) != run_seed("k", "s3", 1, 1, 1)
+
+
+def test_paper_command_writes_the_reproduction(tmp_path: Path,
+                                               capsys: pytest.CaptureFixture) -> None:
+    out = tmp_path / "paper"
+    assert main(["paper", "--runs", "1", "--robots", "1-2", "--out", str(out),
+                 "--no-progress"]) == 0
+    rows = (out / "runs.csv").read_text().splitlines()
+    assert len(rows) == 1 + 8 * 2 + 2 * 2  # header, 8 algorithms in I, S2 and S3 in II
+    timing = (out / "TIMING.md").read_text()
+    assert "20 run by this call" in timing
+    assert main(["paper", "--runs", "1", "--robots", "1-2", "--out", str(out),
+                 "--no-progress"]) == 0
+    assert (out / "TIMING.md").read_text() == timing  # a call that ran nothing keeps it
+    readme = (out / "README.md").read_text()
+    assert "How long it took" in readme and "situation II: S3 < S2" in readme

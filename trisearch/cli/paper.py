@@ -75,18 +75,26 @@ def run(args: argparse.Namespace) -> int:
     table = cells(rows)
     verdicts = paper_verdicts(rows)
     ran = first.ran + second.ran
-    write_outputs(args.out, rows, table, verdicts, search_map=search_map, params=params,
-                  command=command_line(args), wall_time=wall, ran=ran, jobs=args.jobs)
     note = args.out / "TIMING.md"
-    note.write_text(
-        f"# How this reproduction was made\n\n"
-        f"- command: `{command_line(args)}`\n"
-        f"- trisearch {__version__}, git commit {_git_commit()}\n"
-        f"- machine: {platform.machine()}, {platform.processor() or 'cpu'}, Python "
-        f"{platform.python_version()}, {args.jobs} job(s)\n"
-        f"- runs: {first.planned + second.planned} planned, {ran} run by this call, "
-        f"{first.planned + second.planned - ran} already in `{db.name}`\n"
-        f"- wall time of this call: {wall:.1f} s ({wall / 60:.1f} min)\n")
+    if ran == 0 and note.exists():
+        print(f"every run was already in {db}; {note} (the timing of the call that ran them) "
+              f"is kept")
+    else:
+        note.write_text(
+            f"# How this reproduction was made\n\n"
+            f"- command: `{command_line(args)}`\n"
+            f"- trisearch {__version__}, git commit {_git_commit()}\n"
+            f"- machine: {platform.machine()}, {platform.processor() or 'cpu'}, Python "
+            f"{platform.python_version()}, {args.jobs} job(s)\n"
+            f"- runs: {first.planned + second.planned} planned, {ran} run by this call, "
+            f"{first.planned + second.planned - ran} already in `{db.name}`\n"
+            f"- wall time of this call: {wall:.1f} s ({wall / 60:.1f} min)\n")
+
+    timing = "\n".join(ln for ln in note.read_text().splitlines() if ln.startswith("- "))
+    write_outputs(args.out, rows, table, verdicts, search_map=search_map, params=params,
+                  command=command_line(args), wall_time=wall, ran=ran, jobs=args.jobs,
+                  timing_note="The runs were made by this call (from `TIMING.md`):\n\n"
+                  + timing)
     for v in verdicts:
         print(f"{v.verdict:>16}  {v.claim} ({v.metric}): {v.detail}")
     print(f"{ran} runs in {wall:.1f} s; written to {args.out}")

@@ -4,9 +4,11 @@ For each (situation, algorithm, robots): the number of runs, the mean search tim
 seconds), its standard deviation and a 95 % confidence interval (Student t).  A claim
 "A < B" at one robot count is judged with Welch's statistic
 z = (mean_B - mean_A) / sqrt(s_A^2/n_A + s_B^2/n_B): **holds** when z > t_crit, **fails** when
-z < -t_crit, otherwise **not significant** (two-sided 95 %, Welch-Satterthwaite degrees of
-freedom).  A claim over all robot counts holds when it holds at each, fails when it fails at
-any, and is otherwise not significant, with the counts given.
+z < -t_crit, otherwise **not significant** (two-sided, Welch-Satterthwaite degrees of freedom).
+A claim is judged at every robot count at once, so the level is Bonferroni-corrected: 5 %
+family-wise, i.e. 5 %/m at each of the m robot counts.  Over all robot counts the claim holds
+when it holds at each, fails when it fails at any, and is otherwise not significant, with the
+counts given.
 """
 
 from __future__ import annotations
@@ -99,8 +101,16 @@ class Verdict:
     detail: str
 
 
-def judge_less(a: Cell, b: Cell, metric: str, *, factor: float = 1.0) -> tuple[str, float]:
-    """Is mean(a) < factor * mean(b)?  Returns (verdict, z)."""
+def t_quantile(df: float, alpha: float) -> float:
+    """Two-sided critical value of Student's t at level ``alpha`` (scipy)."""
+    from scipy.stats import t as student_t
+
+    return float(student_t.ppf(1.0 - alpha / 2.0, df)) if df >= 1 else math.inf
+
+
+def judge_less(a: Cell, b: Cell, metric: str, *, factor: float = 1.0,
+               alpha: float = 0.05) -> tuple[str, float]:
+    """Is mean(a) < factor * mean(b)?  Returns (verdict, z) at two-sided level ``alpha``."""
     ma, sa = getattr(a, f"mean_{metric}"), getattr(a, f"sd_{metric}")
     mb, sb = getattr(b, f"mean_{metric}") * factor, getattr(b, f"sd_{metric}") * factor
     va, vb = sa * sa / a.n, sb * sb / b.n
@@ -111,7 +121,7 @@ def judge_less(a: Cell, b: Cell, metric: str, *, factor: float = 1.0) -> tuple[s
     z = (mb - ma) / se
     denom = (va * va / (a.n - 1) if a.n > 1 else 0) + (vb * vb / (b.n - 1) if b.n > 1 else 0)
     df = (va + vb) ** 2 / denom if denom > 0 else 1.0
-    t = t_critical(df)
+    t = t_quantile(df, alpha)
     return ("holds" if z > t else "fails" if z < -t else "not significant", z)
 
 
@@ -121,11 +131,10 @@ _MARK = {"holds": "h", "fails": "F", "not significant": "n"}
 def _over_robots(table: dict[tuple[int, str, int], Cell], situation: int, a: str, b: str,
                  metric: str, factor: float = 1.0) -> tuple[str, str]:
     robots = sorted({k[2] for k in table if k[0] == situation and k[1] in (a, b)})
-    per = []
-    for r in robots:
-        ca, cb = table.get((situation, a, r)), table.get((situation, b, r))
-        if ca and cb:
-            per.append((r, *judge_less(ca, cb, metric, factor=factor)))
+    pairs = [(r, table.get((situation, a, r)), table.get((situation, b, r))) for r in robots]
+    pairs = [(r, ca, cb) for r, ca, cb in pairs if ca and cb]
+    alpha = 0.05 / max(1, len(pairs))  # Bonferroni over the robot counts
+    per = [(r, *judge_less(ca, cb, metric, factor=factor, alpha=alpha)) for r, ca, cb in pairs]
     if not per:
         return "no data", "no robot count has runs of both"
     counts = {v: sum(1 for p in per if p[1] == v) for v in ("holds", "fails",
@@ -134,7 +143,8 @@ def _over_robots(table: dict[tuple[int, str, int], Cell], situation: int, a: str
                else "not significant")
     marks = ", ".join(f"{r}:{_MARK[v]}" for r, v, _ in per)
     detail = (f"holds at {counts['holds']}, fails at {counts['fails']}, n.s. at "
-              f"{counts['not significant']} of {len(per)} robot counts ({marks})")
+              f"{counts['not significant']} of {len(per)} robot counts ({marks}; "
+              f"Bonferroni, 5 % family-wise)")
     return verdict, detail
 
 
