@@ -4,7 +4,8 @@
   (:func:`trisearch.verify.checks.absorption_bound`);
 * an absorbing state stays absorbing: more loops of communication change nothing;
 * no robot's visited set ever shrinks;
-* a robot on a BFS route makes progress along it each loop, or replans.
+* a robot on a BFS route makes progress along it each loop (takes its next vertex), or
+  replans (a new breadth-first search, recorded as BFS checks in the loop).
 
 spec: Theorem 3.1, §3.2, §3.4
 """
@@ -58,9 +59,11 @@ def test_monotone_knowledge_progressing_routes_and_stable_absorption(
             break
         for i, (branch, route) in enumerate(zip(rec.branches, rec.routes, strict=True)):
             prev = last_route[i]
-            if branch == "route" and prev and route and route[-1] == prev[-1]:
-                # same target: the route is the old one minus the step just taken
-                assert route == prev[1:], f"loop {rec.loop}: robot {i} route did not progress"
+            following = branch == "route" and rec.checks[i] == 0  # no BFS ran: no replan
+            if following:
+                # the route is the old one minus the step just taken
+                assert prev and rec.choices[i] == prev[0] and route == prev[1:], (
+                    f"loop {rec.loop}: robot {i} neither progressed on its route nor replanned")
             last_route[i] = route if branch == "route" else ()
     assert eng.stop in ("targets", "explored"), eng.stop
     # absorbing: the stop rule still holds after more rounds of communication, and positions

@@ -101,6 +101,9 @@ class Params:
                     raise InputError(f"parameter {f.name} must be >= 0, got {value!r}")
             elif value <= 0:
                 raise InputError(f"parameter {f.name} must be > 0, got {value!r}")
+        if self.r_safe < self.r_rob + self.e - 1e-12:
+            raise InputError(f"Def. 2.2 needs r_safe >= r_rob + e, got r_safe = {self.r_safe} < "
+                             f"{self.r_rob} + {self.e}")
 
     # -- construction -----------------------------------------------------------------------
     @classmethod

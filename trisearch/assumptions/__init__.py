@@ -1,0 +1,88 @@
+"""The assumption checker: Ass. 2.1-2.8 of the paper, and the coverage certificate.
+
+One function per assumption, each ``check_X(search_map, params, *, acc=None)`` returning an
+:class:`AssumptionResult` (id, name, holds, measured, required, witnesses, detail, unit):
+
+=============  ======================================================  ======================
+check          what                                                    module
+=============  ======================================================  ======================
+``2.1``        A, obstacles well-formed; obstacles disjoint (touching   :mod:`.area`
+               is a violation); A_d connected
+``2.2``        starts on distinct accessible grid vertices near a       :mod:`.initial`
+               corner; one shared grid
+``2.3``        ranges circular (true by construction)                  :mod:`.ranges`
+``2.4``        every passage, neck and dead end wider than a + 2 r_safe :mod:`.passage`
+``2.5``-``2.7``  r_so, r_st >= a + r_safe; r_c >= 2a + e               :mod:`.ranges`
+``2.8``        convex boundary radius of curvature >= r_st             :mod:`.curvature`
+``coverage``   every point of A_d within r_st of a vertex of V_a       :mod:`.coverage`
+=============  ======================================================  ======================
+
+>>> from trisearch.maps import load_builtin
+>>> from trisearch.params import Params
+>>> results = check_all(load_builtin("paper-fig1"), Params())
+>>> [r.id for r in results][-2:], all(r.holds for r in results)
+(['2.8', 'coverage'], True)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from trisearch.accessibility import Accessibility, accessibility
+from trisearch.assumptions.area import check_2_1
+from trisearch.assumptions.coverage import check_coverage
+from trisearch.assumptions.curvature import check_2_8
+from trisearch.assumptions.geometry import repaired
+from trisearch.assumptions.initial import check_2_2
+from trisearch.assumptions.passage import check_2_4
+from trisearch.assumptions.ranges import check_2_3, check_2_5, check_2_6, check_2_7
+from trisearch.assumptions.result import AssumptionResult
+from trisearch.maps.model import SearchMap
+from trisearch.params import Params
+
+__all__ = [
+    "CHECKS",
+    "AssumptionResult",
+    "check_2_1",
+    "check_2_2",
+    "check_2_3",
+    "check_2_4",
+    "check_2_5",
+    "check_2_6",
+    "check_2_7",
+    "check_2_8",
+    "check_all",
+    "check_coverage",
+]
+
+Check = Callable[..., AssumptionResult]
+
+#: The checks in report order.
+CHECKS: tuple[Check, ...] = (
+    check_2_1, check_2_2, check_2_3, check_2_4, check_2_5, check_2_6, check_2_7, check_2_8,
+    check_coverage,
+)
+
+
+def check_all(
+    search_map: SearchMap, params: Params, *, acc: Accessibility | None = None
+) -> list[AssumptionResult]:
+    """Run every check: nine results, ids ``2.1`` ... ``2.8`` then ``coverage``.
+
+    Parameters
+    ----------
+    search_map : SearchMap
+        The map.
+    params : Params
+        The parameters.
+    acc : Accessibility, optional
+        Accessible vertices for this map and these parameters; computed once if not given.
+
+    A map that was never validated may hold invalid polygons: 2.1 reports them, and the other
+    checks run on a copy repaired with ``shapely.make_valid`` (``acc`` is then recomputed).
+    """
+    usable = repaired(search_map)  # 2.1 reports invalid polygons; the others use a repair
+    if acc is None or usable is not search_map:
+        acc = accessibility(usable, params)
+    return [check(search_map if check is check_2_1 else usable, params, acc=acc)
+            for check in CHECKS]

@@ -1,0 +1,271 @@
+"""Ass. 2.8: the convex part of the boundary has curvature <= 1/r_st (radius >= r_st).
+
+Convexity is judged from inside A_d: every boundary ring is walked with A_d on its left, so the
+boundary is convex where it turns left (a room's corner), and concave where it turns right (an
+obstacle's corner, seen from the free space).  Only convex parts are measured.
+
+Radius of curvature at scale ``s``
+    The ring is resampled every ``s/16`` of arc length; at each sample a circle is fitted (linear
+    least squares on ``v = A (u^2 + v^2) + B u + D`` in the frame of the window's chord: exact for
+    points on a circle, a straight line reads as radius infinity) to the samples within ``s`` of
+    arc length on either side.  Its radius is the reading at scale s.  At a polygon corner
+    turning by beta (radians) the reading is about ``s / beta`` (0.62 s for a right angle, s for a
+    hexagon's corner), so corners read small; on an arc of radius R >= 3 s the reading is R.
+
+Vector maps (``raster_resolution`` is None)
+    The base scale is ``s0 = r_st / 4``.  Where the reading at s0 is at least ``3 s0`` the
+    boundary is smooth at that scale, and the reading is refined at the scales
+    ``s0 sqrt(2)^j`` (up to 32 s0) while it stays at least 3 times the scale; the radius at a
+    point is the reading at the largest such scale.  So a circle drawn with n >= 64 edges reads as
+    its radius R within 1 % at any size (the window then spans several edges), while a vertex
+    turning by more than about 19 degrees reads below 3 s0 = 0.75 r_st and is a corner.
+    Holds when the smallest radius is >= 0.98 r_st (2 %: the stated accuracy of the reading).
+
+Raster maps (``raster_resolution = res`` is set)
+    The outline is first smoothed along the boundary with a Gaussian of 1.5 pixels, then read at
+    the single scale ``s = max(r_st / 2, 8 res)``.  On staircase circles of radius 0.48-5 m (raw
+    and Douglas-Peucker-simplified, 0.05 m pixels, scales 0.3-1 m) the reading of the curvature
+    was never more than ``1.84 res / s^2`` too high; the tolerance is ``2 res / s^2``, i.e.
+    2.8 holds when the largest convex curvature is <= 1/r_st + 2 res / s^2 (as a radius: 0.99 m
+    for r_st = 1.3 m and 0.05 m pixels, s = 13 pixels).  Real corners still read far below
+    that: a corner turning by more than about ``s / threshold`` radians is seen (37 degrees at
+    r_st = 1.3 m and 0.05 m pixels).  When r_st is only a few pixels, a corner and an arc of
+    radius r_st differ by about one pixel and the check says so through that angle.  Readings
+    are refined at larger scales (as for vectors) only where even the curvature less its
+    tolerance is smooth.
+
+``measured`` is the smallest convex radius of curvature found (m; null when the boundary has no
+convex part), ``required`` is r_st.  Witnesses are the points of smallest radius of every stretch
+of boundary that fails (snapped to the polygon vertex there, if any).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from shapely.geometry import Point
+
+from trisearch.accessibility import Accessibility
+from trisearch.assumptions.geometry import free_space, rings_left_inside
+from trisearch.assumptions.result import AssumptionResult, fmt_len, fmt_xy
+from trisearch.maps.model import SearchMap
+from trisearch.params import Params
+
+__all__ = [
+    "RASTER_TOLERANCE",
+    "VECTOR_TOLERANCE",
+    "check_2_8",
+    "curvature_scale",
+    "radius_profile",
+]
+
+#: Relative tolerance on the radius for vector maps.
+VECTOR_TOLERANCE = 0.02
+#: Curvature tolerance for raster maps is RASTER_TOLERANCE * res / s^2.
+RASTER_TOLERANCE = 2.0
+#: Raster outlines are first smoothed with a Gaussian of this many pixels (along the boundary).
+RASTER_SMOOTHING = 1.5
+#: Readings are refined at larger scales while radius >= SMOOTH_RATIO * scale.
+SMOOTH_RATIO = 3.0
+#: Samples per scale length.
+SAMPLES_PER_SCALE = 16
+_CHUNK = 50_000
+
+
+def curvature_scale(params: Params, raster_resolution: float | None) -> float:
+    """The scale (m) at which 2.8 reads the boundary (see the module docstring)."""
+    if raster_resolution is None:
+        return params.r_st / 4.0
+    res = float(raster_resolution)
+    return max(params.r_st / 2.0, 8.0 * res)
+
+
+def smooth_ring(ring: np.ndarray, sigma: float) -> np.ndarray:
+    """The closed ring resampled every sigma/6 and smoothed with a Gaussian of ``sigma`` (m)."""
+    pts, dl, _ = _resample(ring, sigma / 6.0)
+    sig = sigma / dl
+    m = int(math.ceil(3.0 * sig))
+    weights = np.exp(-0.5 * (np.arange(-m, m + 1) / sig) ** 2)
+    weights /= weights.sum()
+    out = np.zeros_like(pts)
+    for off, wgt in zip(range(-m, m + 1), weights, strict=True):
+        out += wgt * np.roll(pts, -off, axis=0)
+    return np.vstack([out, out[:1]])
+
+
+def _resample(ring: np.ndarray, delta: float) -> tuple[np.ndarray, float, np.ndarray]:
+    """Uniform arc-length samples of a closed ring; returns (points, spacing, cumulative arc)."""
+    seg = np.hypot(*np.diff(ring, axis=0).T)
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+    length = float(cum[-1])
+    n = max(int(math.ceil(length / delta)), 16)
+    t = np.arange(n) * (length / n)
+    pts = np.column_stack([np.interp(t, cum, ring[:, 0]), np.interp(t, cum, ring[:, 1])])
+    return pts, length / n, cum
+
+
+def _fit_curvature(pts: np.ndarray, k: int, scale: float) -> np.ndarray:
+    """Signed curvature (positive = turning left) of the circle fitted to each window of 2k+1."""
+    n = len(pts)
+    out = np.empty(n)
+    offsets = np.arange(-k, k + 1)
+    for lo in range(0, n, _CHUNK):
+        centre = np.arange(lo, min(n, lo + _CHUNK))
+        win = pts[(centre[:, None] + offsets[None, :]) % n]
+        d = (win - pts[centre][:, None, :]) / scale
+        chord = win[:, -1] - win[:, 0]
+        norm = np.hypot(chord[:, 0], chord[:, 1])
+        fallback = pts[(centre + 1) % n] - pts[(centre - 1) % n]
+        chord = np.where(norm[:, None] > 1e-12, chord, fallback)
+        chord /= np.maximum(np.hypot(chord[:, 0], chord[:, 1]), 1e-300)[:, None]
+        u = d[..., 0] * chord[:, None, 0] + d[..., 1] * chord[:, None, 1]
+        v = -d[..., 0] * chord[:, None, 1] + d[..., 1] * chord[:, None, 0]
+        x = np.stack([u * u + v * v, u, np.ones_like(u)], axis=2)
+        m = np.einsum("nki,nkj->nij", x, x) + 1e-12 * np.eye(3)
+        rhs = np.einsum("nki,nk->ni", x, v)
+        a, b, c = np.linalg.solve(m, rhs[..., None])[..., 0].T
+        out[centre] = 2.0 * a / np.sqrt(np.maximum(b * b + 1.0 - 4.0 * a * c, 1e-300))
+    return out / scale
+
+
+def radius_profile(
+    ring: np.ndarray, s0: float, *, noise: float = 0.0, refine: bool = True
+) -> tuple[np.ndarray, np.ndarray, float]:
+    """Radius of curvature along a ring (inside on the left) at base scale ``s0``.
+
+    ``noise`` is the curvature uncertainty times scale squared (``3 res`` for rasters, else 0):
+    a reading is refined at a larger scale only while even its curvature less that uncertainty
+    keeps the radius at least 3 times the scale.  Returns ``(points, radius, spacing)``: samples
+    every ``s0/16``, the radius at each (``inf`` where straight or concave), the sample spacing.
+    """
+    seg = np.hypot(*np.diff(ring, axis=0).T)
+    length = float(seg.sum())
+    s0 = min(s0, length / 6.0)
+    pts, dl, _ = _resample(ring, s0 / SAMPLES_PER_SCALE)
+    k = max(1, int(round(s0 / dl)))
+    kap = _fit_curvature(pts, k, s0)
+
+    def radius_of(kappa: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray]:
+        raw = np.where(kappa > 0, 1.0 / np.maximum(kappa, 1e-300), np.inf)
+        low = kappa - noise / (sigma * sigma)
+        corrected = np.where(low > 0, 1.0 / np.maximum(low, 1e-300), np.inf)
+        return raw, corrected
+
+    best, corrected = radius_of(kap, s0)
+    smooth = corrected >= SMOOTH_RATIO * s0
+    sigma = s0
+    t = np.arange(len(pts)) * dl
+    while refine and smooth.any():
+        sigma *= math.sqrt(2.0)
+        if sigma > 32.0 * s0 or sigma > length / 6.0:
+            break
+        p2, dl2, _ = _resample(ring, sigma / SAMPLES_PER_SCALE)
+        k2 = max(1, int(round(sigma / dl2)))
+        raw2, corr2 = radius_of(_fit_curvature(p2, k2, sigma), sigma)
+        at = np.rint(t / dl2).astype(int) % len(p2)
+        smooth &= corr2[at] >= SMOOTH_RATIO * sigma
+        best = np.where(smooth, raw2[at], best)
+    return pts, best, dl
+
+
+def _turns_left_somewhere(ring: np.ndarray) -> bool:
+    d = np.diff(ring, axis=0)
+    d = d[np.hypot(d[:, 0], d[:, 1]) > 0]
+    if len(d) < 3:
+        return False
+    nxt = np.roll(d, -1, axis=0)
+    cross = d[:, 0] * nxt[:, 1] - d[:, 1] * nxt[:, 0]
+    return bool((cross > 1e-12 * np.einsum("ij,ij->i", d, d)).any())
+
+
+def _runs(mask: np.ndarray) -> list[np.ndarray]:
+    """Indices of each cyclic run of True in ``mask``."""
+    n = len(mask)
+    if not mask.any():
+        return []
+    if mask.all():
+        return [np.arange(n)]
+    start = int(np.flatnonzero(~mask)[0])
+    rolled = np.roll(mask, -start)
+    idx = (np.arange(n) + start) % n
+    edges = np.diff(np.r_[0, rolled.astype(int), 0])
+    ups, downs = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+    return [idx[a:b] for a, b in zip(ups, downs, strict=True)]
+
+
+def check_2_8(
+    search_map: SearchMap, params: Params, *, acc: Accessibility | None = None
+) -> AssumptionResult:
+    """Ass. 2.8: every convex part of the boundary of A_d has radius of curvature >= r_st.
+
+    Parameters
+    ----------
+    search_map, params
+        The map (``raster_resolution`` selects the raster rule) and the parameters (r_st).
+    acc
+        Unused; accepted so that every check has the same signature.
+
+    Returns
+    -------
+    AssumptionResult
+        ``measured`` = smallest convex radius of curvature (m), ``required`` = r_st; witnesses
+        are points of the boundary where the radius is too small.
+    """
+    res = search_map.raster_resolution
+    raster = res is not None
+    s0 = curvature_scale(params, res)
+    r_st = params.r_st
+    if raster:
+        tol_k = RASTER_TOLERANCE * float(res) / (s0 * s0)
+        threshold = 1.0 / (1.0 / r_st + tol_k)
+    else:
+        threshold = r_st * (1.0 - VECTOR_TOLERANCE)
+    fs = free_space(search_map)
+    smallest = math.inf
+    places: list[tuple[float, float, float]] = []
+    for ring in rings_left_inside(fs):
+        if not _turns_left_somewhere(ring):
+            continue
+        noise = RASTER_TOLERANCE * float(res) if raster else 0.0
+        line = smooth_ring(ring, RASTER_SMOOTHING * float(res)) if raster else ring
+        pts, radius, dl = radius_profile(line, s0, noise=noise)
+        if len(radius):
+            smallest = min(smallest, float(radius.min()))
+        verts = ring[:-1]
+        for run in _runs(radius < threshold):
+            i = run[int(np.argmin(radius[run]))]
+            x, y = pts[i]
+            dv = np.hypot(verts[:, 0] - x, verts[:, 1] - y)
+            j = int(np.argmin(dv))
+            if dv[j] <= 2.0 * dl:
+                x, y = verts[j]
+            places.append((float(radius[i]), float(x), float(y)))
+    places.sort()
+    ok = not places
+    if raster:
+        seen = math.degrees(0.98 * s0 / threshold)
+        how = (f"at scale {fmt_len(s0)} m = {s0 / float(res):.3g} pixels of {fmt_len(res)} m, "
+               f"outline smoothed over {RASTER_SMOOTHING:g} pixels (staircase tolerance: holds if "
+               f"radius >= {fmt_len(threshold)} m; corners turning more than about {seen:.0f} "
+               "degrees are seen)")
+    else:
+        how = (f"at scale {fmt_len(s0)} m = r_st/4, refined on smooth stretches (holds if radius "
+               f">= {fmt_len(threshold)} m, {VECTOR_TOLERANCE:.0%} tolerance; vertices turning "
+               "more than about 19 degrees are corners)")
+    if math.isinf(smallest):
+        detail = f"the boundary of A_d has no convex part; measured {how}"
+    elif ok:
+        rel = ">=" if smallest >= r_st else "is within the tolerance of"
+        detail = (f"smallest convex radius of curvature {fmt_len(smallest)} m {rel} r_st = "
+                  f"{fmt_len(r_st)} m, measured from inside A_d {how}")
+    else:
+        shown = ", ".join(f"{fmt_len(r)} m at {fmt_xy(x, y)}" for r, x, y in places[:4])
+        more = f" and {len(places) - 4} more" if len(places) > 4 else ""
+        detail = (f"{len(places)} convex place(s) with radius of curvature below r_st = "
+                  f"{fmt_len(r_st)} m: {shown}{more}; measured from inside A_d {how}")
+    return AssumptionResult.make(
+        "2.8", "convex boundary curvature <= 1/r_st", ok,
+        None if math.isinf(smallest) else smallest, r_st,
+        [Point(x, y) for _, x, y in places], detail, "m",
+    )

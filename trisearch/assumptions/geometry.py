@@ -1,0 +1,74 @@
+"""Small geometry helpers shared by the checks (not part of the public API)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import shapely
+from shapely.geometry import MultiPolygon, Polygon
+from shapely.geometry.base import BaseGeometry
+from shapely.geometry.polygon import orient
+
+from trisearch.maps.model import SearchMap
+
+__all__ = ["free_space", "polygons_of", "repaired", "rings_left_inside"]
+
+
+def polygons_of(geom: BaseGeometry) -> list[Polygon]:
+    """The polygons of ``geom`` (a Polygon, MultiPolygon or collection), others dropped."""
+    if geom is None or geom.is_empty:
+        return []
+    if isinstance(geom, Polygon):
+        return [geom]
+    if isinstance(geom, MultiPolygon):
+        return [g for g in geom.geoms if not g.is_empty]
+    out: list[Polygon] = []
+    for g in getattr(geom, "geoms", ()):
+        out.extend(polygons_of(g))
+    return out
+
+
+def free_space(search_map: SearchMap) -> BaseGeometry:
+    """A_d of the map; repaired with ``make_valid`` if the input geometry is invalid."""
+    try:
+        fs = search_map.free_space
+        if fs.is_valid:
+            return fs
+    except shapely.errors.GEOSException:
+        pass
+    area = shapely.make_valid(search_map.area)
+    obs = [shapely.make_valid(o) for o in search_map.obstacles]
+    if obs:
+        area = area.difference(shapely.union_all(obs))
+    return shapely.MultiPolygon(polygons_of(area)) if not isinstance(area, Polygon) else area
+
+
+def repaired(search_map: SearchMap) -> SearchMap:
+    """The map itself if its polygons are valid, else a copy with them repaired by make_valid.
+
+    Lets every check but 2.1 (which reports the invalid input) run on a map that was never
+    validated.
+    """
+    geoms = [search_map.area, *search_map.obstacles]
+    if all(g.is_valid for g in geoms):
+        return search_map
+    area_parts = polygons_of(shapely.make_valid(search_map.area))
+    area = area_parts[0] if len(area_parts) == 1 else MultiPolygon(area_parts)
+    obstacles: list[Polygon] = []
+    for ob in search_map.obstacles:
+        obstacles.extend(polygons_of(shapely.make_valid(ob)))
+    return search_map.with_(area=area, obstacles=tuple(obstacles), obstacle_names=())
+
+
+def rings_left_inside(geom: BaseGeometry) -> list[np.ndarray]:
+    """Every boundary ring of ``geom`` as an ``(n, 2)`` closed coordinate array, oriented so
+    that the inside of ``geom`` lies to the left of the direction of travel."""
+    out: list[np.ndarray] = []
+    for poly in polygons_of(geom):
+        p = orient(poly, 1.0)
+        for ring in (p.exterior, *p.interiors):
+            c = np.asarray(ring.coords, dtype=float)[:, :2]
+            if len(c) >= 4 and math.isfinite(float(c.sum())):
+                out.append(c)
+    return out
