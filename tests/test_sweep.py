@@ -175,3 +175,32 @@ def test_paper_command_writes_the_reproduction(tmp_path: Path,
     assert (out / "TIMING.md").read_text() == timing  # a call that ran nothing keeps it
     readme = (out / "README.md").read_text()
     assert "How long it took" in readme and "situation II: S3 < S2" in readme
+
+
+def test_verdicts_are_computed_from_the_data() -> None:
+    import numpy as np
+
+    from trisearch.sweep.analysis import cells, paper_verdicts
+
+    rng = np.random.default_rng(0)
+
+    def rows(alg: str, mean: float, robots: int, n: int = 50) -> list[RunRow]:
+        return [RunRow(alg, robots, 1, k, k, int(x), float(x), 0, 1, 1.0, True, 0.0)
+                for k, x in enumerate(rng.normal(mean, 10.0, n).clip(1))]
+
+    data = []
+    for r in (1, 2, 3):
+        data += rows("s3", 100, r) + rows("s2", 300, r) + rows("s1", 300, r)
+    table = cells(data)
+    assert table[(1, "s3", 1)].n == 50
+    lo, hi = table[(1, "s3", 1)].ci("loops")
+    assert lo < 100 < hi
+    verdicts = {(v.claim, v.metric): v.verdict for v in paper_verdicts(data)}
+    assert verdicts[("situation I: S3 < S2", "loops")] == "holds"
+    assert verdicts[("situation I: S3 < half of S2", "loops")] == "holds"  # 100 < 150
+    assert verdicts[("situation I: S2 < S1", "loops")] == "not significant"  # equal means
+    reverse = []
+    for r in (1, 2, 3):
+        reverse += rows("s3", 300, r) + rows("s2", 100, r)
+    verdicts = {(v.claim, v.metric): v.verdict for v in paper_verdicts(reverse)}
+    assert verdicts[("situation I: S3 < S2", "loops")] == "fails"
