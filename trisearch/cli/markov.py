@@ -1,0 +1,206 @@
+"""``trisearch markov``: Theorem 3.1's chain built exactly on a small map, checked by us and Storm.
+
+Exit status: 0 when the chain is absorbing with probability 1 and Storm agrees (relative
+difference under the tolerance), 1 when a trap exists or the two disagree, 2 for bad input,
+including a state space larger than ``--max-states`` (refused, not hung).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+
+from trisearch.algorithm import VARIANTS, World
+from trisearch.cli.common import (
+    add_map_arguments,
+    add_param_arguments,
+    map_from_args,
+    params_from_args,
+)
+from trisearch.errors import InputError
+
+__all__ = ["register", "run_markov", "relative_difference"]
+
+_TOL = 1e-6
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``markov`` subcommand."""
+    from trisearch.markov.examples import EXAMPLES
+
+    p = sub.add_parser(
+        "markov", help="build the absorbing Markov chain of Theorem 3.1 exactly, check it with "
+        "Storm",
+        description="Explore every reachable joint state of the search on a small map, with "
+        "the exact probabilities of eq. (1), and report: states, transitions, absorbing "
+        "states, whether every state can reach absorption (networkx), the absorption "
+        "probability, the expected number of loops and its variance from the fundamental "
+        "matrix, and Storm's values for the same chain side by side.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="examples:\n  trisearch markov --example path-4 --robots 1 --algorithm s1 "
+        "--situation 2\n  trisearch markov --example hexagon --robots 2 --json\n\n"
+        "examples (--example): " + ", ".join(EXAMPLES))
+    add_map_arguments(p)
+    p.add_argument("--example", metavar="NAME", choices=sorted(EXAMPLES),
+                   help="a tiny built-in test map instead of MAP/--builtin: "
+                   + ", ".join(sorted(EXAMPLES)))
+    p.add_argument("--algorithm", default="s3", choices=sorted(VARIANTS),
+                   help="s1, s2, s3 (default), s3-literal, s3-unordered")
+    p.add_argument("--robots", type=int, default=1, metavar="N", help="number of robots (1)")
+    p.add_argument("--situation", type=int, default=1, choices=(1, 2),
+                   help="1: stop by eq. (2) (targets known); 2: stop by eq. (3)")
+    p.add_argument("--max-states", type=int, default=200_000, metavar="N",
+                   help="refuse when the chain has more states than N (default 200000)")
+    p.add_argument("--max-seconds", type=float, default=None, metavar="S",
+                   help="refuse when exploring takes longer than S seconds (default: no limit)")
+    p.add_argument("--max-bfs-checks", type=int, default=None, metavar="N",
+                   help="BFS checks per loop, the t_c - t_p budget of §3.2 (default unbounded)")
+    p.add_argument("--no-symmetry", action="store_true",
+                   help="keep robots labelled (do not lump relabelled states)")
+    p.add_argument("--no-storm", action="store_true", help="skip the Storm cross-check")
+    p.add_argument("--drn", metavar="FILE.drn", help="also write the chain in Storm's DRN format")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    add_param_arguments(p)
+    p.set_defaults(func=run_markov)
+
+
+def relative_difference(a: float, b: float) -> float:
+    """|a - b| / max(|a|, |b|) (0 for two equal values, including two infinities)."""
+    if a == b:
+        return 0.0
+    if not (math.isfinite(a) and math.isfinite(b)):
+        return math.inf
+    return abs(a - b) / max(abs(a), abs(b))
+
+
+def _fmt(x: float) -> str:
+    if not math.isfinite(x):
+        return "inf"
+    return f"{x:.12g}"
+
+
+def run_markov(args: argparse.Namespace) -> int:
+    """Build, analyse, cross-check and print; return the exit status."""
+    from trisearch.markov import analyse, chain_from_engine, storm_check
+    from trisearch.markov.analysis import trap_report
+    from trisearch.markov.examples import example
+
+    if args.robots < 1:
+        raise InputError(f"--robots must be >= 1, got {args.robots}")
+    if args.max_states < 1:
+        raise InputError(f"--max-states must be >= 1, got {args.max_states}")
+    if args.example:
+        if args.map or args.builtin:
+            raise InputError("give only one of MAP, --builtin NAME or --example NAME")
+        search_map, params = example(args.example)
+        params = params_from_args(args) if _any_param(args) else params
+    else:
+        search_map, params = map_from_args(args), params_from_args(args)
+    if args.max_bfs_checks is not None:
+        if args.max_bfs_checks < 1:
+            raise InputError(f"--max-bfs-checks must be >= 1, got {args.max_bfs_checks}")
+        params = params.replace(max_bfs_checks=args.max_bfs_checks)
+    from trisearch.accessibility import accessibility
+    from trisearch.algorithm.loop import Engine
+
+    world = World.build(search_map, params, robots=args.robots,
+                        acc=accessibility(search_map, params, max_vertices=args.max_vertices))
+    if not world.starts_generated and args.robots > len(world.starts):
+        raise InputError(f"{search_map.source or search_map.name}: {args.robots} robots but the "
+                         f"map has only {len(world.starts)} start places")
+    engine = Engine(world, robots=args.robots, situation=args.situation,
+                    variant=args.algorithm)
+    t0 = time.perf_counter()
+    chain = chain_from_engine(engine, max_states=args.max_states,
+                              max_seconds=args.max_seconds, symmetry=not args.no_symmetry)
+    analysis = analyse(chain)
+    storm = None
+    if not args.no_storm:
+        e = analysis.expected_loops
+        ks = sorted({1, max(1, math.ceil(e))} if math.isfinite(e) else {1})
+        storm = storm_check(chain, ks=ks, drn_path=args.drn)
+    elif args.drn:
+        from trisearch.markov.storm import to_drn
+
+        with open(args.drn, "w", encoding="ascii") as fh:
+            fh.write(to_drn(chain))
+    total = time.perf_counter() - t0
+    diffs = {}
+    if storm is not None:
+        diffs = {
+            "absorption_probability": relative_difference(analysis.absorption_probability,
+                                                          storm.absorption_probability),
+            "expected_loops": relative_difference(analysis.expected_loops,
+                                                  storm.expected_loops),
+        }
+        for k, v in storm.cdf.items():
+            ours = float(analysis.cdf[min(k, analysis.cdf.size - 1)])
+            diffs[f"P(T<={k})"] = abs(ours - v)
+    agree = all(d < _TOL for d in diffs.values())
+    traps = trap_report(chain, analysis) if analysis.traps.size else []
+    ok = analysis.absorbing_with_probability_1 and agree
+    if args.json:
+        out = {
+            "map": chain.map_name, "algorithm": chain.algorithm, "situation": chain.situation,
+            "robots": chain.robots, "symmetry": chain.symmetry, "V_a": len(world.V_a),
+            "ours": analysis.to_dict(), "storm": storm.to_dict() if storm else None,
+            "relative_difference": {k: (v if math.isfinite(v) else "inf")
+                                    for k, v in diffs.items()},
+            "agree": agree, "traps": traps,
+            "seconds": {"exploration": round(chain.seconds, 6),
+                        "analysis": round(analysis.seconds, 6),
+                        "storm": round(storm.seconds, 6) if storm else None,
+                        "total": round(total, 6)},
+        }
+        print(json.dumps(out, indent=2))
+        return 0 if ok else 1
+    sit = "I" if chain.situation == 1 else "II"
+    lines = [f"map {chain.map_name}: {chain.algorithm.upper()}, {chain.robots} robot(s), "
+             f"situation {sit}, {len(world.V_a)} accessible vertices",
+             f"states: {chain.n_states}   transitions: {chain.n_transitions}   absorbing "
+             f"states: {chain.n_absorbing} ("
+             + ", ".join(f"{k} {v}" for k, v in sorted(analysis.stop_reasons.items())) + ")",
+             "every state can reach an absorbing state (networkx): "
+             + ("yes" if analysis.absorbing_with_probability_1 else
+                f"NO, {analysis.traps.size} trap state(s)")]
+    sv = storm
+    rows = [("P(absorbed)", analysis.absorption_probability,
+             sv.absorption_probability if sv else None),
+            ("P(all targets / map complete)", analysis.success_probability,
+             sv.success_probability if sv else None),
+            ("E[loops]", analysis.expected_loops, sv.expected_loops if sv else None)]
+    if sv:
+        for k, v in sv.cdf.items():
+            rows.append((f"P(loops <= {k})", float(analysis.cdf[min(k, analysis.cdf.size - 1)]),
+                         v))
+    lines.append(f"{'':32}{'ours':>22}{'Storm' if sv else '':>22}")
+    for name, ours, theirs in rows:
+        lines.append(f"{name:32}{_fmt(ours):>22}{_fmt(theirs) if theirs is not None else '':>22}")
+    lines.append(f"{'Var[loops]':32}{_fmt(analysis.variance):>22}")
+    lines.append(f"{'sd[loops]':32}{_fmt(analysis.std):>22}")
+    if sv:
+        worst = max(diffs.values()) if diffs else 0.0
+        lines.append(f"Storm agrees (relative difference < {_TOL:g}): "
+                     f"{'yes' if agree else 'NO'} (largest {worst:.3g}); stormpy {sv.version}")
+        if sv.expected_bounds:
+            lo, hi = sv.expected_bounds
+            lines.append(f"Storm's sound bounds on E[loops]: [{_fmt(lo)}, {_fmt(hi)}]")
+    for t in traps:
+        d = t["description"]
+        pos = ", ".join(str(tuple(r["position"])) for r in d["robots"])  # type: ignore[index]
+        lines.append(f"trap: a closed class of {t['class_size']} state(s) reached after "
+                     f"{t['loops_from_start']} loop(s); robots at {pos}, stay probability "
+                     f"{t['self_loop_probability']:.3g}")
+    lines.append(f"time: exploration {chain.seconds:.3f} s ({chain.leaves} loops run), "
+                 f"analysis {analysis.seconds:.3f} s"
+                 + (f", Storm {sv.seconds:.3f} s" if sv else "")
+                 + f", total {total:.3f} s (with imports)")
+    print("\n".join(lines))
+    return 0 if ok else 1
+
+
+def _any_param(args: argparse.Namespace) -> bool:
+    return bool(getattr(args, "config", None)) or any(
+        v is not None for k, v in vars(args).items() if k.startswith("param_"))

@@ -1,0 +1,165 @@
+"""Joint states of the search as canonical, hashable keys, and engines restored from them.
+
+The chain of Theorem 3.1 is over *loops*: one transition is one :meth:`Engine.step`.  A state
+is the part of an :class:`~trisearch.algorithm.loop.Engine` between two loops that can change
+what happens in later loops:
+
+===================  =======================================================================
+kept                 why
+===================  =======================================================================
+position p_i(k)      everything depends on it
+flag f_i(k)          choosing order (§3.1 step 1) and route reuse (§3.2)
+route V_r            followed while its end is unvisited (§3.2)
+BFS progress         resumed next loop when the t_c - t_p budget ran out (Def. 2.4); kept as
+                     (origin, breadth 1, father nodes, queue)
+explored map         the visited set; the frontier is a function of it (knowledge.py)
+known targets T_ki   eq. (2); also which targets were found (``Engine.found`` keys)
+===================  =======================================================================
+
+Left out, because no later choice or stop test reads them: the headings (they change the
+*seconds* of a loop, §3.3, never its choices), the loop counter ``k`` (only the loop cap reads
+it; the chain runs without a cap, see :func:`template`), distances, paths, records, the
+``BfsProgress.checks`` tally, and who found a target when.  A state is absorbing when the
+next :meth:`~trisearch.algorithm.loop.Engine.step` stops; absorbing states are found by
+stepping, not by a second copy of the stop rules.
+
+In situation II the known targets are left out too: found targets are broadcast but no choice
+and no stop test (eq. (3)) reads them, so states differing only in them are merged (exact).
+
+Symmetry: the loop treats robots alike (the choosing order, communication and sensing depend
+on positions and flags, never on the robot's index, except to order two robots on one vertex),
+so when all positions differ the robots are sorted in the key.  This lumps states that are
+relabellings of each other, which is exact for the number of loops.  ``symmetry=False`` keeps
+labelled robots.
+"""
+
+from __future__ import annotations
+
+import copy
+import sys
+from collections import deque
+from collections.abc import Hashable
+from dataclasses import dataclass, field
+
+from trisearch.algorithm.bfs import BfsProgress
+from trisearch.algorithm.knowledge import Knowledge
+from trisearch.algorithm.loop import Engine, RobotState
+from trisearch.grid import Vertex
+
+__all__ = ["ProgressKey", "RobotKey", "StateCodec", "StateKey", "describe_state", "template"]
+
+#: (origin, breadth 1, sorted father items, queue) of an unfinished search, or None.
+ProgressKey = tuple[Vertex, tuple[Vertex, ...], tuple[tuple[Vertex, Vertex | None], ...],
+                    tuple[Vertex, ...]] | None
+#: (position, flag, route, progress, visited set, known targets) of one robot.
+RobotKey = tuple[Vertex, bool, tuple[Vertex, ...], ProgressKey, frozenset, frozenset]
+#: (robot keys, found targets).
+StateKey = tuple[tuple[RobotKey, ...], frozenset]
+
+
+def template(engine: Engine) -> Engine:
+    """A copy of ``engine`` used as the prototype of restored engines: no loop cap, no records.
+
+    The loop cap (``max_loops``) is the only part of the engine that reads the loop counter;
+    the chain is time-homogeneous only without it, so it is lifted (reaching a cap is not a
+    stop rule of the paper).
+    """
+    t = copy.copy(engine)
+    t.max_loops = sys.maxsize
+    t.records = []
+    t.loop = 0
+    t.time = 0.0
+    t.finished = False
+    t.stop = None
+    return t
+
+
+@dataclass
+class StateCodec:
+    """Turns engines into :data:`StateKey` s and keys back into engines (a snapshot/restore).
+
+    Frozensets are interned, so states that share an explored map share one object, and the
+    :class:`Knowledge` of each explored map is built once and copied.
+    """
+
+    prototype: Engine
+    symmetry: bool = True
+    targets: bool | None = None  # keep known targets in keys; None: only in situation I
+    _sets: dict[frozenset, frozenset] = field(default_factory=dict, repr=False)
+    _knowledge: dict[frozenset, Knowledge] = field(default_factory=dict, repr=False)
+
+    def intern(self, s: frozenset) -> frozenset:
+        """The canonical object equal to ``s``."""
+        return self._sets.setdefault(s, s)
+
+    # -- engine -> key ----------------------------------------------------------------------
+    def key(self, engine: Engine) -> StateKey:
+        """The canonical key of ``engine`` between two loops."""
+        intern = self.intern
+        keep = self.targets if self.targets is not None else engine.situation == 1
+        none: frozenset = frozenset()
+        robots = []
+        for r in engine.robots:
+            p = r.progress
+            pk: ProgressKey = None
+            if p is not None:
+                pk = (p.origin, p.first, tuple(sorted(p.father.items())), tuple(p.queue))
+            kn = r.knowledge
+            robots.append((r.position, r.flag, r.route, pk, intern(frozenset(kn.visited)),
+                           intern(frozenset(kn.targets)) if keep else none))
+        if self.symmetry and len({rk[0] for rk in robots}) == len(robots):
+            robots.sort(key=lambda rk: rk[0])
+        return (tuple(robots), intern(frozenset(engine.found)) if keep else none)
+
+    # -- key -> engine ----------------------------------------------------------------------
+    def knowledge(self, visited: frozenset, targets: frozenset) -> Knowledge:
+        """A fresh :class:`Knowledge` with this explored map and these known targets.
+
+        Built once per explored map by :meth:`Knowledge.merge` (so the frontier is the one the
+        engine keeps, not a second copy of its rule), then handed out as copies.
+        """
+        base = self._knowledge.get(visited)
+        if base is None:
+            adj = self.prototype.world.adjacency
+            base = Knowledge()
+            base.merge(sorted(visited), adj)
+            self._knowledge[visited] = base
+        kn = base.copy()
+        kn.targets = set(targets)
+        return kn
+
+    def restore(self, key: StateKey) -> Engine:
+        """A fresh engine in state ``key`` (shares the world and variant of the prototype)."""
+        eng = Engine.__new__(Engine)  # a shallow copy of the prototype, cheaper than copy.copy
+        eng.__dict__.update(self.prototype.__dict__)
+        robots_key, found = key
+        robots = []
+        for i, (pos, flag, route, pk, visited, targets) in enumerate(robots_key):
+            progress = None
+            if pk is not None:
+                origin, first, father, queue = pk
+                progress = BfsProgress(origin, first, dict(father), deque(queue))
+            kn = self.knowledge(visited, targets)
+            robots.append(RobotState(i, pos, kn, flag=flag, route=route, progress=progress,
+                                     path=[pos]))
+        eng.robots = robots
+        eng.found = {t: (0, -1, robots[0].position) for t in found}  # who/when: not state
+        eng.records = []
+        eng.loop = 0
+        eng.time = 0.0
+        eng.finished = False
+        eng.stop = None
+        return eng
+
+
+def describe_state(key: Hashable) -> dict[str, object]:
+    """A JSON-ready description of a :data:`StateKey` (for reports and counterexamples)."""
+    robots_key, found = key  # type: ignore[misc]
+    robots = []
+    for pos, flag, route, pk, visited, targets in robots_key:
+        robots.append({
+            "position": list(pos), "flag": int(flag), "route": [list(v) for v in route],
+            "searching": pk is not None, "visited": sorted(list(v) for v in visited),
+            "targets": sorted(targets),
+        })
+    return {"robots": robots, "found": sorted(found)}
