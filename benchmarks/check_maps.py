@@ -79,13 +79,14 @@ def write_map(img: np.ndarray, folder: Path, name: str) -> Path:
     return folder / f"{name}.yaml"
 
 
-def bench(label: str, load: object) -> None:
+def bench(label: str, load: object, params: Params | None = None) -> None:
+    params = params or Params()
     t0 = time.perf_counter()
     m = load()  # type: ignore[operator]
     t1 = time.perf_counter()
-    acc = accessibility(m, Params())
+    acc = accessibility(m, params)
     t2 = time.perf_counter()
-    results = check_all(m, Params(), acc=acc)
+    results = check_all(m, params, acc=acc)
     t3 = time.perf_counter()
     failed = [r.id for r in results if not r.holds]
     print(f"{label:28} load {t1 - t0:6.2f} s  accessibility {t2 - t1:6.2f} s  "
@@ -99,6 +100,9 @@ def main(argv: list[str]) -> int:
             bench(Path(path).name, lambda p=path: load_map(p))
         return 0
     bench("tb3-sandbox (384 x 384 px)", lambda: load_builtin("tb3-sandbox"))
+    burger = Path(__file__).resolve().parent.parent / "examples" / "tb3_burger.toml"
+    bench("tb3-sandbox, TurtleBot3 params", lambda: load_builtin("tb3-sandbox"),
+          Params.from_toml(burger))
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         for w, h, room in ((80.0, 50.0, 6.0), (200.0, 150.0, 8.0)):

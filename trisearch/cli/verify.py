@@ -46,6 +46,7 @@ def run(args: argparse.Namespace) -> int:
     args.json_out.parent.mkdir(parents=True, exist_ok=True)
     os.environ["TRISEARCH_VERIFY_JSON"] = str(args.json_out.resolve())
     os.environ["HYPOTHESIS_PROFILE"] = args.profile
+    os.environ["TRISEARCH_KEEP_COUNTEREXAMPLES"] = "1"
     os.environ["TRISEARCH_VERIFY_COMMAND"] = " ".join(["trisearch", "verify", *sys.argv[2:]])
     argv = [str(suite), "-p", "trisearch.verify.pytest_plugin", "-q",
             f"--hypothesis-profile={args.profile}", "-p", "no:cacheprovider",

@@ -4,7 +4,8 @@
 
 * ``map.geojson`` (the shrunk map), ``params.toml``, ``run.json`` (property, algorithm, robots,
   situation, seed, the failure messages),
-* ``trace.jsonl`` (the run, loop by loop), ``picture.png`` (the routes, the failure marked),
+* ``trace.jsonl`` (the run, loop by loop), ``picture.png`` (the routes up to the moment of
+  failure, the robots drawn to scale at that moment),
 * ``README.md`` saying what failed and the one command that replays it:
   ``trisearch replay DIR``.
 """
@@ -13,6 +14,8 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
+import re
 import shutil
 import tempfile
 from dataclasses import dataclass
@@ -70,6 +73,9 @@ def write_counterexample(root: str | Path, prop: str, search_map: SearchMap, par
         write_trace(result, tmp / "trace.jsonl")
         _picture(search_map, result, failures, tmp / "picture.png")
         (tmp / "README.md").write_text(_readme(prop, run, final.name))
+        os.chmod(tmp, 0o755)
+        for f in tmp.iterdir():
+            os.chmod(f, 0o644)
         if final.exists():
             shutil.rmtree(final)
         tmp.rename(final)
@@ -79,10 +85,39 @@ def write_counterexample(root: str | Path, prop: str, search_map: SearchMap, par
     return final
 
 
-def _picture(search_map: SearchMap, result: RunResult, failures: list[str], path: Path) -> None:
-    from trisearch.plotting.routes import plot_routes
+def failing_loop(failures: list[str]) -> int | None:
+    """The loop number named by the first failure message ("loop K: ..."), if any."""
+    for f in failures:
+        m = re.search(r"loop (\d+)", f)
+        if m:
+            return int(m.group(1))
+    return None
 
-    plot_routes(search_map, result, path)
+
+def _picture(search_map: SearchMap, result: RunResult, failures: list[str], path: Path) -> None:
+    """The routes up to the moment of failure, the robots drawn to scale at that moment."""
+    from matplotlib.patches import Circle
+
+    from trisearch.plotting.mapview import draw_map, new_figure, save_figure
+
+    k = failing_loop(failures)
+    last = len(result.paths[0]) - 1
+    k = last if k is None else max(0, min(k, last))
+    fig, ax = new_figure(search_map)
+    draw_map(ax, search_map, None)
+    colours = ["#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#17becf"]
+    r_rob = result.params.r_rob
+    for i, path_i in enumerate(result.paths):
+        pts = [result.grid.point(v) for v in path_i[: k + 1]]
+        c = colours[i % len(colours)]
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], color=c, linewidth=1.2,
+                label=f"robot {i}")
+        x, y = pts[-1]
+        ax.add_patch(Circle((x, y), r_rob, color=c, alpha=0.5, zorder=8))
+    ax.set_title(f"fails at loop {k}: {failures[0][:90]}" if failures else f"loop {k}",
+                 fontsize=9)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    save_figure(fig, path)
 
 
 def _readme(prop: str, run: dict[str, Any], name: str) -> str:
@@ -95,7 +130,7 @@ def _readme(prop: str, run: dict[str, Any], name: str) -> str:
               "checks it against `trace.jsonl`, and checks the property again):", "",
               "```", f"trisearch replay reports/counterexamples/{name}", "```", "",
               "Files: `map.geojson` (the shrunk map), `params.toml`, `run.json`, `trace.jsonl`,"
-              " `picture.png` (the routes).", ""]
+              " `picture.png` (the routes up to the failing loop, robots to scale).", ""]
     return "\n".join(lines)
 
 
