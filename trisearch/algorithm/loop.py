@@ -50,7 +50,7 @@ from trisearch.algorithm.motion import Move, loop_duration, plan_move
 from trisearch.algorithm.priority import choosing_order
 from trisearch.algorithm.stop import stop_rule_2, stop_rule_3
 from trisearch.algorithm.variants import Variant, get_variant
-from trisearch.algorithm.world import World
+from trisearch.algorithm.world import World, resolve_starts
 from trisearch.errors import InputError
 from trisearch.grid import TriGrid, Vertex
 from trisearch.maps.model import SearchMap
@@ -216,28 +216,12 @@ class Engine:
                  variant: str | Variant = "s3", rng: np.random.Generator | None = None,
                  starts: Sequence[Vertex] | None = None, max_loops: int | None = None,
                  seed: int | None = None) -> None:
-        if isinstance(robots, bool) or not isinstance(robots, int) or robots < 1:
-            raise InputError(f"robots must be a positive integer, got {robots!r}")
-        if situation not in (1, 2):
-            raise InputError(f"situation must be 1 or 2, got {situation!r}")
+        starts = resolve_starts(world, robots, situation, starts)
         self.world = world
         self.variant = get_variant(variant)
         self.situation = situation
         self.seed = seed
         self.rng = rng if rng is not None else np.random.default_rng(seed or 0)
-        if starts is None:
-            if robots > len(world.starts):
-                raise InputError(f"{world.map_source or world.map_name}: {robots} robots but the "
-                                 f"map has only {len(world.starts)} start places")
-            starts = world.starts[:robots]
-        starts = list(starts)
-        if len(starts) != robots:
-            raise InputError(f"need {robots} starts, got {len(starts)}")
-        for s in starts:
-            if s not in world.V_a:
-                raise InputError(f"start {s} is not an accessible vertex of V_a")
-        if len(set(starts)) != len(starts):
-            raise InputError("two robots share a start vertex (Ass. 2.2: different vertices)")
         self.max_loops = default_max_loops(world, robots) if max_loops is None else max_loops
         adj = world.adjacency
         self.robots = [RobotState(i, s, Knowledge.at(s, adj), path=[s])

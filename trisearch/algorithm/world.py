@@ -26,7 +26,7 @@ Example
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -37,7 +37,7 @@ from trisearch.grid import TriGrid, Vertex
 from trisearch.maps.model import Point2, SearchMap
 from trisearch.params import Params
 
-__all__ = ["World", "default_starts"]
+__all__ = ["World", "default_starts", "resolve_starts"]
 
 _EPS = 1e-9
 
@@ -127,3 +127,31 @@ def default_starts(search_map: SearchMap, grid: TriGrid, V_a: frozenset[Vertex],
     ranked = sorted(range(len(order)), key=lambda k: (round(float(d[k]), 9), order[k][1],
                                                        order[k][0]))
     return tuple(order[k] for k in ranked[:robots])
+
+
+def resolve_starts(world: World, robots: int, situation: int,
+                   starts: Sequence[Vertex] | None = None) -> list[Vertex]:
+    """Check a run's arguments and return the start vertex of each robot.
+
+    ``robots`` must be a positive integer and ``situation`` 1 or 2; without ``starts`` robot i
+    takes ``world.starts[i]``.  Starts must be distinct vertices of V_a (Ass. 2.2).  Shared by
+    the engine and the baselines; raises :class:`InputError` naming the problem.
+    """
+    if isinstance(robots, bool) or not isinstance(robots, int) or robots < 1:
+        raise InputError(f"robots must be a positive integer, got {robots!r}")
+    if situation not in (1, 2):
+        raise InputError(f"situation must be 1 or 2, got {situation!r}")
+    if starts is None:
+        if robots > len(world.starts):
+            raise InputError(f"{world.map_source or world.map_name}: {robots} robots but the "
+                             f"map has only {len(world.starts)} start places")
+        starts = world.starts[:robots]
+    out = list(starts)
+    if len(out) != robots:
+        raise InputError(f"need {robots} starts, got {len(out)}")
+    for s in out:
+        if s not in world.V_a:
+            raise InputError(f"start {s} is not an accessible vertex of V_a")
+    if len(set(out)) != len(out):
+        raise InputError("two robots share a start vertex (Ass. 2.2: different vertices)")
+    return out

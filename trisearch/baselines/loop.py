@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from trisearch.algorithm.loop import STOP_REASONS, default_max_loops
-from trisearch.algorithm.world import World
+from trisearch.algorithm.world import World, resolve_starts
 from trisearch.baselines.common import INITIAL_HEADING, Uniforms, indexed_world, loop_collisions
 from trisearch.baselines.levy import LevyWalk, check_levy_parameters
 from trisearch.baselines.random_choice import RandomChoice
@@ -163,25 +163,9 @@ def simulate_baseline(world: World, name: str, *, robots: int = 3, situation: in
     >>> r.terminated, r.targets_found, r.collisions
     (True, 9, 0)
     """
-    if isinstance(robots, bool) or not isinstance(robots, int) or robots < 1:
-        raise InputError(f"robots must be a positive integer, got {robots!r}")
-    if situation not in (1, 2):
-        raise InputError(f"situation must be 1 or 2, got {situation!r}")
+    starts = resolve_starts(world, robots, situation, starts)
     policy = make_baseline(name, options)
     iw = indexed_world(world)
-    if starts is None:
-        if robots > len(world.starts):
-            raise InputError(f"{world.map_source or world.map_name}: {robots} robots but the map "
-                             f"has only {len(world.starts)} start places")
-        starts = world.starts[:robots]
-    starts = list(starts)
-    if len(starts) != robots:
-        raise InputError(f"need {robots} starts, got {len(starts)}")
-    for s in starts:
-        if s not in iw.index:
-            raise InputError(f"start {s} is not an accessible vertex of V_a")
-    if len(set(starts)) != len(starts):
-        raise InputError("two robots share a start vertex (Ass. 2.2: different vertices)")
     cap = default_max_loops(world, robots) if max_loops is None else max_loops
     if isinstance(cap, bool) or not isinstance(cap, int) or cap < 0:
         raise InputError(f"max_loops must be a non-negative integer, got {max_loops!r}")
