@@ -48,6 +48,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from trisearch.algorithm.communication import communication_neighbours
 from trisearch.baselines.common import IndexedWorld, Uniforms
 from trisearch.errors import InputError
 
@@ -193,15 +194,7 @@ class LevyWalk:
         params = iw.world.params
         m = len(positions)
         pts = [iw.xy[p] for p in positions]
-        rc2 = (params.r_c + 1e-9) ** 2
-        comm: list[list[int]] = [[] for _ in range(m)]
-        for i in range(m):
-            xi, yi = pts[i]
-            for j in range(i + 1, m):
-                dx, dy = pts[j][0] - xi, pts[j][1] - yi
-                if dx * dx + dy * dy <= rc2:
-                    comm[i].append(j)
-                    comm[j].append(i)
+        comm = communication_neighbours(pts, params.r_c)  # N_c,i(k)
         senses_neighbours = params.a <= params.r_so + 1e-9  # an adjacent robot is within r_so
         occupied = set(positions)
         claimed: dict[int, int] = {}  # vertex -> robot that chose it this loop

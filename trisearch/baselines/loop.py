@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+from trisearch.algorithm.communication import communication_neighbours
 from trisearch.algorithm.loop import STOP_REASONS, default_max_loops
 from trisearch.algorithm.world import World, resolve_starts
 from trisearch.baselines.common import INITIAL_HEADING, Uniforms, indexed_world, loop_collisions
@@ -132,21 +133,6 @@ class BaselineResult:
         }
 
 
-def _communication(points: Sequence[tuple[float, float]], r_c: float) -> list[list[int]]:
-    """N_c,i(k): robots within r_c (on another vertex or the same one)."""
-    m = len(points)
-    lim = (r_c + 1e-9) ** 2
-    out: list[list[int]] = [[] for _ in range(m)]
-    for i in range(m):
-        xi, yi = points[i]
-        for j in range(i + 1, m):
-            dx, dy = points[j][0] - xi, points[j][1] - yi
-            if dx * dx + dy * dy <= lim:
-                out[i].append(j)
-                out[j].append(i)
-    return out
-
-
 def simulate_baseline(world: World, name: str, *, robots: int = 3, situation: int = 1,
                       seed: int = 0, max_loops: int | None = None,
                       starts: Sequence[Vertex] | None = None,
@@ -197,7 +183,7 @@ def simulate_baseline(world: World, name: str, *, robots: int = 3, situation: in
     while True:
         comm: list[list[int]] = []
         if uses_map:  # step 1: positions of communication neighbours are visited
-            comm = _communication([iw.xy[p] for p in P], r_c)
+            comm = communication_neighbours([iw.xy[p] for p in P], r_c)  # N_c,i(k)
             for i in range(m):
                 for j in comm[i]:
                     known[i] |= 1 << P[j]
