@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import math
-import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -77,11 +76,9 @@ def staircase_circle(radius: float, res: float) -> Polygon:
 
 
 # -- paper-fig1, check_all, JSON ----------------------------------------------------------------
-def test_paper_fig1_passes_every_check_fast() -> None:
+def test_paper_fig1_passes_every_check() -> None:
     m = paper_fig1()
-    t = time.perf_counter()
-    results = check_all(m, P)
-    assert time.perf_counter() - t < 5.0
+    results = check_all(m, P)  # timings: benchmarks/check_maps.py
     assert [r.id for r in results] == IDS
     bad = {r.id: r.detail for r in results if not r.holds}
     assert not bad, bad
@@ -451,19 +448,14 @@ def test_coverage_reuses_accessibility() -> None:
 
 # -- tb3-sandbox through the loaders -------------------------------------------------------------
 def _tb3() -> SearchMap:
-    try:
-        from trisearch.maps.builtin import tb3_sandbox
+    from trisearch.maps.builtin import tb3_sandbox
 
-        return tb3_sandbox()
-    except ImportError as exc:  # pragma: no cover - the ROS loader is another module
-        pytest.skip(f"ROS map loader not available: {exc}")
+    return tb3_sandbox()
 
 
 def test_tb3_sandbox_with_default_params() -> None:
     m = _tb3()
-    t = time.perf_counter()
     results = {r.id: r for r in check_all(m, P)}
-    assert time.perf_counter() - t < 30.0
     assert results["2.1"].holds
     assert not results["2.4"].holds  # the pillars stand about 0.75 m apart, w = 1.6 m
     assert results["2.4"].measured < W

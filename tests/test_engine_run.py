@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import time
 
 import numpy as np
 import pytest
@@ -217,15 +216,10 @@ def test_map_without_starts_uses_the_bottom_right_corner() -> None:
 
 
 # -- the whole of Figure 1: S3, 1..13 robots, situations I and II -----------------------------
-_TIMES: list[float] = []
-
-
 @pytest.mark.parametrize("situation", [1, 2])
 @pytest.mark.parametrize("robots", range(1, 14))
 def test_s3_completes_on_paper_fig1(robots: int, situation: int) -> None:
-    t0 = time.perf_counter()
     r = simulate(FIG1, PARAMS, robots=robots, situation=situation, seed=robots, world=WORLD)
-    _TIMES.append(time.perf_counter() - t0)
     assert r.terminated
     assert r.collisions["total"] == 0 and r.collisions["follow"] == 0
     assert len(r.targets_found) == len(FIG1.targets)
@@ -234,7 +228,6 @@ def test_s3_completes_on_paper_fig1(robots: int, situation: int) -> None:
         assert r.paths[f["robot"]][f["loop"]] == tuple(f["vertex"])
     if situation == 2:
         assert r.visited == len(WORLD.V_a)
-    assert _TIMES[-1] < 5.0, f"one run took {_TIMES[-1]:.2f} s"
 
 
 def test_independent_collision_count_by_hand() -> None:

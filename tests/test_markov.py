@@ -280,7 +280,6 @@ def test_storm_missing_is_a_clear_error(monkeypatch: pytest.MonkeyPatch) -> None
                                                  ("path-5-two", 2, "s1", 2),
                                                  ("room-6x3", 1, "s3", 1), ("room", 3, "s1", 2)])
 def test_storm_agrees(name: str, robots: int, alg: str, sit: int) -> None:
-    pytest.importorskip("stormpy")
     chain, a = exact(name, robots, alg, sit)
     s = storm_check(chain, ks=(1, 3, 6))
     assert s.states == chain.n_states and s.transitions == chain.n_transitions
@@ -291,7 +290,6 @@ def test_storm_agrees(name: str, robots: int, alg: str, sit: int) -> None:
 
 
 def test_storm_sees_the_trap() -> None:
-    pytest.importorskip("stormpy")
     s = storm_check(chain_from_engine(head_on("s3-literal")))
     assert s.absorption_probability == 0.0 and math.isinf(s.expected_loops)
 
@@ -305,7 +303,6 @@ def cli(argv: list[str]) -> tuple[int, argparse.Namespace]:
 
 
 def test_cli_prints_ours_and_storm_side_by_side(capsys: pytest.CaptureFixture[str]) -> None:
-    pytest.importorskip("stormpy")
     rc, _ = cli(["--example", "path-4", "--robots", "1", "--algorithm", "s1",
                  "--situation", "2"])
     out = capsys.readouterr().out
@@ -317,7 +314,6 @@ def test_cli_prints_ours_and_storm_side_by_side(capsys: pytest.CaptureFixture[st
 
 
 def test_cli_json(capsys: pytest.CaptureFixture[str]) -> None:
-    pytest.importorskip("stormpy")
     rc, _ = cli(["--example", "path-5-two", "--robots", "2", "--algorithm", "s1",
                  "--situation", "2", "--json"])
     d = json.loads(capsys.readouterr().out)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
@@ -76,9 +75,7 @@ TB3_ROOM_PIXELS = 7895  # the room; the other 8 are specks in 5 tiny components
 
 
 def test_tb3_sandbox_builtin() -> None:
-    t0 = time.perf_counter()
     m = tb3_sandbox()
-    assert time.perf_counter() - t0 < 5.0
     assert m.name == "tb3-sandbox" and m.source == "builtin:tb3-sandbox"
     assert m.area.is_valid and m.area.geom_type == "Polygon"
     assert m.raster_resolution == 0.05
@@ -389,9 +386,7 @@ def test_large_building_map_is_fast(tmp_path: Path) -> None:
         img[r:r + 8, c:c + 12] = OCC
     img[rng.integers(60, n - 60, 500), rng.integers(60, n - 60, 500)] = OCC  # speckle
     y = write_map(tmp_path, img, resolution=0.05)
-    t0 = time.perf_counter()
-    m = load_rosmap(y)
-    assert time.perf_counter() - t0 < 30.0  # about 0.5 s here; the bound is for slow machines
+    m = load_rosmap(y)  # timings: benchmarks/check_maps.py
     assert m.area.is_valid and len(m.obstacles) > 300
     assert m.free_space.area == pytest.approx(int(free_cells(read_rosmap_yaml(y)).sum())
                                               * 0.05**2, rel=0.01)

@@ -80,7 +80,7 @@ def test_kill_minus_9_then_resume_equals_uninterrupted(tmp_path: Path) -> None:
 
 
 def test_dask_local_cluster_gives_the_same_table(tmp_path: Path) -> None:
-    distributed = pytest.importorskip("distributed")
+    import distributed
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster:
         assert main([*ARGS, "--db", str(tmp_path / "d.sqlite"), "--scheduler",
