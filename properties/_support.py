@@ -17,6 +17,14 @@ from trisearch.verify.counterexample import write_counterexample
 from trisearch.verify.counters import record_example
 
 ROOT = Path(__file__).resolve().parent.parent
+
+
+def n_examples(ci: int) -> int:
+    """Examples for a property: ``ci`` in the default profile, at least 1000 (50 x ci) in the
+    ``thorough`` one (any profile whose max_examples exceeds 100)."""
+    from hypothesis import settings
+
+    return max(1000, 50 * ci) if settings.default.max_examples > 100 else ci
 _LAST: dict[tuple[str, str], Path] = {}
 
 

@@ -17,12 +17,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from properties._support import check_property
+from properties._support import check_property, n_examples
 from trisearch.algorithm.communication import share_maps
 from trisearch.algorithm.loop import Engine
 from trisearch.algorithm.stop import stop_rule_2, stop_rule_3
 from trisearch.algorithm.world import World
 from trisearch.strategies import Environment, corridor_environments, environments
+from trisearch.verify.counters import record_example
 
 pytestmark = pytest.mark.spec("Theorem 3.1", "§3.2", "§3.4")
 
@@ -31,7 +32,7 @@ ENVS = st.one_of(environments(max_cells=6, robots=(1, 5)),
                  corridor_environments(rooms=(2, 3), robots=(2, 3)))
 
 
-@settings(max_examples=40)
+@settings(max_examples=n_examples(40))
 @given(env=ENVS, algorithm=ALGORITHMS, situation=st.sampled_from([1, 2]),
        seed=st.integers(0, 2**32 - 1))
 def test_absorbed_within_the_bound(env: Environment, algorithm: str, situation: int,
@@ -39,7 +40,7 @@ def test_absorbed_within_the_bound(env: Environment, algorithm: str, situation: 
     check_property("absorption", env, algorithm, situation, seed)
 
 
-@settings(max_examples=30)
+@settings(max_examples=n_examples(30))
 @given(env=ENVS, algorithm=ALGORITHMS, situation=st.sampled_from([1, 2]),
        seed=st.integers(0, 2**32 - 1))
 def test_monotone_knowledge_progressing_routes_and_stable_absorption(
@@ -77,3 +78,4 @@ def test_monotone_knowledge_progressing_routes_and_stable_absorption(
     else:
         assert all(stop_rule_3(k) for k in know)
     assert [r.position for r in eng.robots] == positions
+    record_example(False)

@@ -15,7 +15,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from properties._support import check_property, run_env
+from properties._support import check_property, n_examples, run_env
 from trisearch.strategies import Environment, corridor_environments, environments
 from trisearch.verify.continuous import min_separation
 
@@ -26,7 +26,7 @@ ENVS = st.one_of(environments(max_cells=6, robots=(2, 6)),
                  corridor_environments(rooms=(2, 3), robots=(2, 4)))
 
 
-@settings(max_examples=40)
+@settings(max_examples=n_examples(40))
 @given(env=ENVS, algorithm=ALGORITHMS, situation=st.sampled_from([1, 2]),
        seed=st.integers(0, 2**32 - 1))
 def test_discrete_collision_free(env: Environment, algorithm: str, situation: int,
@@ -34,7 +34,7 @@ def test_discrete_collision_free(env: Environment, algorithm: str, situation: in
     check_property("collision-free-discrete", env, algorithm, situation, seed)
 
 
-@settings(max_examples=20)
+@settings(max_examples=n_examples(20))
 @given(env=ENVS, algorithm=ALGORITHMS, situation=st.sampled_from([1, 2]),
        seed=st.integers(0, 2**32 - 1))
 def test_continuous_collision_free(env: Environment, algorithm: str, situation: int,

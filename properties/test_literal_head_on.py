@@ -21,7 +21,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from properties._support import check_property
+from properties._support import check_property, n_examples
 from trisearch.strategies import Environment, corridor_environments, environments
 
 pytestmark = pytest.mark.spec("Theorem 3.1", "§3.2")
@@ -30,7 +30,7 @@ ENVS = st.one_of(corridor_environments(rooms=(2, 5), robots=(2, 4), corridor_len
                  environments(min_cells=3, max_cells=10, robots=(2, 5)))
 
 
-@settings(max_examples=60)
+@settings(max_examples=n_examples(60))
 @given(env=ENVS, situation=st.sampled_from([1, 2]), seed=st.integers(0, 2**32 - 1))
 def test_literal_head_on_wait_is_not_reached_from_the_starts(env: Environment, situation: int,
                                                              seed: int) -> None:

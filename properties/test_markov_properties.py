@@ -25,7 +25,7 @@ import pytest
 from hypothesis import given, reject, settings
 from hypothesis import strategies as st
 
-from properties._support import report_root
+from properties._support import n_examples, report_root
 from trisearch.algorithm import Engine, World
 from trisearch.markov import StateSpaceTooLarge, analyse, build_chain, chain_from_engine
 from trisearch.markov.analysis import ChainAnalysis, trap_report
@@ -33,20 +33,14 @@ from trisearch.markov.chain import MarkovChain
 from trisearch.markov.examples import path_map
 from trisearch.params import Params
 from trisearch.strategies import Environment, corridor_environments, environments
+from trisearch.verify.counters import record_example
 
 pytestmark = pytest.mark.spec("Theorem 3.1 absorption", "Theorem 3.1 Storm",
                               "Theorem 3.1 head-on trap")
 
-#: at most 20 examples in the default ("ci") profile, more when a larger profile is loaded
-N = 20 if settings().max_examples <= 50 else settings().max_examples
+#: 20 examples in the default ("ci") profile, 1000 in the thorough one
+N = n_examples(20)
 MAX_STATES = 3000
-
-try:
-    import stormpy  # noqa: F401
-
-    HAVE_STORM = True
-except ImportError:  # pragma: no cover - stormpy is a test dependency
-    HAVE_STORM = False
 
 
 def _chain(env: Environment, algorithm: str, situation: int) -> MarkovChain:
@@ -82,13 +76,13 @@ def _check(env: Environment, chain: MarkovChain) -> None:
     assert a.success_probability == pytest.approx(1.0, abs=1e-9), _counterexample(
         env, chain, a, f"targets left undetected with probability {1 - a.success_probability}")
     assert math.isfinite(a.expected_loops) and a.variance >= 0.0
-    if HAVE_STORM:
-        from trisearch.markov import storm_check
+    from trisearch.markov import storm_check  # stormpy is a test dependency: no skipping
 
-        s = storm_check(chain)
-        assert s.absorption_probability == pytest.approx(1.0, abs=1e-9)
-        assert s.expected_loops == pytest.approx(a.expected_loops, rel=1e-6), _counterexample(
-            env, chain, a, f"Storm says E[loops] = {s.expected_loops}, we {a.expected_loops}")
+    s = storm_check(chain)
+    assert s.absorption_probability == pytest.approx(1.0, abs=1e-9)
+    assert s.expected_loops == pytest.approx(a.expected_loops, rel=1e-6), _counterexample(
+        env, chain, a, f"Storm says E[loops] = {s.expected_loops}, we {a.expected_loops}")
+    record_example(False)
 
 
 @settings(max_examples=N)
@@ -137,6 +131,7 @@ def test_literal_head_on_is_a_trap_expected_finding(data: st.DataObject, n: int)
     # the default s3 replans from its free neighbours and is absorbed with probability 1
     fixed = analyse(chain_from_engine(head_on(n, meet, "s3")), distribution=False)
     assert fixed.absorbing_with_probability_1 and fixed.absorption_probability == 1.0
+    record_example(False)
 
 
 def test_counterexample_report_is_written(tmp_path: Path,
