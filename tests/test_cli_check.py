@@ -122,3 +122,53 @@ def test_console_script_help_teaches() -> None:
                          capture_output=True, text=True, check=True).stdout
     for word in ("--builtin", "--json", "--plot", "--r-safe", "exit status", "examples"):
         assert word in out
+
+
+@pytest.mark.parametrize("argv,message", [
+    (["run", "--builtin", "paper-fig1", "--seed", "-1"], "--seed must be >= 0"),
+    (["run", "--builtin", "paper-fig1", "--trace", "/nonexistent/dir/t.jsonl"],
+     "does not exist"),
+    (["run", "--builtin", "paper-fig1", "--trace", "/tmp"], "is a directory"),
+    (["run", "--builtin", "paper-fig1", "--plot", "/nonexistent/dir/p.png"], "does not exist"),
+    (["markov", "--example", "path-3", "--no-storm", "--drn", "/nonexistent/x.drn"],
+     "does not exist"),
+    (["compare", "--builtin", "paper-fig1", "--algorithms", "s3", "--robots", "1", "--runs",
+      "1", "--max-loops", "0", "--no-progress", "--db", "/tmp/never-written.sqlite"],
+     "--max-loops must be >= 1"),
+])
+def test_other_commands_bad_input_exit_2(argv: list[str], message: str,
+                                         capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = run_cli(capsys, *argv)
+    assert code == 2 and message in err and err.count("\n") == 1, err
+    assert "Traceback" not in err
+
+
+@pytest.mark.parametrize("text,message", [
+    ('{"type": "FeatureCollection", "features": [1]}', "Feature object"),
+    ('{"type": "FeatureCollection", "features": [{"type": "Feature", "properties": [1], '
+     '"geometry": null}]}', "'properties' must be an object"),
+    (_fc(SQUARE).replace('{"type": "FeatureCollection",',
+                         '{"type": "FeatureCollection", "trisearch": {"grid": [1]},'),
+     "trisearch.grid must be an object"),
+    (_fc(SQUARE).replace('{"type": "FeatureCollection",',
+                         '{"type": "FeatureCollection", "trisearch": {"grid": {"origin": [1]}},'),
+     "origin must be [x, y]"),
+    (_fc(SQUARE).replace('{"type": "FeatureCollection",', '{"type": "FeatureCollection", '
+                         '"trisearch": {"grid": {"orientation_deg": "x"}},'), "must be a number"),
+    (_fc(SQUARE).replace('{"type": "FeatureCollection",', '{"type": "FeatureCollection", '
+                         '"trisearch": {"grid": {"orientation_deg": 1e400}},'), "finite"),
+    (_fc(SQUARE, '{"type": "Feature", "properties": {"role": "start"}, "geometry": '
+                 '{"type": "Point", "coordinates": []}}'), "empty start point"),
+])
+def test_malformed_geojson_members_exit_2(text: str, message: str, tmp_path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = run_cli(capsys, "check", _write(tmp_path, "m.geojson", text))
+    assert code == 2 and message in err and err.count("\n") == 1, err
+
+
+def test_collision_warning_when_ranges_break_the_assumptions(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = run_cli(capsys, "run", "--builtin", "paper-fig1", "--r-so", "0.5",
+                             "--robots", "2", "--json")
+    assert code == 0 and "warning: Ass. 2.5" in err
+    json.loads(out)

@@ -75,3 +75,21 @@ def test_budget_incomplete_then_resumed_gives_the_same_route() -> None:
 def test_no_unvisited_vertex_means_no_route() -> None:
     adj = grid_adjacency(3, 3)
     assert bfs_route((0, 0), adj[(0, 0)], set(adj), adj).status == "none"
+
+
+def test_resumed_search_restarts_when_the_free_first_steps_changed() -> None:
+    """Def. 2.4 resume vs §3.2 shortest route: a search started while a neighbour was blocked
+    is not resumed once that neighbour is free again (it could miss the shortest route)."""
+    from trisearch.algorithm.choose import ChoiceView, choose
+    from trisearch.algorithm.variants import get_variant
+
+    adj = grid_adjacency(8, 1)  # a path (0,0)..(7,0)
+    start = (3, 0)
+    visited = set(adj) - {(0, 0), (7, 0)}
+    # started when only (4, 0) was free: the search heads right
+    stale = bfs_route(start, ((4, 0),), visited, adj, budget=1).progress
+    assert stale is not None and stale.first == ((4, 0),)
+    view = ChoiceView(position=start, free=((4, 0), (2, 0)), visited=visited, adjacency=adj,
+                      flag=True, progress=stale)
+    c = choose(view, get_variant("s3"))
+    assert c.branch == "route" and c.support == ((2, 0),)  # (0,0) is 3 steps, (7,0) is 4

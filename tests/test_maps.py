@@ -133,6 +133,7 @@ BAD_WKT = [
     ("LINESTRING (0 0, 1 1)", "one POLYGON"),
     ("area POLYGON ((0 0, 10 10, 10 0, 0 10, 0 0))", "invalid polygon"),
     ("area POLYGON ((0 0, 10 0, 10 10, 0 10, 0 0))\nstart POINT (11 11)", "start 0"),
+    ("area POLYGON ((0 0, 10 0, 10 10, 0 10, 0 0))\nstart POINT EMPTY", "empty start point"),
 ]
 
 

@@ -55,3 +55,13 @@ def test_bad_toml_files(tmp_path: Path) -> None:
     unknown.write_text("radius = 1.0")
     with pytest.raises(InputError, match="unknown parameter.*radius"):
         Params.from_toml(unknown)
+
+
+@pytest.mark.parametrize("value", ["false", "0", "0.0"])
+def test_max_bfs_checks_only_none_means_unbounded(tmp_path: Path, value: str) -> None:
+    cfg = tmp_path / "p.toml"
+    cfg.write_text(f"max_bfs_checks = {value}\n")
+    with pytest.raises(InputError, match="max_bfs_checks"):
+        Params.from_toml(cfg)
+    cfg.write_text('max_bfs_checks = "none"\n')
+    assert Params.from_toml(cfg).max_bfs_checks is None

@@ -204,3 +204,13 @@ def test_verdicts_are_computed_from_the_data() -> None:
         reverse += rows("s3", 300, r) + rows("s2", 100, r)
     verdicts = {(v.claim, v.metric): v.verdict for v in paper_verdicts(reverse)}
     assert verdicts[("situation I: S3 < S2", "loops")] == "fails"
+
+
+def test_a_database_is_pinned_to_its_loop_cap(tmp_path: Path,
+                                              capsys: pytest.CaptureFixture) -> None:
+    db = tmp_path / "cap.sqlite"
+    assert main([*ARGS, "--db", str(db), "--max-loops", "50"]) == 0
+    before = table(db)
+    assert main([*ARGS, "--db", str(db)]) == 2
+    assert "loop cap" in capsys.readouterr().err
+    assert table(db) == before

@@ -117,7 +117,8 @@ class Params:
                 f"known: {', '.join(sorted(names))}"
             )
         clean = dict(data)
-        if clean.get("max_bfs_checks") in ("none", "None", 0):
+        value = clean.get("max_bfs_checks")
+        if isinstance(value, str) and value.lower() == "none":
             clean["max_bfs_checks"] = None
         return cls(**clean)
 

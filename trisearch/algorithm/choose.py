@@ -108,8 +108,9 @@ def _plan(view: ChoiceView, variant: Variant, v_v: tuple[Vertex, ...]) -> Choice
             return _stay(view, "route_blocked", flag=True, route=route)
     # (re)generate: resume an unfinished search from the same place, else start afresh
     progress = view.progress
-    if progress is not None and (progress.origin != view.position or not view.flag):
-        progress = None
+    if progress is not None and (progress.origin != view.position or not view.flag
+                                 or tuple(progress.first) != tuple(view.free)):
+        progress = None  # stale: another place, or other free first steps (shortest route)
     budget = view.budget
     used = 0
     for _attempt in range(2):

@@ -16,7 +16,8 @@ One loop k (Figures 2 and 3):
 6. sends the choice to its communication neighbours.
 7. all robots move at once (motion.py); the loop lasts t_c + the slowest move.
 
-Collision rule: a robot never enters a vertex occupied at the start of the loop (by step 4),
+Collision rule (it relies on Ass. 2.5 and 2.7; ``trisearch run`` warns when they fail): a robot
+never enters a vertex occupied at the start of the loop (by step 4),
 so neither swaps along an edge nor "follow" moves into a vertex being left can happen: the
 occupant may not have chosen yet, and with unequal rotation times a follower could reach the
 vertex before the leader is clear of it.  Two robots whose choices could coincide are at

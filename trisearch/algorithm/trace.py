@@ -15,6 +15,7 @@ loop line and the summary agree, and returns the result.
 from __future__ import annotations
 
 import json
+import os
 from collections.abc import Iterable
 from dataclasses import asdict
 from pathlib import Path
@@ -58,8 +59,16 @@ def trace_lines(result: RunResult) -> list[str]:
 
 
 def write_trace(result: RunResult, path: str | Path) -> None:
-    """Write the trace of ``result`` to ``path`` (JSON Lines)."""
-    Path(path).write_text("\n".join(trace_lines(result)) + "\n", encoding="utf-8")
+    """Write the trace of ``result`` to ``path`` (JSON Lines), atomically (temporary file, then
+    renamed into place: an interrupted write leaves no half trace)."""
+    target = Path(path)
+    tmp = target.with_name(f".{target.name}.tmp")
+    try:
+        tmp.write_text("\n".join(trace_lines(result)) + "\n", encoding="utf-8")
+        os.replace(tmp, target)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
 
 
 def read_trace(trace: str | Path | Iterable[str] | Iterable[dict]) -> list[dict[str, Any]]:

@@ -12,6 +12,7 @@ from trisearch.accessibility import accessibility
 from trisearch.cli.common import (
     add_map_arguments,
     add_param_arguments,
+    check_output_file,
     map_from_args,
     params_from_args,
 )
@@ -64,10 +65,7 @@ def run(args: argparse.Namespace) -> int:
     params = params_from_args(args)
     if args.max_vertices < 1:
         raise InputError(f"--max-vertices must be >= 1, got {args.max_vertices}")
-    if args.plot is not None:
-        parent = args.plot.parent if str(args.plot.parent) else Path(".")
-        if not parent.is_dir():
-            raise InputError(f"--plot {args.plot}: directory {parent} does not exist")
+    check_output_file(args.plot, "--plot")
     from trisearch.assumptions import check_all  # the checker is the slow import
 
     acc = accessibility(search_map, params, max_vertices=args.max_vertices)

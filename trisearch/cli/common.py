@@ -9,8 +9,8 @@ from trisearch.errors import InputError
 from trisearch.maps import BUILTIN_MAPS, SearchMap, load_builtin, load_map
 from trisearch.params import PARAM_DOCS, Params
 
-__all__ = ["add_map_arguments", "add_param_arguments", "command_line", "map_from_args",
-           "params_from_args"]
+__all__ = ["add_map_arguments", "add_param_arguments", "check_output_file", "command_line",
+           "map_from_args", "params_from_args"]
 
 _FLAG_PARAMS = ("a", "r_rob", "e", "r_safe", "r_st", "r_so", "r_c", "t_c")
 
@@ -55,3 +55,15 @@ def command_line(args: argparse.Namespace) -> str:
     import shlex
 
     return "trisearch " + shlex.join(getattr(args, "argv", []) or [])
+
+
+def check_output_file(path: str | Path | None, flag: str) -> None:
+    """Refuse, before any work is done, an output file that cannot be written."""
+    if path is None:
+        return
+    p = Path(path)
+    parent = p.parent if str(p.parent) else Path(".")
+    if p.is_dir():
+        raise InputError(f"{flag} {p}: is a directory, expected a file name")
+    if not parent.is_dir():
+        raise InputError(f"{flag} {p}: directory {parent} does not exist")

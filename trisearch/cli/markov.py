@@ -16,6 +16,7 @@ from trisearch.algorithm import VARIANTS, World
 from trisearch.cli.common import (
     add_map_arguments,
     add_param_arguments,
+    check_output_file,
     map_from_args,
     params_from_args,
 )
@@ -110,6 +111,7 @@ def run_markov(args: argparse.Namespace) -> int:
     if not world.starts_generated and args.robots > len(world.starts):
         raise InputError(f"{search_map.source or search_map.name}: {args.robots} robots but the "
                          f"map has only {len(world.starts)} start places")
+    check_output_file(args.drn, "--drn")
     engine = Engine(world, robots=args.robots, situation=args.situation,
                     variant=args.algorithm)
     t0 = time.perf_counter()

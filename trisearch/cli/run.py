@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 from trisearch.algorithm import VARIANTS, World, simulate, write_trace
@@ -11,10 +12,12 @@ from trisearch.algorithm.loop import RunResult
 from trisearch.cli.common import (
     add_map_arguments,
     add_param_arguments,
+    check_output_file,
     map_from_args,
     params_from_args,
 )
 from trisearch.errors import InputError
+from trisearch.params import Params
 
 __all__ = ["register", "run", "format_summary"]
 
@@ -73,6 +76,19 @@ def format_summary(r: RunResult) -> str:
     return "\n".join(lines)
 
 
+def _warn_if_collisions_not_guaranteed(params: Params) -> None:
+    """Collision-freedom rests on Ass. 2.5 (r_so) and 2.7 (r_c): say so when they fail."""
+    broken = []
+    if params.r_so < params.a + params.r_safe - 1e-12:
+        broken.append(f"Ass. 2.5 (r_so = {params.r_so} < a + r_safe)")
+    if params.r_c < 2 * params.a + params.e - 1e-12:
+        broken.append(f"Ass. 2.7 (r_c = {params.r_c} < 2a + e)")
+    if broken:
+        print(f"trisearch run: warning: {' and '.join(broken)} fail; robots may not see each "
+              f"other in time and collisions become possible (they are counted)",
+              file=sys.stderr)
+
+
 def run(args: argparse.Namespace) -> int:
     search_map = map_from_args(args)
     params = params_from_args(args)
@@ -84,6 +100,10 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--robots must be >= 1, got {args.robots}")
     if args.max_loops is not None and args.max_loops < 1:
         raise InputError(f"--max-loops must be >= 1, got {args.max_loops}")
+    if args.seed < 0:
+        raise InputError(f"--seed must be >= 0, got {args.seed}")
+    check_output_file(args.trace, "--trace")
+    check_output_file(args.plot, "--plot")
     robot_plot = None
     if args.plot_robot:
         try:
@@ -94,6 +114,8 @@ def run(args: argparse.Namespace) -> int:
         if not 0 <= robot_plot[0] < args.robots:
             raise InputError(f"--plot-robot: robot must be in 0..{args.robots - 1}, "
                              f"got {robot_plot[0]}")
+        check_output_file(robot_plot[1], "--plot-robot")
+    _warn_if_collisions_not_guaranteed(params)
     world = World.build(search_map, params, robots=args.robots,
                         acc=_accessibility(search_map, params, args))
     if not world.starts_generated and args.robots > len(world.starts):

@@ -74,7 +74,11 @@ def loads_geojson(text: str, *, source: str = "<string>") -> SearchMap:
     starts: list[tuple[float, float]] = []
     targets: list[tuple[float, float]] = []
     for k, feat in enumerate(feats):
-        props = (feat or {}).get("properties") or {}
+        if not isinstance(feat, dict):
+            raise MapError(f"{source}: feature {k}: expected a GeoJSON Feature object")
+        props = feat.get("properties") or {}
+        if not isinstance(props, dict):
+            raise MapError(f"{source}: feature {k}: 'properties' must be an object")
         label = props.get("name") or f"feature {k}"
         where = f"{source}: feature {k}" + (f" ({props['name']})" if props.get("name") else "")
         role = props.get("role")
@@ -106,6 +110,8 @@ def loads_geojson(text: str, *, source: str = "<string>") -> SearchMap:
                 obstacles.append(part)
                 names.append(f"{label}" if len(parts) == 1 else f"{label} part {n}")
         else:
+            if geom.is_empty:
+                raise MapError(f"{where}: empty {role} point")
             if geom.geom_type == "Point":
                 pts = [(geom.x, geom.y)]
             elif geom.geom_type == "MultiPoint":
@@ -117,11 +123,21 @@ def loads_geojson(text: str, *, source: str = "<string>") -> SearchMap:
     if area is None:
         raise MapError(f"{source}: no feature with properties.role = 'area'")
     grid = meta.get("grid") or {}
+    if not isinstance(grid, dict):
+        raise MapError(f"{source}: trisearch.grid must be an object")
     origin = grid.get("origin")
     if origin is not None:
+        if not isinstance(origin, list) or len(origin) != 2:
+            raise MapError(f"{source}: trisearch.grid.origin must be [x, y], got {origin!r}")
         _check_coords(origin, f"{source}: trisearch.grid.origin")
         origin = (float(origin[0]), float(origin[1]))
-    orientation = math.radians(float(grid.get("orientation_deg", 0.0)))
+    try:
+        orientation = math.radians(float(grid.get("orientation_deg", 0.0)))
+    except (TypeError, ValueError):
+        raise MapError(f"{source}: trisearch.grid.orientation_deg must be a number, got "
+                       f"{grid.get('orientation_deg')!r}") from None
+    if not math.isfinite(orientation):
+        raise MapError(f"{source}: trisearch.grid.orientation_deg must be finite")
     m = SearchMap(
         area=area,
         obstacles=tuple(obstacles),

@@ -76,6 +76,8 @@ def loads_wkt(text: str, *, source: str = "<string>") -> SearchMap:
                 obstacles.append(p)
                 names.append(f"obstacle on line {n}")
         else:
+            if geom.is_empty:
+                raise MapError(f"{where}: empty {role} point")
             if geom.geom_type == "Point":
                 pts = [(geom.x, geom.y)]
             elif geom.geom_type == "MultiPoint":

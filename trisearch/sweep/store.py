@@ -50,7 +50,7 @@ class SweepStore:
     """An SQLite database of runs, pinned to (map hash, params hash, code version)."""
 
     def __init__(self, path: str | Path, *, map_name: str, map_hash: str, params_hash: str,
-                 code_version: str) -> None:
+                 code_version: str, max_loops: int | None = None) -> None:
         self.path = Path(path)
         if self.path.parent and not self.path.parent.exists():
             raise StoreError(f"--db {self.path}: directory {self.path.parent} does not exist")
@@ -58,11 +58,13 @@ class SweepStore:
             self.conn = sqlite3.connect(self.path, timeout=60, isolation_level=None)
             self.conn.execute("PRAGMA journal_mode=WAL")
             self.conn.execute("PRAGMA synchronous=FULL")
-            self._init(map_name, map_hash, params_hash, code_version)
+            self._init(map_name, map_hash, params_hash, code_version,
+                       "none" if max_loops is None else str(max_loops))
         except sqlite3.DatabaseError as exc:
             raise StoreError(f"--db {self.path}: not a usable SQLite database ({exc})") from None
 
-    def _init(self, map_name: str, map_hash: str, params_hash: str, code_version: str) -> None:
+    def _init(self, map_name: str, map_hash: str, params_hash: str, code_version: str,
+              max_loops: str = "none") -> None:
         c = self.conn
         c.execute("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)")
         c.execute(
@@ -75,18 +77,20 @@ class SweepStore:
             " coverage REAL NOT NULL, terminated INTEGER NOT NULL, wall_time REAL NOT NULL,"
             " PRIMARY KEY (algorithm, robots, situation, run_index))")
         want = {"schema_version": SCHEMA_VERSION, "map": map_name, "map_hash": map_hash,
-                "params_hash": params_hash, "code_version": code_version}
+                "params_hash": params_hash, "code_version": code_version, "max_loops": max_loops}
         have = dict(c.execute("SELECT key, value FROM meta").fetchall())
         if not have:
             c.execute("BEGIN IMMEDIATE")
             c.executemany("INSERT OR IGNORE INTO meta VALUES (?, ?)", sorted(want.items()))
             c.execute("COMMIT")
             have = dict(c.execute("SELECT key, value FROM meta").fetchall())
+        have.setdefault("max_loops", "none")  # databases written before the cap was pinned
         for key, value in want.items():
             if have.get(key) != value:
                 what = {"schema_version": "database schema", "map": "map",
                         "map_hash": "map geometry", "params_hash": "parameters",
-                        "code_version": "trisearch version"}[key]
+                        "code_version": "trisearch version",
+                        "max_loops": "loop cap (--max-loops)"}[key]
                 raise StoreError(
                     f"--db {self.path} holds runs of another {what} ({key} "
                     f"{have.get(key)!r}, this sweep {value!r}); nothing was changed: use "

@@ -38,13 +38,16 @@ def run_sweep(search_map: SearchMap, params: Params, *, algorithms: list[str],
     """Run every planned run not yet in ``db`` and return all of the sweep's rows."""
     from trisearch.algorithm.world import World
 
+    if max_loops is not None and (isinstance(max_loops, bool) or max_loops < 1):
+        raise InputError(f"--max-loops must be >= 1, got {max_loops}")
+
     World.build(search_map, params, robots=max(robots))  # bad starts etc. fail here, early
     if search_map.starts and max(robots) > len(search_map.starts):
         raise InputError(f"--robots: {max(robots)} robots but the map has only "
                          f"{len(search_map.starts)} start places")
     mh, ph = map_hash(search_map), params_hash(params)
     store = SweepStore(db, map_name=search_map.name, map_hash=mh, params_hash=ph,
-                       code_version=__version__)
+                       code_version=__version__, max_loops=max_loops)
     try:
         specs = plan_runs(f"{mh}|{ph}", algorithms, robots, situations, runs)
         done = store.done_keys()
