@@ -77,7 +77,10 @@ def strip_report(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 @pytest.fixture(scope="module")
 def fig1_report(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    return small_report(tmp_path_factory.mktemp("fig1"), failing=False)
+    tmp = tmp_path_factory.mktemp("fig1")
+    with pytest.MonkeyPatch.context() as mp:
+        mp.chdir(tmp)  # no reports/verification.json here: the page must say there is none
+        return small_report(tmp, failing=False)
 
 
 def test_writes_html_markdown_and_images(strip_report: Path) -> None:
