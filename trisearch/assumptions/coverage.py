@@ -38,7 +38,7 @@ from trisearch.grid import SQRT3
 from trisearch.maps.model import SearchMap
 from trisearch.params import Params
 
-__all__ = ["DISC_EDGES", "check_coverage", "uncovered_region"]
+__all__ = ["DISC_EDGES", "check_coverage", "disc_polygons", "uncovered_region"]
 
 #: Edges of the polygon drawn for each sensing disc.
 DISC_EDGES = 64
@@ -52,7 +52,9 @@ def _disc_template(r: float, circumscribed: bool) -> np.ndarray:
     return np.column_stack([rr * np.cos(ang), rr * np.sin(ang)])
 
 
-def _discs(centres: np.ndarray, r: float, circumscribed: bool) -> np.ndarray:
+def disc_polygons(centres: np.ndarray, r: float, circumscribed: bool) -> np.ndarray:
+    """The r-discs around ``centres`` ((n, 2) array) as DISC_EDGES-gons, circumscribed about
+    the true circles or inscribed in them."""
     tpl = _disc_template(r, circumscribed)
     rings = centres[:, None, :] + tpl[None, :, :]
     rings = np.concatenate([rings, rings[:, :1, :]], axis=1)
@@ -94,7 +96,7 @@ def uncovered_region(
         rest = fs.difference(_covered_triangles(acc))
     if rest.is_empty:
         return rest
-    discs = _discs(centres, r, circumscribed)
+    discs = disc_polygons(centres, r, circumscribed)
     tree = shapely.STRtree(discs)
     near = tree.query(rest, predicate="intersects")
     if len(near) == 0:

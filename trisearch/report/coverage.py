@@ -38,6 +38,7 @@ from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 
 from trisearch.algorithm.loop import RunResult
+from trisearch.assumptions.coverage import DISC_EDGES, disc_polygons
 from trisearch.grid import TriGrid, Vertex
 from trisearch.maps.model import SearchMap
 from trisearch.params import Params
@@ -45,16 +46,10 @@ from trisearch.params import Params
 __all__ = ["DISC_EDGES", "CoverageCurve", "DiscCache", "coverage_curve", "disc_polygon",
            "first_visits", "loop_times"]
 
-#: Edges of each sensing-disc polygon (as the coverage certificate).
-DISC_EDGES = 64
-
-
-def disc_polygon(x: float, y: float, r: float, *, edges: int = DISC_EDGES) -> Polygon:
-    """The regular ``edges``-gon circumscribed about the circle of radius ``r`` at (x, y)."""
-    rr = r / math.cos(math.pi / edges)
-    ang = (np.arange(edges) + 0.5) * 2.0 * math.pi / edges
-    ring = np.column_stack([x + rr * np.cos(ang), y + rr * np.sin(ang)])
-    return Polygon(ring)
+def disc_polygon(x: float, y: float, r: float) -> Polygon:
+    """The DISC_EDGES-gon circumscribed about the circle of radius ``r`` at (x, y): the same
+    polygon as the coverage certificate's (:func:`trisearch.assumptions.coverage.disc_polygons`)."""
+    return disc_polygons(np.array([[x, y]], dtype=float), r, True)[0]
 
 
 class DiscCache:

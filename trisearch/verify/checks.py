@@ -37,13 +37,13 @@ def check_completeness(search_map: SearchMap, result: RunResult) -> list[str]:
         if result.visited != result.V_a:
             out.append(f"visited {result.visited} of {result.V_a} vertices of V_a")
         else:
-            from trisearch.verify.coverage import uncovered_by
+            # every vertex of V_a was visited, so the certificate over the visited vertices is
+            # the coverage certificate of the map (Ass. 2.4-2.8's promise)
+            from trisearch.assumptions import check_coverage
 
-            visited = set().union(*map(set, result.paths))
-            pts = [result.grid.point(v) for v in visited]
-            gap = uncovered_by(search_map, pts, r_st)
-            if gap is not None:
-                out.append(f"coverage certificate fails: {gap}")
+            cert = check_coverage(search_map, result.params)
+            if not cert.holds:
+                out.append(f"coverage certificate fails: {cert.detail}")
     return out
 
 
