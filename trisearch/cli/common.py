@@ -10,7 +10,7 @@ from trisearch.maps import BUILTIN_MAPS, SearchMap, load_builtin, load_map
 from trisearch.params import PARAM_DOCS, Params
 
 __all__ = ["add_map_arguments", "add_param_arguments", "check_output_file", "command_line",
-           "map_from_args", "params_from_args"]
+           "map_from_args", "param_flags", "params_from_args"]
 
 _FLAG_PARAMS = ("a", "r_rob", "e", "r_safe", "r_st", "r_so", "r_c", "t_c")
 
@@ -41,6 +41,19 @@ def map_from_args(args: argparse.Namespace) -> SearchMap:
     if bool(args.map) == bool(args.builtin):
         raise InputError("give exactly one of MAP or --builtin NAME")
     return load_builtin(args.builtin) if args.builtin else load_map(args.map)
+
+
+def param_flags(args: argparse.Namespace) -> list[str]:
+    """The parameter arguments given on the command line (``--config`` and per-parameter
+    flags), as arguments that reproduce them; empty when none was given."""
+    out: list[str] = []
+    if getattr(args, "config", None):
+        out += ["--config", str(args.config)]
+    for name in _FLAG_PARAMS:
+        value = getattr(args, f"param_{name}", None)
+        if value is not None:
+            out += [f"--{name.replace('_', '-')}", f"{value:g}"]
+    return out
 
 
 def params_from_args(args: argparse.Namespace) -> Params:

@@ -18,6 +18,7 @@ from trisearch.cli.common import (
     add_param_arguments,
     check_output_file,
     map_from_args,
+    param_flags,
     params_from_args,
 )
 from trisearch.errors import InputError
@@ -96,7 +97,7 @@ def run_markov(args: argparse.Namespace) -> int:
         if args.map or args.builtin:
             raise InputError("give only one of MAP, --builtin NAME or --example NAME")
         search_map, params = example(args.example)
-        params = params_from_args(args) if _any_param(args) else params
+        params = params_from_args(args) if param_flags(args) else params
     else:
         search_map, params = map_from_args(args), params_from_args(args)
     if args.max_bfs_checks is not None:
@@ -201,8 +202,3 @@ def run_markov(args: argparse.Namespace) -> int:
                  + f", total {total:.3f} s (with imports)")
     print("\n".join(lines))
     return 0 if ok else 1
-
-
-def _any_param(args: argparse.Namespace) -> bool:
-    return bool(getattr(args, "config", None)) or any(
-        v is not None for k, v in vars(args).items() if k.startswith("param_"))

@@ -11,6 +11,7 @@ from trisearch.cli.common import (
     add_map_arguments,
     add_param_arguments,
     map_from_args,
+    param_flags,
     params_from_args,
 )
 from trisearch.errors import InputError
@@ -116,16 +117,6 @@ def _map_args(args: argparse.Namespace) -> list[str]:
     return ["--builtin", args.builtin] if args.builtin else [str(args.map)]
 
 
-def _param_args(args: argparse.Namespace) -> list[str]:
-    out: list[str] = []
-    if getattr(args, "config", None):
-        out += ["--config", str(args.config)]
-    for key, v in sorted(vars(args).items()):
-        if key.startswith("param_") and v is not None:
-            out += [f"--{key[len('param_'):].replace('_', '-')}", f"{v:g}"]
-    return out
-
-
 def default_spec_dir() -> Path | None:
     """``./spec`` if present, else ``spec/`` of the checkout this package was imported from."""
     here = Path("spec")
@@ -159,7 +150,7 @@ def run(args: argparse.Namespace, *, command: str | None = None) -> int:
         verification=verification, spec_dir=spec_dir,
         markov_max_states=args.markov_max_states, markov_max_seconds=args.markov_max_seconds,
         max_vertices=args.max_vertices, max_loops=args.max_loops, progress=not args.quiet,
-        command=command, map_args=_map_args(args), param_args=_param_args(args))
+        command=command, map_args=_map_args(args), param_args=param_flags(args))
     summary = build_report(search_map, params, args.out, opts)
     ok = summary["assumptions_hold"]
     print(f"report on {search_map.name} written to {args.out}/index.html (and report.md) in "
@@ -176,5 +167,5 @@ def _rebuild_command(args: argparse.Namespace) -> str:
         parts += ["--moments", args.moments]
     if args.verification is not None:
         parts += ["--verification", str(args.verification)]
-    parts += _param_args(args)
+    parts += param_flags(args)
     return " ".join(shlex.quote(p) for p in parts)
