@@ -15,10 +15,13 @@ from trisearch.grid import Vertex
 __all__ = ["discrete_collisions"]
 
 
-def discrete_collisions(paths: Sequence[Sequence[Vertex]]) -> dict[str, int]:
+def discrete_collisions(paths: Sequence[Sequence[Vertex]], *,
+                        present: Sequence[Sequence[bool]] | None = None) -> dict[str, int]:
     """Count same-vertex pairs, edge swaps and follow moves in robot paths p_i(0..K).
 
     ``paths[i][k]`` is robot i's vertex at loop k; all paths have the same length.
+    ``present[i][k]`` False leaves robot i out of loop k (a robot that has vanished,
+    :mod:`trisearch.algorithm.faults`).
     """
     m = len(paths)
     same = swaps = follows = 0
@@ -26,15 +29,16 @@ def discrete_collisions(paths: Sequence[Sequence[Vertex]]) -> dict[str, int]:
         return {"same_vertex": 0, "swap": 0, "follow": 0, "total": 0}
     n = len(paths[0])
     for k in range(n):
+        here = [i for i in range(m) if present is None or present[i][k]]
         now = [paths[i][k] for i in range(m)]
-        same += m - len(set(now))
+        same += len(here) - len({now[i] for i in here})
         if k == 0:
             continue
         before = [paths[i][k - 1] for i in range(m)]
-        where = {}
-        for i, p in enumerate(before):
-            where.setdefault(p, []).append(i)
-        for i in range(m):
+        where: dict[Vertex, list[int]] = {}
+        for i in here:
+            where.setdefault(before[i], []).append(i)
+        for i in here:
             if now[i] == before[i]:
                 continue
             for j in where.get(now[i], ()):

@@ -209,14 +209,15 @@ def candidate_pairs(starts: np.ndarray, ends: np.ndarray, threshold: float
 
 def clearance(starts: np.ndarray, ends: np.ndarray, params: Params, *,
               t_rot: np.ndarray | None = None, t_trans: np.ndarray | None = None,
-              candidates: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
-              ) -> Clearance:
+              candidates: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+              present: np.ndarray | None = None) -> Clearance:
     """Closest approach and overlapping pair-loops over a run (module docstring).
 
     ``starts``/``ends``: (loops, robots, 2) centre positions at the start and end of every
     loop that moved; ``t_rot``/``t_trans`` as :func:`move_times` gives them (computed when
     omitted).  ``candidates`` = (loops, pair indices, bounds) of :func:`candidate_pairs`, or
-    the kernel's compiled twin of it.
+    the kernel's compiled twin of it.  ``present`` (loops, robots) bool leaves a robot out of
+    the loops where it is False (it has vanished: :mod:`trisearch.algorithm.faults`).
     """
     starts = np.asarray(starts, float)
     ends = np.asarray(ends, float)
@@ -231,6 +232,9 @@ def clearance(starts: np.ndarray, ends: np.ndarray, params: Params, *,
     ii, jj = np.triu_indices(m, 1)
     ks, ps, bs = candidates if candidates is not None else candidate_pairs(starts, ends,
                                                                            threshold)
+    if present is not None:
+        keep = present[ks, ii[ps]] & present[ks, jj[ps]]
+        ks, ps, bs = ks[keep], ps[keep], bs[keep]
     order = np.lexsort((ps, ks, bs))
     best = math.inf
     seen: list[tuple[float, int, int, int, float]] = []

@@ -47,6 +47,7 @@ from trisearch.algorithm.communication import (
     sensed_robots,
     share_maps,
 )
+from trisearch.algorithm.faults import NO_FAULTS, Faults
 from trisearch.algorithm.knowledge import Knowledge
 from trisearch.algorithm.motion import Move, loop_duration, plan_move
 from trisearch.algorithm.priority import choosing_order
@@ -69,6 +70,8 @@ STOP_REASONS = {
     "explored": "explored map complete, stop signal broadcast (eq. (3))",
     "undetectable": "every accessible vertex visited but some targets never detected",
     "max_loops": "loop cap reached",
+    "failed": "every robot has failed",
+    "deadlock": "no working robot can ever move again (a fixed point of the loop, with faults)",
 }
 
 
@@ -111,6 +114,8 @@ class LoopRecord:
     checks: tuple[int, ...] = ()
     moves: tuple[Move, ...] = ()
     duration: float = 0.0
+    failed: tuple[tuple[int, str], ...] = ()  # (robot, mode) of every failed robot (faults.py)
+    lost: int = 0  # ad-hoc messages lost in this loop (faults.py)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (vertices as [i, j] lists)."""
@@ -124,6 +129,10 @@ class LoopRecord:
             "detections": [list(d) for d in self.detections],
             "stop": self.stop,
         }
+        if self.failed:
+            d["failed"] = [[i, mode] for i, mode in self.failed]
+        if self.lost:
+            d["lost"] = self.lost
         if self.stop is None:
             d.update({
                 "choices": [list(p) for p in self.choices],
@@ -166,6 +175,8 @@ class RunResult:
     max_loops: int
     map_source: str = ""
     clearance: Clearance | None = None
+    faults: Faults = NO_FAULTS
+    fault_report: dict[str, Any] | None = None  # failures and lost messages, when faults are on
 
     @property
     def visited_fraction(self) -> float:
@@ -190,7 +201,7 @@ class RunResult:
 def run_summary(r: Any) -> dict[str, Any]:
     """The JSON of ``trisearch run --json`` for a run of either engine (a :class:`RunResult`
     or a ``trisearch.kernel.KernelResult``, which has the same attribute names)."""
-    return {
+    out = {
         "map": r.map_name, "algorithm": r.algorithm, "situation": r.situation,
         "robots": r.robots, "seed": r.seed,
         "terminated": r.terminated, "reason": r.reason,
@@ -204,6 +215,10 @@ def run_summary(r: Any) -> dict[str, Any]:
         "starts": [list(s) for s in r.starts],
         "starts_generated": r.starts_generated,
     }
+    report = getattr(r, "fault_report", None)
+    if report is not None:
+        out["faults"] = report
+    return out
 
 
 class Engine:
@@ -223,12 +238,22 @@ class Engine:
         The run's randomness: robot i's choice in loop k with n > 1 options is option
         ``draw_index(seed, k, i, n)`` of :mod:`trisearch.draws` (one draw per robot and loop,
         independent of the choosing order and of the other robots).
+    faults : Faults, optional
+        Robot failures and lost messages (:mod:`trisearch.algorithm.faults`); none by default.
     """
 
     def __init__(self, world: World, *, robots: int = 3, situation: int = 1,
                  variant: str | Variant = "s3", starts: Sequence[Vertex] | None = None,
-                 max_loops: int | None = None, seed: int = 0) -> None:
+                 max_loops: int | None = None, seed: int = 0,
+                 faults: Faults | None = None) -> None:
         starts = resolve_starts(world, robots, situation, starts)
+        self.faults = NO_FAULTS if faults is None else faults
+        self.faults.check_robots(len(starts))
+        self.down: dict[int, str] = {}  # failed robot -> mode (faults.py)
+        self.failed_at: dict[int, int] = {}  # failed robot -> loop of failure
+        self.lost = 0
+        self._signature: tuple | None = None
+        self._fixed = False  # the last loop was a fixed point (only checked with faults)
         self.world = world
         self.variant = get_variant(variant)
         self.situation = situation
@@ -254,28 +279,32 @@ class Engine:
         """Run loop k (§3.1 steps 1-7) and return its record."""
         if self.finished:
             raise RuntimeError("the search has already stopped")
-        world, params, variant = self.world, self.world.params, self.variant
+        world, params = self.world, self.world.params
         adj = world.adjacency
         k = self.loop
         rob = self.robots
         m = len(rob)
+        self._fail(k)
+        working = [i for i in range(m) if i not in self.down]
         P = [r.position for r in rob]
         xy = [world.xy[p] for p in P]
         flags = [r.flag for r in rob]
         know = [r.knowledge for r in rob]
 
         # step 1: positions and flags to communication neighbours; choosing order
-        comm = communication_neighbours(xy, params.r_c)
-        sensed = sensed_robots(xy, params.r_so)
-        for i in range(m):
-            for j in comm[i]:
+        comm, sensed = self._links(working, xy)
+        heard = self._received(k, "position", comm)
+        for i in working:
+            for j in heard[i]:
                 know[i].visit(P[j], adj)
-        order = choosing_order(flags, xy, scale=params.a)
+        sub = choosing_order([flags[i] for i in working], [xy[i] for i in working],
+                             scale=params.a)
+        order = [working[n] for n in sub]
 
         # step 2: detect targets within r_st; broadcast
         detections = []
         new: set[int] = set()
-        for i in range(m):
+        for i in working:
             for t in world.detects[P[i]]:
                 if t not in self.found and t not in new:
                     new.add(t)
@@ -283,43 +312,102 @@ class Engine:
                     self.found[t] = (k, i, P[i])
         broadcast_targets(know, new)
         stop = None
-        if self.situation == 1 and any(stop_rule_2(kn, len(world.targets)) for kn in know):
+        if not working:
+            stop = "failed"
+        elif self.situation == 1 and any(stop_rule_2(know[i], len(world.targets))
+                                         for i in working):
             stop = "targets"
 
         # step 3: share explored maps; situation II stop signal
         learnt = [0] * m
         if stop is None:
-            learnt = share_maps(know, comm, adj)
-            complete = [stop_rule_3(kn) for kn in know]
+            learnt = share_maps(know, self._received(k, "map", comm), adj)
+            complete = [stop_rule_3(know[i]) for i in working]
             if self.situation == 2 and any(complete):
                 stop = "explored"
             elif self.situation == 1 and any(complete):
                 stop = "undetectable"
+        if stop is None and self._fixed:
+            stop = "deadlock"
         if stop is None and k >= self.max_loops:
             stop = "max_loops"
         base = dict(loop=k, positions=tuple(P), flags=tuple(flags), order=tuple(order),
                     comm=tuple(tuple(c) for c in comm), learnt=tuple(learnt),
-                    detections=tuple(detections))
+                    detections=tuple(detections),
+                    failed=tuple(sorted(self.down.items())))
         if stop is not None:
             self.finished = True
             self.stop = stop
-            rec = LoopRecord(stop=stop, **base)
+            rec = LoopRecord(stop=stop, lost=self._lost_now(), **base)
             self.records.append(rec)
             return rec
 
-        # steps 4-6: choose in priority order
+        chosen, choices = self._choose(k, order, P, comm, heard, sensed, chooser)
+        return self._move(chosen, choices, xy, base)
+
+    def _fail(self, k: int) -> None:
+        """Robots failing at the start of loop k (faults.py) join ``self.down``."""
+        if not self.faults.active:
+            return
+        for i in range(len(self.robots)):
+            if i not in self.down:
+                mode = self.faults.failing(self.seed, k, i)
+                if mode is not None:
+                    self.down[i] = mode
+                    self.failed_at[i] = k
+
+    def _links(self, working: list[int], xy: list) -> tuple[list[list[int]], list[list[int]]]:
+        """N_c,i(k) among working robots, and the robots each working robot senses (working
+        ones and failed ones that stay as obstacles); failed robots have neither."""
+        m = len(self.robots)
+        if len(working) == m:
+            return communication_neighbours(xy, self.world.params.r_c), \
+                sensed_robots(xy, self.world.params.r_so)
+        comm: list[list[int]] = [[] for _ in range(m)]
+        sensed: list[list[int]] = [[] for _ in range(m)]
+        sub = communication_neighbours([xy[i] for i in working], self.world.params.r_c)
+        for n, i in enumerate(working):
+            comm[i] = [working[j] for j in sub[n]]
+        present = [i for i in range(m) if self.down.get(i) != "vanish"]
+        seen = sensed_robots([xy[i] for i in present], self.world.params.r_so)
+        for n, i in enumerate(present):
+            if i not in self.down:
+                sensed[i] = [present[j] for j in seen[n]]
+        return comm, sensed
+
+    def _received(self, k: int, kind: str, comm: list[list[int]]) -> list[list[int]]:
+        """The neighbours whose ``kind`` message reached each robot (all, without loss)."""
+        if self.faults.message_loss <= 0:
+            return comm
+        got = self.faults.received(self.seed, k, kind, comm)
+        self.lost += sum(len(a) - len(b) for a, b in zip(comm, got, strict=True))
+        return got
+
+    def _lost_now(self) -> int:
+        """Messages lost since the last call (this loop's count)."""
+        n, self.lost = self.lost, 0
+        return n
+
+    def _choose(self, k: int, order: list[int], P: list[Vertex], comm: list[list[int]],
+                heard: list[list[int]], sensed: list[list[int]], chooser: Chooser | None
+                ) -> tuple[dict[int, Vertex], list[Choice | None]]:
+        """Steps 4-6 in choosing order: N_s,i(k), eq. (1), the choice sent to neighbours."""
+        world, params, variant = self.world, self.world.params, self.variant
+        adj = world.adjacency
+        rob = self.robots
         pick = chooser or self.sample
+        told = self._received(k, "choice", comm)
         chosen: dict[int, Vertex] = {}
-        choices: list[Choice | None] = [None] * m
+        choices: list[Choice | None] = [None] * len(rob)
         for i in order:
             r = rob[i]
             occupied = {P[j] for j in sensed[i]}
             if variant.ordered:
-                taken = {chosen[j] for j in comm[i] if j in chosen}
-                points = tuple(chosen.get(j, P[j]) for j in comm[i])
+                taken = {chosen[j] for j in told[i] if j in chosen}
+                points = self._repulsion_points(i, P, comm, heard, told, chosen)
             else:
                 taken = set()
-                points = tuple(P[j] for j in comm[i])
+                points = tuple(P[j] for j in heard[i])
             free = sensing_neighbours(P[i], adj, occupied, taken)
             view = ChoiceView(position=P[i], free=free, visited=r.knowledge.visited,
                               adjacency=adj, repulsion_points=points, flag=r.flag,
@@ -334,13 +422,33 @@ class Engine:
             chosen[i] = v
             choices[i] = c
             r.flag, r.route, r.progress = c.flag, route, c.progress
+        for i in self.down:
+            chosen[i] = P[i]
+        return chosen, choices
 
-        # step 7: move, all at once
-        moves = []
-        for i in range(m):
-            r = rob[i]
-            mv = plan_move(xy[i], world.xy[chosen[i]], r.heading, params)
-            moves.append(mv)
+    def _repulsion_points(self, i: int, P: list[Vertex], comm: list[list[int]],
+                          heard: list[list[int]], told: list[list[int]],
+                          chosen: dict[int, Vertex]) -> tuple[Vertex, ...]:
+        """Where robot i believes its communication neighbours will be: the choice a
+        neighbour sent, else its position (when that message arrived)."""
+        if heard is comm and told is comm:
+            return tuple(chosen.get(j, P[j]) for j in comm[i])
+        out = []
+        for j in comm[i]:
+            if j in chosen and j in told[i]:
+                out.append(chosen[j])
+            elif j in heard[i]:
+                out.append(P[j])
+        return tuple(out)
+
+    def _move(self, chosen: dict[int, Vertex], choices: list[Choice | None], xy: list,
+              base: dict[str, Any]) -> LoopRecord:
+        """Step 7: all robots move at once (failed ones stand still); the loop's record."""
+        world, params, adj = self.world, self.world.params, self.world.adjacency
+        rob = self.robots
+        m = len(rob)
+        moves = [plan_move(xy[i], world.xy[chosen[i]], rob[i].heading, params)
+                 for i in range(m)]
         duration = loop_duration(moves, params.t_c)
         for i in range(m):
             r = rob[i]
@@ -354,13 +462,32 @@ class Engine:
         self.loop += 1
         rec = LoopRecord(
             choices=tuple(chosen[i] for i in range(m)),
-            supports=tuple(c.support for c in choices if c is not None),
-            branches=tuple(c.branch for c in choices if c is not None),
+            supports=tuple(c.support if c is not None else () for c in choices),
+            branches=tuple(c.branch if c is not None else "failed" for c in choices),
             routes=tuple(r.route for r in rob),
-            checks=tuple(c.checks for c in choices if c is not None),
-            moves=tuple(moves), duration=duration, **base)
+            checks=tuple(c.checks if c is not None else 0 for c in choices),
+            moves=tuple(moves), duration=duration, lost=self._lost_now(), **base)
         self.records.append(rec)
+        self._check_fixed_point(rec)
         return rec
+
+    def _check_fixed_point(self, rec: LoopRecord) -> None:
+        """With faults only: the loop is a *fixed point* when the whole state (positions,
+        flags, routes, BFS progress, explored maps and known targets, which only grow) is the
+        state after the loop before, every working robot's choice was forced (one option) and
+        nothing random is left (no fail rate, no message loss, no failure to come).  The next
+        loop is then this one again, forever; the search stops as ``deadlock`` instead of
+        running to the loop cap (a run without faults never does this: the kernel has no
+        such rule)."""
+        f = self.faults
+        if not f.active or f.fail_rate > 0 or f.message_loss > 0 \
+                or any(x.loop > rec.loop for x in f.failures):
+            return
+        sig = tuple((r.position, r.flag, r.route, len(r.knowledge.visited),
+                     len(r.knowledge.targets), _progress_key(r.progress)) for r in self.robots)
+        forced = all(len(s) <= 1 for s in rec.supports)
+        self._fixed = forced and sig == self._signature
+        self._signature = sig
 
     def run(self, chooser: Chooser | None = None) -> RunResult:
         """Step until the search stops (or the loop cap), then summarise."""
@@ -379,7 +506,34 @@ class Engine:
         ends = np.array([[mv.end for mv in ms] for ms in moved])
         t_rot = np.array([[mv.t_rot for mv in ms] for ms in moved])
         t_trans = np.array([[mv.t_trans for mv in ms] for ms in moved])
-        return clearance(starts, ends, self.world.params, t_rot=t_rot, t_trans=t_trans)
+        present = None
+        if any(mode == "vanish" for mode in self.down.values()):
+            present = np.array([[i not in dict(rec.failed) or dict(rec.failed)[i] != "vanish"
+                                 for i in range(m)]
+                                for rec in self.records if rec.stop is None and rec.moves])
+        return clearance(starts, ends, self.world.params, t_rot=t_rot, t_trans=t_trans,
+                         present=present)
+
+    def presence(self) -> list[list[bool]] | None:
+        """``present[i][k]``: robot i is in the world at loop k (False once it has vanished);
+        None when no robot vanished."""
+        gone = {i: k for i, k in self.failed_at.items() if self.down[i] == "vanish"}
+        if not gone:
+            return None
+        n = len(self.robots[0].path)
+        return [[k < gone.get(i, n) for k in range(n)] for i in range(len(self.robots))]
+
+    def fault_report(self) -> dict[str, Any] | None:
+        """What failed and what was lost (the ``faults`` member of the summary), or None
+        when the run had no faults."""
+        if not self.faults.active:
+            return None
+        return {
+            "model": self.faults.to_dict(),
+            "failed": [[i, self.failed_at[i], self.down[i]] for i in sorted(self.down)],
+            "working_at_end": len(self.robots) - len(self.down),
+            "messages_lost": sum(rec.lost for rec in self.records),
+        }
 
     def result(self) -> RunResult:
         """The :class:`RunResult` so far."""
@@ -395,7 +549,7 @@ class Engine:
                           "distance_m": round(float(np.hypot(tx - vx, ty - vy)), 6)})
         stop = self.stop or "running"
         clear = self.clearance()
-        discrete = discrete_collisions(paths)
+        discrete = discrete_collisions(paths, present=self.presence())
         collisions = {"same_vertex": discrete["same_vertex"], "swap": discrete["swap"],
                       "follow": discrete["follow"], "overlap": clear.overlaps,
                       "total": discrete["total"] + clear.overlaps}
@@ -409,19 +563,29 @@ class Engine:
             distances=[r.distance for r in self.robots],
             starts=[r.path[0] for r in self.robots], starts_generated=world.starts_generated,
             paths=paths, records=list(self.records), grid=world.grid, params=world.params,
-            variant=self.variant, max_loops=self.max_loops, map_source=world.map_source)
+            variant=self.variant, max_loops=self.max_loops, map_source=world.map_source,
+            faults=self.faults, fault_report=self.fault_report())
+
+
+def _progress_key(p: BfsProgress | None) -> tuple | None:
+    """What identifies a BFS in progress from one loop to the next (its check count grows
+    whenever it advances)."""
+    if p is None:
+        return None
+    return (p.origin, p.checks, len(p.queue), p.found)
 
 
 def simulate(search_map: SearchMap | None, params: Params | None = None, *,
              algorithm: str | Variant = "s3", robots: int = 3, situation: int = 1,
              seed: int = 0, max_loops: int | None = None,
-             world: World | None = None) -> RunResult:
+             world: World | None = None, faults: Faults | None = None) -> RunResult:
     """Run one search (§3) and return its result.
 
     ``seed`` is the run's only randomness (the draw scheme of :mod:`trisearch.draws`): the same
     seed gives the same run.  Pass a prebuilt ``world`` (from :meth:`World.build`) to skip the
     geometry; then ``search_map`` may be ``None`` and the world's parameters are used
-    (``params``, if given, must equal them).
+    (``params``, if given, must equal them).  ``faults``: robot failures and lost messages
+    (:mod:`trisearch.algorithm.faults`), none by default.
 
     >>> from trisearch.maps import load_builtin
     >>> r = simulate(load_builtin("paper-fig1"), robots=3, seed=1)
@@ -437,5 +601,5 @@ def simulate(search_map: SearchMap | None, params: Params | None = None, *,
     elif params is not None and params != world.params:
         raise InputError("simulate: params differ from the prebuilt world's parameters")
     engine = Engine(world, robots=robots, situation=situation, variant=algorithm,
-                    max_loops=max_loops, seed=seed)
+                    max_loops=max_loops, seed=seed, faults=faults)
     return engine.run()

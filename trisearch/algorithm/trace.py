@@ -5,7 +5,10 @@ Line 1 is a header (map, parameters, variant, robots, situation, seed, cap, star
 neighbours N_c (the position/flag/map/choice messages go along these links), vertices learnt
 from shared maps, detections (broadcast), the stop reason, and, when the robots moved, the
 choices p(k+1), their supports (eq. (1)), branches, routes V_r, BFS checks and motion times;
-last a ``"result"`` line with the summary.
+last a ``"result"`` line with the summary.  A run with faults (:mod:`trisearch.algorithm.faults`)
+has a ``"faults"`` member in its header (the model: failures, rate, message loss), and its loop
+lines list the failed robots (``"failed"``) and count the lost messages (``"lost"``); the draws
+of the faults are part of the draw scheme, so a replay re-draws them from the seed.
 
 :func:`replay` rebuilds the run *without* the random generator: it forces every robot to the
 recorded choice, checks the choice lies in the support eq. (1) gives in that state, checks every
@@ -22,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from trisearch.algorithm.choose import Choice
+from trisearch.algorithm.faults import Faults
 from trisearch.algorithm.loop import Engine, RunResult
 from trisearch.algorithm.variants import Variant
 from trisearch.algorithm.world import World
@@ -41,13 +45,17 @@ class ReplayError(InputError):
 
 def trace_header(result: RunResult) -> dict[str, Any]:
     """The first line of a trace."""
-    return {
+    header = {
         "type": "header", "version": TRACE_VERSION, "map": result.map_name,
         "map_source": result.map_source, "params": result.params.to_dict(),
         "variant": asdict(result.variant), "robots": result.robots,
         "situation": result.situation, "seed": result.seed, "max_loops": result.max_loops,
         "starts": [list(s) for s in result.starts],
     }
+    faults = getattr(result, "faults", None)
+    if faults is not None and faults.active:
+        header["faults"] = faults.to_dict()
+    return header
 
 
 def trace_lines(result: RunResult) -> list[str]:
@@ -133,8 +141,13 @@ def replay(trace: str | Path | Iterable[str] | Iterable[dict], *,
     robots = int(header["robots"])
     world = World.build(smap, params, robots=robots)
     starts = [tuple(s) for s in header["starts"]]
+    try:
+        faults = Faults.from_dict(header.get("faults"), source="trace header: faults")
+    except InputError as exc:
+        raise ReplayError(str(exc)) from None
     engine = Engine(world, robots=robots, situation=int(header["situation"]), variant=variant,
-                    starts=starts, max_loops=int(header["max_loops"]), seed=header.get("seed") or 0)
+                    starts=starts, max_loops=int(header["max_loops"]), seed=header.get("seed") or 0,
+                    faults=faults)
 
     if header.get("engine") == "kernel":
         return _replay_positions(engine, loops, results)

@@ -20,6 +20,12 @@ from trisearch.cli.common import (
     params_from_args,
     starts_targets_from_args,
 )
+from trisearch.cli.fault_args import (
+    add_fault_arguments,
+    faults_from_args,
+    format_faults,
+    refuse_kernel_faults,
+)
 from trisearch.errors import InputError
 from trisearch.io import atomic_path, atomic_write, check_scale
 from trisearch.params import Params
@@ -35,7 +41,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "(robot 0 is the paper's rob_1).  A map without start points (e.g. a ROS map) gets "
         "the N accessible vertices nearest the bottom-right corner of its bounding box.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog="example:\n  trisearch run --builtin paper-fig1 --robots 3 --plot routes.png")
+        epilog="examples:\n  trisearch run --builtin paper-fig1 --robots 3 --plot routes.png\n"
+        "  trisearch run --builtin paper-fig1 --situation 2 --fail 0@20:vanish --json")
     add_map_arguments(p)
     add_start_target_arguments(p)
     p.add_argument("--algorithm", default="s3", choices=sorted(VARIANTS),
@@ -60,6 +67,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--plot-zoom", metavar="XMIN,YMIN,XMAX,YMAX",
                    help="draw only this window of the map (metres) in the routes pictures")
     add_param_arguments(p)
+    add_fault_arguments(p)
     p.set_defaults(func=run)
 
 
@@ -97,6 +105,9 @@ def format_summary(r: RunResult) -> str:
                      f"discs overlap below 2 r_rob = {clear.overlap_threshold:.3f} m)")
     lines.append("distance per robot (m): " + ", ".join(f"{i}: {d:.1f}"
                                                       for i, d in enumerate(r.distances)))
+    faults = format_faults(getattr(r, "fault_report", None))
+    if faults:
+        lines.append(faults)
     return "\n".join(lines)
 
 
@@ -157,6 +168,8 @@ def run(args: argparse.Namespace) -> int:
         from trisearch.plotting.routes import parse_zoom
 
         zoom = parse_zoom(args.plot_zoom)
+    faults = faults_from_args(args, args.robots)
+    refuse_kernel_faults(faults, args.engine)
     _warn_if_collisions_not_guaranteed(params)
     _warn_if_motion_clearance_fails(params)
     if args.engine == "kernel":
@@ -168,7 +181,7 @@ def run(args: argparse.Namespace) -> int:
                          f"map has only {len(world.starts)} start places")
     result = simulate(search_map, params, algorithm=args.algorithm, robots=args.robots,
                       situation=args.situation, seed=args.seed, max_loops=args.max_loops,
-                      world=world)
+                      world=world, faults=faults)
     if args.trace:
         atomic_write(args.trace, "\n".join(trace_lines(result)) + "\n", flag="--trace")
     if args.plot or robot_plot:

@@ -27,6 +27,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from trisearch.algorithm.faults import NO_FAULTS, Faults
 from trisearch.algorithm.loop import RunResult
 from trisearch.errors import InputError
 from trisearch.maps.model import SearchMap
@@ -48,13 +49,16 @@ class Case:
     robots: int
     situation: int
     seed: int
+    faults: Faults = NO_FAULTS  # robot failures and lost messages (algorithm/faults.py)
+    max_loops: int | None = None  # the loop cap (default: the engine's)
 
     def describe(self) -> str:
         """One line: algorithm, robots, situation, seed and the start vertices' points."""
         sit = "I" if self.situation == 1 else "II"
         starts = ", ".join(f"({x:.2f}, {y:.2f})" for x, y in self.search_map.starts)
+        faults = f", faults: {self.faults.describe()}" if self.faults.active else ""
         return (f"{self.algorithm}, {self.robots} robot(s), situation {sit}, seed {self.seed}, "
-                f"starts {starts}, {len(self.search_map.targets)} target(s)")
+                f"starts {starts}, {len(self.search_map.targets)} target(s){faults}")
 
 
 class KernelRun:
@@ -101,12 +105,17 @@ def simulator(engine: str | None = None) -> Callable[..., RunResult]:
 def run_case(case: Case, *, engine: str | None = None, world: Any = None) -> RunResult:
     """Run ``case`` on ``engine`` (module doc); ``world`` is a prebuilt
     :class:`~trisearch.algorithm.World` of exactly this map and parameters, if any."""
+    extra: dict[str, Any] = {"max_loops": case.max_loops}
+    if case.faults.active:
+        if (engine or os.environ.get("TRISEARCH_ENGINE", "reference")) == "kernel":
+            engine = "reference"  # the kernel has no fault model
+        extra["faults"] = case.faults
     simulate = simulator(engine)
     if world is not None:
         return simulate(None, algorithm=case.algorithm, robots=case.robots,
-                        situation=case.situation, seed=case.seed, world=world)
+                        situation=case.situation, seed=case.seed, world=world, **extra)
     return simulate(case.search_map, case.params, algorithm=case.algorithm, robots=case.robots,
-                    situation=case.situation, seed=case.seed)
+                    situation=case.situation, seed=case.seed, **extra)
 
 
 def stall_length(result: RunResult) -> int:

@@ -17,11 +17,27 @@ __all__ = ["CHECKS", "absorption_bound", "check_absorption", "check_completeness
            "check_continuous_collisions", "check_discrete_collisions"]
 
 
+def vanished(result: RunResult) -> dict[int, int]:
+    """Robots that vanished (:mod:`trisearch.algorithm.faults`) -> the loop they vanished at;
+    from the loop on they are not in the world and no check counts them."""
+    report = getattr(result, "fault_report", None) or {}
+    return {int(i): int(k) for i, k, mode in report.get("failed", ()) if mode == "vanish"}
+
+
+def all_failed(result: RunResult) -> bool:
+    """Every robot failed (faults): no completeness is claimed for such a run."""
+    report = getattr(result, "fault_report", None)
+    return bool(report) and report["working_at_end"] == 0
+
+
 def check_completeness(search_map: SearchMap, result: RunResult) -> list[str]:
     """Theorem 3.1: situation I finds every target, each within r_st of the robot that found
     it; situation II visits every vertex of V_a and then every point of A_d is within r_st of
-    a visited vertex (the coverage certificate)."""
+    a visited vertex (the coverage certificate).  With faults it is claimed while at least one
+    robot works: a run in which every robot failed is not a failure of completeness."""
     out: list[str] = []
+    if all_failed(result):
+        return out
     if not result.terminated:
         out.append(f"did not terminate: {result.reason} after {result.loops} loops")
     r_st = result.params.r_st
@@ -54,17 +70,19 @@ def check_discrete_collisions(search_map: SearchMap, result: RunResult) -> list[
     out: list[str] = []
     paths = result.paths
     m = len(paths)
+    gone = vanished(result)
     for k in range(len(paths[0])):
+        live = [i for i in range(m) if gone.get(i, k + 1) > k]
         here = [paths[i][k] for i in range(m)]
-        if len(set(here)) < m:
-            out.append(f"loop {k}: two robots on one vertex {here}")
+        if len({here[i] for i in live}) < len(live):
+            out.append(f"loop {k}: two robots on one vertex {[here[i] for i in live]}")
         if k == 0:
             continue
         before = [paths[i][k - 1] for i in range(m)]
-        for i in range(m):
+        for i in live:
             if here[i] == before[i]:
                 continue
-            for j in range(m):
+            for j in live:
                 if j != i and here[i] == before[j]:
                     kind = "swap" if here[j] == before[i] else "enters a vertex being left"
                     out.append(f"loop {k - 1}: robot {i} {kind} by robot {j} at {here[i]}")

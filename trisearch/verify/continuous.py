@@ -75,8 +75,13 @@ def min_separation(result: RunResult, *, threshold: float | None = None,
         if rec.stop is not None or not rec.moves:
             continue
         mv = rec.moves
+        gone = {i for i, mode in getattr(rec, "failed", ()) if mode == "vanish"}
         for i in range(m):
+            if i in gone:
+                continue
             for j in range(i + 1, m):
+                if j in gone:
+                    continue
                 seg = segment_distance(mv[i].start, mv[i].end, mv[j].start, mv[j].end)
                 if seg >= thr:
                     if seg < best.lower_bound:

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from trisearch.algorithm.faults import NO_FAULTS, Faults
 from trisearch.algorithm.loop import RunResult, simulate
 from trisearch.algorithm.trace import write_trace
 from trisearch.errors import InputError
@@ -46,11 +47,14 @@ class Counterexample:
     situation: int
     seed: int
     failures: tuple[str, ...]
+    faults: Faults = NO_FAULTS
+    max_loops: int | None = None
 
     def rerun(self) -> RunResult:
-        """Run the same search again (same map, parameters, algorithm, seed)."""
+        """Run the same search again (same map, parameters, algorithm, seed, faults, cap)."""
         return simulate(self.search_map, self.params, algorithm=self.algorithm,
-                        robots=self.robots, situation=self.situation, seed=self.seed)
+                        robots=self.robots, situation=self.situation, seed=self.seed,
+                        faults=self.faults, max_loops=self.max_loops)
 
 
 def write_counterexample(root: str | Path, prop: str, search_map: SearchMap, params: Params,
@@ -62,8 +66,12 @@ def write_counterexample(root: str | Path, prop: str, search_map: SearchMap, par
     case on which the property holds (e.g. the worst case a search found)."""
     root = Path(root)
     root.mkdir(parents=True, exist_ok=True)
-    key = json.dumps([to_geojson(search_map), params.to_dict(), algorithm, result.robots,
-                      result.situation, seed], sort_keys=True, default=str)
+    faults = getattr(result, "faults", NO_FAULTS)
+    key = [to_geojson(search_map), params.to_dict(), algorithm, result.robots,
+           result.situation, seed]
+    if faults.active:
+        key += [faults.to_dict(), result.max_loops]
+    key = json.dumps(key, sort_keys=True, default=str)
     short = hashlib.sha256(key.encode()).hexdigest()[:8]
     final = root / f"{name or prop}-{short}"
     tmp = Path(tempfile.mkdtemp(prefix=f".{prop}-", dir=root))
@@ -73,6 +81,8 @@ def write_counterexample(root: str | Path, prop: str, search_map: SearchMap, par
         run = {"property": prop, "algorithm": algorithm, "robots": result.robots,
                "situation": result.situation, "seed": seed, "failures": failures,
                "loops": result.loops, "terminated": result.terminated}
+        if faults.active:
+            run.update(faults=faults.to_dict(), max_loops=result.max_loops)
         (tmp / "run.json").write_text(json.dumps(run, indent=1))
         write_trace(result, tmp / "trace.jsonl")
         _picture(search_map, result, failures, tmp / "picture.png")
@@ -171,7 +181,12 @@ def load_counterexample(directory: str | Path) -> Counterexample:
         run = json.loads((d / "run.json").read_text())
     except json.JSONDecodeError as exc:
         raise InputError(f"{d / 'run.json'}: not valid JSON ({exc.msg})") from None
+    faults = Faults.from_dict(run.get("faults"), source=f"{d / 'run.json'}: faults")
+    cap = run.get("max_loops")
+    if cap is not None and (isinstance(cap, bool) or not isinstance(cap, int)
+                            or not 1 <= cap <= 10**9):
+        raise InputError(f"{d / 'run.json'}: 'max_loops' must be an integer in [1, 10**9]")
     return Counterexample(d, run["property"], load_geojson(d / "map.geojson"),
                           Params.from_toml(d / "params.toml"), run["algorithm"],
                           int(run["robots"]), int(run["situation"]), int(run["seed"]),
-                          tuple(run.get("failures", ())))
+                          tuple(run.get("failures", ())), faults, cap)
