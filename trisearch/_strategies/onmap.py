@@ -24,6 +24,7 @@ from hypothesis.errors import InvalidArgument
 from shapely.geometry import Point
 
 from trisearch.accessibility import Accessibility, accessibility
+from trisearch.algorithm.faults import FAIL_MODES, NO_FAULTS, Faults, RobotFailure
 from trisearch.algorithm.variants import VARIANTS
 from trisearch.algorithm.world import World
 from trisearch.grid import Vertex
@@ -146,7 +147,10 @@ def runs_on(search_map: SearchMap | MapSpace, *, params: Params | None = None,
             algorithms: str | tuple[str, ...] = ("s1", "s2", "s3"),
             situations: int | tuple[int, ...] = (1, 2), starts: str = "auto",
             targets: str = "auto", n_targets: int | tuple[int, int] = (1, 3),
-            seeds: st.SearchStrategy[int] | None = None) -> st.SearchStrategy[Case]:
+            seeds: st.SearchStrategy[int] | None = None,
+            faults: Faults | st.SearchStrategy[Faults] | None = None,
+            drawn_failure: str | None = None,
+            max_loops: int | None = None) -> st.SearchStrategy[Case]:
     """Random runs on one map: a strategy of :class:`~trisearch.verify.cases.Case`.
 
     Parameters
@@ -166,6 +170,14 @@ def runs_on(search_map: SearchMap | MapSpace, *, params: Params | None = None,
         How many random targets.
     seeds : strategy of int, optional
         Default ``st.integers(0, 2**32 - 1)``.
+    faults : Faults or strategy of Faults, optional
+        Robot failures and lost messages of every case (:mod:`trisearch.algorithm.faults`;
+        default none).  A failure of robot i needs at least i + 1 robots.
+    drawn_failure : {"stay", "vanish"}, optional
+        Also draw, in every case, one robot and the loop (0 to 2 |V_a|) at which it fails in
+        this mode; shrinking goes towards robot 0 and loop 0.
+    max_loops : int, optional
+        The loop cap of every case (default: the engine's, 100 |V_a|).
 
     Examples
     --------
@@ -209,6 +221,11 @@ def runs_on(search_map: SearchMap | MapSpace, *, params: Params | None = None,
         r_hi = max(m for m in range(r_lo, r_hi + 1) if all(groups[k] for k in range(r_lo, m + 1)))
     use_map_targets = targets == "map" or (targets == "auto" and base.targets)
     seed_strategy = seeds if seeds is not None else st.integers(0, 2**32 - 1)
+    fault_strategy = _fault_strategy(faults, r_lo)
+    if drawn_failure is not None and drawn_failure not in FAIL_MODES:
+        raise InvalidArgument(f"drawn_failure={drawn_failure!r}: choose one of "
+                              f"{', '.join(FAIL_MODES)}")
+    last_loop = 2 * len(space.vertices)
 
     @st.composite
     def _case(draw: st.DrawFn) -> Case:
@@ -227,7 +244,31 @@ def runs_on(search_map: SearchMap | MapSpace, *, params: Params | None = None,
                 draw(st.sampled_from(space.vertices)), draw(st.floats(0, 2 * math.pi)),
                 draw(st.floats(0, 1))) for _ in range(k))
         case_map = base.with_(starts=tuple(start_pts), targets=tuple(target_pts))
+        fault = draw(fault_strategy)
+        if drawn_failure is not None:
+            fixed = {f.robot for f in fault.failures}
+            free = [i for i in range(m) if i not in fixed]
+            if free:
+                extra = RobotFailure(draw(st.sampled_from(free)),
+                                     draw(st.integers(0, last_loop)), drawn_failure)
+                fault = Faults(fault.failures + (extra,), fault.fail_rate, fault.rate_mode,
+                               fault.message_loss)
+        fault.check_robots(m)
         return Case(case_map, space.params, draw(st.sampled_from(algorithms)), m,
-                    draw(st.sampled_from(situations)), draw(seed_strategy))
+                    draw(st.sampled_from(situations)), draw(seed_strategy), fault, max_loops)
 
     return _case()
+
+
+def _fault_strategy(faults: Faults | st.SearchStrategy[Faults] | None,
+                    r_lo: int) -> st.SearchStrategy[Faults]:
+    """``faults`` as a strategy; a fixed one must only fail robots every case has."""
+    if faults is None:
+        return st.just(NO_FAULTS)
+    if isinstance(faults, Faults):
+        worst = max((f.robot for f in faults.failures), default=-1)
+        if worst >= r_lo:
+            raise InvalidArgument(f"a failure of robot {worst} needs at least {worst + 1} "
+                                  f"robots, but robots can be {r_lo}: raise the minimum")
+        return st.just(faults)
+    return faults

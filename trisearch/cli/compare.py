@@ -15,10 +15,11 @@ from trisearch.cli.common import (
     params_from_args,
     starts_targets_from_args,
 )
+from trisearch.cli.fault_args import add_fault_arguments, faults_from_args, refuse_kernel_faults
 from trisearch.errors import InputError
 from trisearch.io import build_dir, check_scale, install_tree, prepare_out_dir
 from trisearch.sweep.plan import parse_robot_range
-from trisearch.sweep.runner import ALGORITHMS
+from trisearch.sweep.runner import ALGORITHMS, ENGINE_ALGORITHMS
 
 __all__ = ["register", "run", "parse_algorithms"]
 
@@ -71,10 +72,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--max-loops", type=int, metavar="N",
                    help="stop a run after N loops and record it as not terminated")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
-    p.add_argument("--engine", choices=("kernel", "reference"), default="kernel",
+    p.add_argument("--engine", choices=("kernel", "reference"), default=None,
                    help="kernel (default: compiled, fast) or reference (the explicit engine); "
-                   "both give the same runs (the differential property)")
+                   "both give the same runs (the differential property); with faults the "
+                   "default is reference, the only engine that simulates them")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_fault_arguments(p)
     p.set_defaults(func=run)
 
 
@@ -102,6 +105,14 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--runs must be >= 1, got {args.runs}")
     if args.jobs < 1:
         raise InputError(f"--jobs must be >= 1, got {args.jobs}")
+    faults = faults_from_args(args, min(robots))
+    engine = args.engine or ("reference" if faults.active else "kernel")
+    refuse_kernel_faults(faults, engine)
+    if faults.active:
+        baselines = [a for a in algorithms if a not in ENGINE_ALGORITHMS]
+        if baselines:
+            raise InputError(f"faults are modelled for S1-S3 only, not for "
+                             f"{', '.join(baselines)}: give --algorithms s3,s2,s1")
     if args.out is not None:
         prepare_out_dir(args.out, flag="--out", force=args.force)
     search_map = map_from_args(args)
@@ -114,7 +125,7 @@ def run(args: argparse.Namespace) -> int:
     outcome = run_sweep(search_map, params, algorithms=algorithms, robots=robots,
                         situations=situations, runs=args.runs, db=args.db, jobs=args.jobs,
                         scheduler=args.scheduler, max_loops=args.max_loops,
-                        progress=not args.no_progress, engine=args.engine)
+                        progress=not args.no_progress, engine=engine, faults=faults)
     rows, wall, ran, planned = outcome.rows, outcome.wall_time, outcome.ran, outcome.planned
     from trisearch.sweep.analysis import cells, paper_verdicts
 
@@ -143,12 +154,16 @@ def run(args: argparse.Namespace) -> int:
                   for c in table.values()],
         "verdicts": [{"claim": v.claim, "metric": v.metric, "verdict": v.verdict,
                       "detail": v.detail} for v in verdicts],
+        "faults": faults.to_dict() if faults.active else None,
     }
     if args.json:
         print(json.dumps(summary, indent=1))
     else:
         print(f"{planned} runs ({ran} now, {planned - ran} already in "
               f"{args.db}) in {wall:.1f} s")
+        if faults.active:
+            print(f"faults in every run: {faults.describe()} (reference engine; 'unterminated' "
+                  f"counts runs that never stopped)")
         print(f"{'sit':>3} {'alg':>4} {'robots':>6} {'n':>4} {'mean loops':>11} "
               f"{'95% CI':>19} {'mean s':>10} {'collisions':>10}")
         for c in table.values():

@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from trisearch.cli.common import add_map_arguments, add_param_arguments, params_from_args
+from trisearch.cli.fault_args import add_fault_arguments, faults_from_args
 from trisearch.errors import InputError
 
 if TYPE_CHECKING:
@@ -40,6 +41,7 @@ EPILOG = """\
 examples:
   trisearch verify --builtin paper-fig1 --robots 1-4 --examples 50
   trisearch verify my_floor.geojson --robots 5 --starts map --algorithms s3 --json
+  trisearch verify my_floor.geojson --robots 2-4 --algorithms s3 --fail 0@10:vanish
   trisearch verify --profile thorough --record reports/verification.json
 """
 
@@ -73,7 +75,14 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="where counterexamples and worst cases go (default verify-out)")
     g.add_argument("--json", action="store_true", help="print the findings as JSON")
     g.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    g.add_argument("--fail-drawn", choices=("stay", "vanish"), default=None, metavar="MODE",
+                   help="in every example one robot, drawn by hypothesis, fails at a drawn "
+                   "loop in MODE (stay or vanish): the search looks for the failure that "
+                   "breaks a property")
+    g.add_argument("--max-loops", type=int, default=None, metavar="N",
+                   help="loop cap of every example (default 100 |V_a|, at least 1000)")
     add_param_arguments(p)
+    add_fault_arguments(p)
     s = p.add_argument_group("the repository's suites (no map)")
     s.add_argument("--profile", choices=["ci", "thorough"], default="ci",
                    help="hypothesis profile (default ci)")
@@ -125,6 +134,9 @@ def _on_map(args: argparse.Namespace) -> int:
         raise InputError(f"--examples must be >= 1, got {args.examples}")
     if args.seed < 0:
         raise InputError(f"--seed must be >= 0, got {args.seed}")
+    if args.max_loops is not None and args.max_loops < 1:
+        raise InputError(f"--max-loops must be >= 1, got {args.max_loops}")
+    faults = faults_from_args(args)
     if args.out.exists() and not args.out.is_dir():
         raise InputError(f"--out {args.out}: exists and is not a directory")
     space = MapSpace.of(map_from_args(args), params_from_args(args),
@@ -143,7 +155,8 @@ def _on_map(args: argparse.Namespace) -> int:
         found = verify_map(space, robots=robots, algorithms=algorithms, situations=situations,
                            starts=args.starts, targets=args.targets, examples=args.examples,
                            seed=args.seed, out=args.out, engine=args.engine,
-                           progress=progress)
+                           progress=progress, faults=faults, drawn_failure=args.fail_drawn,
+                           max_loops=args.max_loops)
     except InvalidArgument as exc:
         raise InputError(str(exc)) from None
     if tty and not args.quiet:
@@ -158,6 +171,9 @@ def _on_map(args: argparse.Namespace) -> int:
 def format_verification(found: MapVerification) -> str:
     """The human report: one line per property, then the worst cases with replay commands."""
     lines = [f"map {found.map_name}: {found.examples} example(s)"]
+    if found.faults:
+        lines.append(f"faults in every example: {found.faults} (completeness is claimed while "
+                     f"at least one robot works)")
     for p in found.properties.values():
         if p.holds:
             lines.append(f"  holds  {p.name:<27} {p.examples} example(s)")

@@ -28,6 +28,7 @@ class RunContext:
     map_hash: str
     max_loops: int | None = None
     engine: str = "kernel"  # "kernel" (compiled) or "reference": the same runs, by either
+    faults: dict[str, Any] | None = None  # Faults.to_dict() (reference engine, S1-S3 only)
 
 
 _WORLDS: dict[tuple[str, int], object] = {}
@@ -68,11 +69,12 @@ def run_spec(ctx: RunContext, spec: RunSpec) -> RunRow:
         loops, seconds, collisions = r.loops, r.search_time, r.collisions["total"]
         found, coverage, terminated = len(r.targets_found), r.visited_fraction, r.terminated
     elif spec.algorithm in ENGINE_ALGORITHMS:
+        from trisearch.algorithm.faults import Faults
         from trisearch.algorithm.loop import simulate
 
         r = simulate(None, None, algorithm=spec.algorithm, robots=spec.robots,  # type: ignore
                      situation=spec.situation, seed=spec.seed, world=world,  # type: ignore
-                     max_loops=ctx.max_loops)
+                     max_loops=ctx.max_loops, faults=Faults.from_dict(ctx.faults))
         loops, seconds, collisions = r.loops, r.search_time, r.collisions["total"]
         found, coverage, terminated = len(r.targets_found), r.visited_fraction, r.terminated
     else:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import sys
 import time
@@ -9,6 +10,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from trisearch import __version__
+from trisearch.algorithm.faults import Faults
 from trisearch.errors import InputError
 from trisearch.maps.geojson import to_geojson
 from trisearch.maps.model import SearchMap
@@ -35,11 +37,13 @@ def run_sweep(search_map: SearchMap, params: Params, *, algorithms: list[str],
               robots: list[int], situations: list[int], runs: int, db: Path, jobs: int = 1,
               scheduler: str | None = None, max_loops: int | None = None,
               progress: bool = True, desc: str = "compare",
-              engine: str = "kernel") -> SweepOutcome:
+              engine: str = "kernel", faults: Faults | None = None) -> SweepOutcome:
     """Run every planned run not yet in ``db`` and return all of the sweep's rows.
 
     ``engine`` (``kernel`` or ``reference``) gives the same rows either way (the differential
-    property); the store records which engine made the sweep."""
+    property); the store records which engine made the sweep.  ``faults`` (S1-S3 on the
+    reference engine only) are part of the store's parameter identity: rows with and without
+    faults never mix."""
     from trisearch.algorithm.world import World
 
     if max_loops is not None and (isinstance(max_loops, bool) or max_loops < 1):
@@ -50,6 +54,12 @@ def run_sweep(search_map: SearchMap, params: Params, *, algorithms: list[str],
         raise InputError(f"--robots: {max(robots)} robots but the map has only "
                          f"{len(search_map.starts)} start places")
     mh, ph = map_hash(search_map), params_hash(params)
+    fault_dict = faults.to_dict() if faults is not None and faults.active else None
+    if fault_dict is not None:
+        if engine != "reference":
+            raise InputError("faults are simulated by the reference engine only")
+        ph += "+faults-" + hashlib.sha256(json.dumps(fault_dict, sort_keys=True)
+                                          .encode()).hexdigest()[:12]
     store = SweepStore(db, map_name=search_map.name, map_hash=mh, params_hash=ph,
                        code_version=__version__, max_loops=max_loops)
     try:
@@ -57,7 +67,7 @@ def run_sweep(search_map: SearchMap, params: Params, *, algorithms: list[str],
         done = store.done_keys()
         todo = [s for s in specs if s.key not in done]
         ctx = RunContext(json.dumps(to_geojson(search_map)), params.to_dict(), mh, max_loops,
-                         engine)
+                         engine, fault_dict)
         store.record_engine(engine)
         bar = None
         if progress and todo:

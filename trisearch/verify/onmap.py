@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from trisearch.algorithm.faults import Faults
 from trisearch.algorithm.loop import RunResult
 from trisearch.verify.cases import Case, case_metrics, run_case
 from trisearch.verify.checks import CHECKS, absorption_bound
@@ -73,6 +74,7 @@ class MapVerification:
     worst: dict[str, WorstCase]
     bound: int = 0  # the absorption bound at the largest robot count seen
     max_loops_cap: int = 0
+    faults: str = ""  # the fault model of every example (Faults.describe), "" without faults
 
     @property
     def passed(self) -> bool:
@@ -91,6 +93,7 @@ class MapVerification:
                        "replay": f"trisearch replay {w.directory}" if w.directory else None}
                       for w in self.worst.values()],
             "absorption_bound": self.bound, "loop_cap": self.max_loops_cap,
+            "faults": self.faults or None,
         }
 
 
@@ -117,6 +120,7 @@ class _Search:
         self.worst: dict[str, tuple[float, Case, RunResult]] = {}
         self.examples = 0
         self.failing: tuple[str, Case, RunResult, list[str]] | None = None
+        self.failed_all: dict[str, list[str]] = {}  # every property the failing case breaks
         self.written: Path | None = None
         self.bound = 0
         self.cap = 0
@@ -147,6 +151,7 @@ class _Search:
         if failed:
             name = next(iter(failed))
             self.failing = (name, case, result, failed[name])
+            self.failed_all = failed
             self._write_failure()
             raise AssertionError(f"{name} fails: " + "; ".join(failed[name]))
 
@@ -169,12 +174,16 @@ def verify_map(space: Any, *, robots: tuple[int, int] = (1, 4),
                targets: str = "auto", examples: int = 50, seed: int = 0,
                out: str | Path = "verify-out", engine: str | None = None,
                progress: Callable[[str], None] | None = None,
-               write_worst: bool = True) -> MapVerification:
+               write_worst: bool = True, faults: Faults | None = None,
+               drawn_failure: str | None = None,
+               max_loops: int | None = None) -> MapVerification:
     """Verify the properties on ``space`` (a :class:`~trisearch.strategies.MapSpace`).
 
     Examples are drawn by :func:`~trisearch.strategies.runs_on`; the search is reproducible
     from ``seed``.  Failures and (with ``write_worst``) the worst cases are written under
-    ``out``.  See the module docstring.
+    ``out``.  ``faults`` (every case's robot failures and lost messages), ``drawn_failure``
+    (one robot per case fails at a drawn loop in this mode) and ``max_loops`` go to
+    :func:`~trisearch.strategies.runs_on`.  See the module docstring.
     """
     from hypothesis import HealthCheck, Phase, given, settings
     from hypothesis import seed as hseed
@@ -184,7 +193,8 @@ def verify_map(space: Any, *, robots: tuple[int, int] = (1, 4),
     out = Path(out)
     search = _Search(out, engine, progress or (lambda s: None))
     strategy = runs_on(space, robots=robots, algorithms=algorithms, situations=situations,
-                       starts=starts, targets=targets)
+                       starts=starts, targets=targets, faults=faults,
+                       drawn_failure=drawn_failure, max_loops=max_loops)
 
     @hseed(seed)
     @settings(max_examples=examples, database=None, deadline=None, derandomize=False,
@@ -200,9 +210,9 @@ def verify_map(space: Any, *, robots: tuple[int, int] = (1, 4),
         pass
     props = search.props
     if search.failing is not None:
-        name, _, _, failures = search.failing
-        props[name].failures = failures
-        props[name].counterexample = str(search.written) if search.written else None
+        for name, failures in search.failed_all.items():  # the shrunk case breaks all these
+            props[name].failures = failures
+            props[name].counterexample = str(search.written) if search.written else None
     worst: dict[str, WorstCase] = {}
     for label, (value, case, result) in search.worst.items():
         metric, _, prop = WORST[label]
@@ -211,7 +221,16 @@ def verify_map(space: Any, *, robots: tuple[int, int] = (1, 4),
             directory = str(_write_worst(out / "worst", label, prop, case, result))
         worst[label] = WorstCase(label, metric, value, case, directory)
     return MapVerification(space.search_map.name, search.examples, props, worst, search.bound,
-                           search.cap)
+                           search.cap, _fault_text(faults, drawn_failure))
+
+
+def _fault_text(faults: Faults | None, drawn: str | None) -> str:
+    """The fault model of a verification in words ("" without faults)."""
+    parts = [faults.describe()] if faults is not None and faults.active else []
+    if drawn:
+        parts.append(f"one drawn robot {'stays' if drawn == 'stay' else 'vanishes'} at a "
+                     f"drawn loop")
+    return "; ".join(parts)
 
 
 def _with_records(case: Case, result: RunResult) -> RunResult:
