@@ -10,6 +10,7 @@ import os
 import shutil
 from pathlib import Path
 
+from trisearch.algorithm.faults import Faults
 from trisearch.algorithm.loop import RunResult, simulate
 from trisearch.strategies import Environment
 from trisearch.verify.cases import simulator
@@ -34,8 +35,12 @@ def report_root() -> Path:
 
 
 def run_env(env: Environment, algorithm: str, situation: int, seed: int,
-            max_loops: int | None = None) -> RunResult:
-    """One run on the engine named by ``$TRISEARCH_ENGINE`` (default: the reference)."""
+            max_loops: int | None = None, faults: Faults | None = None) -> RunResult:
+    """One run on the engine named by ``$TRISEARCH_ENGINE`` (default: the reference; runs with
+    faults always on the reference, the only engine that simulates them)."""
+    if faults is not None and faults.active:
+        return simulate(env.search_map, env.params, algorithm=algorithm, robots=env.robots,
+                        situation=situation, seed=seed, max_loops=max_loops, faults=faults)
     run = simulate if not os.environ.get("TRISEARCH_ENGINE") else simulator()
     return run(env.search_map, env.params, algorithm=algorithm, robots=env.robots,
                situation=situation, seed=seed, max_loops=max_loops)
@@ -43,11 +48,12 @@ def run_env(env: Environment, algorithm: str, situation: int, seed: int,
 
 def check_property(prop: str, env: Environment, algorithm: str, situation: int, seed: int, *,
                    root: Path | None = None, max_loops: int | None = None,
-                   result: RunResult | None = None) -> RunResult:
+                   result: RunResult | None = None, faults: Faults | None = None
+                   ) -> RunResult:
     """Run (unless ``result`` is given) and check ``prop``; on failure write the report and
     raise AssertionError."""
     result = result if result is not None else run_env(env, algorithm, situation, seed,
-                                                       max_loops)
+                                                       max_loops, faults)
     failures = CHECKS[prop](env.search_map, result)
     if not failures:
         record_example(False)

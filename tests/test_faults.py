@@ -1,0 +1,219 @@
+"""Robot faults and lost messages (trisearch.algorithm.faults): the model, the engine, traces,
+counterexamples and the commands that take them."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from trisearch.algorithm.checks import discrete_collisions
+from trisearch.algorithm.clearance import clearance
+from trisearch.algorithm.faults import Faults, RobotFailure, parse_failure
+from trisearch.algorithm.loop import Engine, simulate
+from trisearch.algorithm.trace import ReplayError, replay, trace_lines
+from trisearch.algorithm.world import World
+from trisearch.cli.main import main
+from trisearch.errors import InputError
+from trisearch.maps import load_builtin, load_map
+from trisearch.params import Params
+from trisearch.verify.checks import check_completeness
+
+ROOT = Path(__file__).resolve().parent.parent
+CORRIDOR = ROOT / "examples" / "corridor.geojson"
+
+
+@pytest.fixture(scope="module")
+def fig1() -> World:
+    return World.build(load_builtin("paper-fig1"), Params(), robots=3)
+
+
+def test_parse_failure_forms() -> None:
+    assert parse_failure("2@10") == RobotFailure(2, 10, "stay")
+    assert parse_failure("2@10", mode="vanish") == RobotFailure(2, 10, "vanish")
+    assert parse_failure(" 0 @ 3 : vanish ") == RobotFailure(0, 3, "vanish")
+    assert str(RobotFailure(1, 4, "stay")) == "1@4:stay"
+
+
+@pytest.mark.parametrize("text", ["", "x@2", "1@", "@3", "1@2:melt", "-1@2", "1@2:stay:x",
+                                  "1" * 30 + "@2", "1@2" + "0" * 20])
+def test_bad_failures_are_refused(text: str) -> None:
+    with pytest.raises(InputError):
+        parse_failure(text)
+
+
+@pytest.mark.parametrize("kwargs", [{"fail_rate": 1.5}, {"fail_rate": float("nan")},
+                                    {"message_loss": -0.1}, {"message_loss": True},
+                                    {"rate_mode": "melt"},
+                                    {"failures": (RobotFailure(1, 2), RobotFailure(1, 5))}])
+def test_bad_fault_models_are_refused(kwargs: dict) -> None:
+    with pytest.raises(InputError):
+        Faults(**kwargs)
+
+
+def test_failure_of_a_robot_that_does_not_exist(fig1: World) -> None:
+    with pytest.raises(InputError, match="robot 5 does not exist"):
+        Engine(fig1, robots=3, faults=Faults((RobotFailure(5, 1),)))
+
+
+def test_to_dict_round_trip_and_bad_dicts() -> None:
+    f = Faults((RobotFailure(1, 4, "vanish"), RobotFailure(0, 2)), 0.01, "vanish", 0.2)
+    assert Faults.from_dict(f.to_dict()) == f
+    assert f.failures[0].robot == 0  # sorted
+    for bad in ([], {"failures": [[0, 1]]}, {"fail_rate": "x"}, {"lost": 1},
+                {"failures": [[0, 1, "melt"]]}):
+        with pytest.raises(InputError):
+            Faults.from_dict(bad)
+
+
+def test_a_failure_that_never_comes_changes_nothing(fig1: World) -> None:
+    plain = simulate(None, world=fig1, robots=3, seed=4)
+    late = simulate(None, world=fig1, robots=3, seed=4,
+                    faults=Faults((RobotFailure(0, 10**9),)))
+    assert [r.to_dict() for r in plain.records] == [r.to_dict() for r in late.records]
+    summary = late.summary()
+    assert summary.pop("faults")["failed"] == []
+    assert summary == plain.summary()
+
+
+def test_the_same_seed_gives_the_same_faulty_run(fig1: World) -> None:
+    f = Faults(fail_rate=0.005, message_loss=0.3)
+    a = simulate(None, world=fig1, robots=3, seed=9, situation=2, faults=f)
+    b = simulate(None, world=fig1, robots=3, seed=9, situation=2, faults=f)
+    assert trace_lines(a) == trace_lines(b)
+    c = simulate(None, world=fig1, robots=3, seed=10, situation=2, faults=f)
+    assert trace_lines(a) != trace_lines(c)
+
+
+def test_a_vanished_robot_is_gone_and_a_stopped_one_is_sensed(fig1: World) -> None:
+    for mode in ("vanish", "stay"):
+        e = Engine(fig1, robots=3, seed=1, faults=Faults((RobotFailure(1, 0, mode),)))
+        rec = e.step()
+        assert rec.failed == ((1, mode),)
+        assert 1 not in rec.order and all(1 not in c for c in rec.comm)
+        assert rec.comm[1] == () and rec.branches[1] == "failed"
+        assert rec.choices[1] == rec.positions[1]  # it does not move
+        p1 = rec.positions[1]
+        sensed = any(p1 in fig1.adjacency[rec.positions[i]] for i in (0, 2))
+        if mode == "stay" and sensed:  # a neighbour of the stopped robot never chooses it
+            assert all(p1 not in rec.supports[i] for i in (0, 2))
+
+
+def test_all_robots_failing_stops_the_search(fig1: World) -> None:
+    r = simulate(None, world=fig1, robots=2, seed=0,
+                 faults=Faults((RobotFailure(0, 3), RobotFailure(1, 5, "vanish"))))
+    assert not r.terminated and r.reason == "every robot has failed" and r.loops == 5
+    assert r.summary()["faults"]["working_at_end"] == 0
+    assert check_completeness(load_builtin("paper-fig1"), r) == []  # not claimed
+
+
+def test_a_fixed_point_is_a_fixed_point() -> None:
+    """S3 with a robot that stays from loop 0: the others wait forever; the stop 'deadlock'
+    is honest (stepping on changes nothing)."""
+    world = World.build(load_map(CORRIDOR), Params(), robots=2)
+    e = Engine(world, robots=2, situation=1, seed=0, faults=Faults((RobotFailure(0, 0),)))
+    r = e.run()
+    assert r.reason.startswith("no working robot can ever move again") and not r.terminated
+    before = [rob.position for rob in e.robots]
+    e.finished, e._fixed = False, False
+    for _ in range(30):
+        rec = e.step()
+        assert rec.stop in (None, "deadlock")
+        if rec.stop:
+            break
+    assert [rob.position for rob in e.robots] == before
+
+
+def test_all_messages_lost(fig1: World) -> None:
+    r = simulate(None, world=fig1, robots=3, seed=2, situation=2,
+                 faults=Faults(message_loss=1.0), max_loops=50)
+    assert all(rec.learnt == (0, 0, 0) for rec in r.records)
+    lost = r.summary()["faults"]["messages_lost"]
+    assert lost == sum(rec.lost for rec in r.records) > 0
+
+
+def test_masks_leave_vanished_robots_out() -> None:
+    paths = [[(0, 0), (1, 0), (2, 0)], [(3, 0), (2, 0), (2, 0)]]
+    assert discrete_collisions(paths)["same_vertex"] == 1
+    present = [[True, True, True], [True, True, False]]
+    assert discrete_collisions(paths, present=present)["same_vertex"] == 0
+    starts = np.array([[[0.0, 0.0], [0.1, 0.0]]])
+    ends = starts.copy()
+    assert clearance(starts, ends, Params()).overlaps == 1
+    gone = np.array([[True, False]])
+    assert clearance(starts, ends, Params(), present=gone).overlaps == 0
+
+
+def test_traces_of_faulty_runs_replay_and_tampering_is_caught(fig1: World,
+                                                              tmp_path: Path) -> None:
+    r = simulate(None, world=fig1, robots=3, seed=3, situation=2,
+                 faults=Faults((RobotFailure(2, 30, "vanish"),), message_loss=0.2))
+    lines = trace_lines(r)
+    header = json.loads(lines[0])
+    assert header["faults"]["message_loss"] == 0.2
+    smap = load_builtin("paper-fig1")
+    assert replay(lines, search_map=smap).summary() == r.summary()
+    header["faults"]["message_loss"] = 0.25
+    with pytest.raises(ReplayError):
+        replay([json.dumps(header)] + lines[1:], search_map=smap)
+    header["faults"] = {"failures": "all"}
+    with pytest.raises(ReplayError, match="faults"):
+        replay([json.dumps(header)] + lines[1:], search_map=smap)
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["run", "--builtin", "paper-fig1", "--fail", "0@1", "--engine", "kernel"],
+     "reference engine only"),
+    (["run", "--builtin", "paper-fig1", "--fail", "7@1"], "robot 7 does not exist"),
+    (["run", "--builtin", "paper-fig1", "--fail", "1@1", "--fail", "1@2"], "more than one"),
+    (["compare", "--builtin", "paper-fig1", "--fail", "0@1", "--robots", "2", "--runs", "1"],
+     "S1-S3 only"),
+    (["verify", "--builtin", "paper-fig1", "--fail", "2@1", "--robots", "1-3"],
+     "at least 3 robots"),
+])
+def test_commands_refuse_faults_they_cannot_run(argv: list[str], message: str,
+                                                capsys: pytest.CaptureFixture,
+                                                tmp_path: Path, monkeypatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_run_prints_and_reports_faults(capsys: pytest.CaptureFixture) -> None:
+    assert main(["run", "--builtin", "paper-fig1", "--situation", "2", "--fail", "0@20:vanish",
+                 "--json"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["faults"]["failed"] == [[0, 20, "vanish"]] and s["terminated"]
+
+
+def test_verify_finds_a_robot_stopped_in_the_corridor(tmp_path: Path,
+                                                      capsys: pytest.CaptureFixture) -> None:
+    """The issue's acceptance: a one-lane corridor and a robot failing in 'stays' mode: exit 1
+    and a counterexample directory that trisearch replay reproduces."""
+    out = tmp_path / "v"
+    code = main(["verify", str(CORRIDOR), "--robots", "2-3", "--algorithms", "s3",
+                 "--situation", "1", "--fail-drawn", "stay", "--examples", "20", "--out",
+                 str(out), "--quiet", "--json"])
+    assert code == 1
+    found = json.loads(capsys.readouterr().out)
+    comp = next(p for p in found["properties"] if p["property"] == "completeness")
+    assert not comp["holds"] and found["faults"]
+    d = Path(comp["counterexample"])
+    run = json.loads((d / "run.json").read_text())
+    assert run["faults"]["failures"][0][2] == "stay"
+    assert main(["replay", str(d)]) == 1
+    assert "still fails" in capsys.readouterr().out
+
+
+def test_verify_with_vanishing_robots_holds_on_the_corridor(tmp_path: Path,
+                                                            capsys: pytest.CaptureFixture
+                                                            ) -> None:
+    code = main(["verify", str(CORRIDOR), "--robots", "2-3", "--algorithms", "s3",
+                 "--fail-drawn", "vanish", "--examples", "15", "--out", str(tmp_path / "v"),
+                 "--quiet"])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert out.count("holds") == 4 and "vanishes at a drawn loop" in out
