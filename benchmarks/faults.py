@@ -1,0 +1,98 @@
+"""What faults do to the search: terminated runs, collisions and loops, per fault scenario.
+
+    python benchmarks/faults.py [--runs 50] [--jobs 2] [--max-loops 5000] [--json FILE]
+
+On the built-in paper-fig1 and on examples/corridor.geojson (every assumption holds on it), with
+3 robots, for S3 and the variant s3-replan, situations I and II, seeds 0..runs-1: no faults;
+robot 0 vanishes at loop 20; robot 0 stays at loop 20; robot 0 stays at loop 0 (before anybody
+heard where it stood); 10 % and 30 % of messages lost.  Prints, per cell, the share of runs
+that terminated (a stop rule held), how they ended otherwise, the share with a collision, and
+the mean loops of the terminated runs.  Runs on the reference engine (the only one with
+faults); the loop cap is the same for every run and printed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from collections import Counter
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from trisearch.algorithm.faults import Faults, RobotFailure  # noqa: E402
+
+SCENARIOS = {
+    "none": Faults(),
+    "robot 0 vanishes at loop 20": Faults((RobotFailure(0, 20, "vanish"),)),
+    "robot 0 stays at loop 20": Faults((RobotFailure(0, 20, "stay"),)),
+    "robot 0 stays at loop 0": Faults((RobotFailure(0, 0, "stay"),)),
+    "10 % of messages lost": Faults(message_loss=0.1),
+    "30 % of messages lost": Faults(message_loss=0.3),
+}
+MAPS = {"paper-fig1": "builtin:paper-fig1", "corridor": str(ROOT / "examples" / "corridor.geojson")}
+
+
+def _cell(job: tuple[str, str, str, int, int, int]) -> dict:
+    from trisearch.algorithm.loop import simulate
+    from trisearch.algorithm.world import World
+    from trisearch.maps import load_builtin, load_map
+    from trisearch.params import Params
+
+    map_name, scenario, algorithm, situation, runs, cap = job
+    src = MAPS[map_name]
+    smap = load_builtin(src.split(":", 1)[1]) if src.startswith("builtin:") else load_map(src)
+    world = World.build(smap, Params(), robots=3)
+    ends: Counter = Counter()
+    collided, loops = 0, []
+    for seed in range(runs):
+        r = simulate(None, world=world, robots=3, situation=situation, seed=seed,
+                     algorithm=algorithm, max_loops=cap, faults=SCENARIOS[scenario])
+        ends[r.reason] += 1
+        collided += r.collisions["total"] > 0
+        if r.terminated:
+            loops.append(r.loops)
+    return {"map": map_name, "scenario": scenario, "algorithm": algorithm,
+            "situation": situation, "runs": runs,
+            "terminated": len(loops) / runs, "ends": dict(ends),
+            "with_collision": collided / runs,
+            "mean_loops_terminated": sum(loops) / len(loops) if loops else None}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--runs", type=int, default=50)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--max-loops", type=int, default=5000)
+    ap.add_argument("--json", type=Path)
+    args = ap.parse_args(argv)
+    jobs = [(m, s, a, sit, args.runs, args.max_loops) for m in MAPS for s in SCENARIOS
+            for a in ("s3", "s3-replan") for sit in (1, 2)]
+    t0 = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+        rows = list(pool.map(_cell, jobs))
+    wall = time.perf_counter() - t0
+    print(f"{len(jobs) * args.runs} runs, 3 robots, loop cap {args.max_loops}, {wall:.0f} s")
+    print(f"{'map':<11} {'scenario':<28} {'alg':<10} sit  term%  coll%  loops  other ends")
+    for r in rows:
+        other = {k: v for k, v in r["ends"].items() if not k.startswith(("all targets",
+                                                                         "explored map"))}
+        short = ", ".join(f"{v} {k.split(' (')[0]}" for k, v in other.items())
+        ml = f"{r['mean_loops_terminated']:.0f}" if r["mean_loops_terminated"] else "-"
+        print(f"{r['map']:<11} {r['scenario']:<28} {r['algorithm']:<10} {r['situation']:>3} "
+              f"{100 * r['terminated']:>6.0f} {100 * r['with_collision']:>6.0f} {ml:>6}  {short}")
+    if args.json:
+        args.json.write_text(json.dumps({"command": "python benchmarks/faults.py "
+                                         + " ".join(argv or sys.argv[1:]),
+                                         "wall_s": round(wall, 1), "rows": rows}, indent=1)
+                             + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
