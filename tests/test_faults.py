@@ -217,3 +217,16 @@ def test_verify_with_vanishing_robots_holds_on_the_corridor(tmp_path: Path,
     out = capsys.readouterr().out
     assert code == 0, out
     assert out.count("holds") == 4 and "vanishes at a drawn loop" in out
+
+
+def test_pictures_show_a_failed_robot_as_failed(fig1: World) -> None:
+    from trisearch.plotting.movie import movie_from_result
+    from trisearch.plotting.player import KIND_CODES, player_data
+
+    smap = load_builtin("paper-fig1")
+    r = simulate(None, world=fig1, robots=3, seed=1, faults=Faults((RobotFailure(2, 5),)),
+                 max_loops=20)
+    movie = movie_from_result(r, smap)
+    kinds = [f.kinds[2] == "failed" for f in movie.loops]
+    assert kinds == [k >= 5 for k in range(len(movie.loops))]
+    assert player_data(movie, smap)["kind"][6][2] == KIND_CODES["failed"]

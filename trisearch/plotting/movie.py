@@ -40,13 +40,14 @@ __all__ = ["BRANCH_KINDS", "KIND_LABELS", "LoopFrame", "Movie", "branch_kind",
 #: Branch of eq. (1) (``trisearch.algorithm.choose.BRANCHES``) -> what the pictures draw.
 BRANCH_KINDS = {"u": "explore", "umax": "explore", "v": "visited", "v_no_route": "visited",
                 "route": "bfs", "stay": "wait", "route_incomplete": "wait",
-                "route_blocked": "wait", "no_route": "wait"}
+                "route_blocked": "wait", "no_route": "wait", "failed": "failed"}
 
 #: Legend text of each kind.
 KIND_LABELS = {"explore": "to an unvisited vertex (V_u / V_umax)",
                "visited": "to a visited vertex (V_v)", "bfs": "along a BFS route (S3, §3.2)",
                "wait": "waits (stays at p_i(k))", "other": "other branch",
-               "step": "a step (the trace records no branch)"}
+               "step": "a step (the trace records no branch)",
+               "failed": "failed (a broken robot: trisearch.algorithm.faults)"}
 
 
 def branch_kind(name: object) -> str:
@@ -182,7 +183,7 @@ def _frames(items: Sequence[dict[str, Any]], grid: TriGrid, params: Params,
         if choices is None or len(choices) != len(pos):
             break
         branches = tuple(str(b) for b in d.get("branches", ())) or ("",) * len(pos)
-        kinds = tuple("wait" if c == p else branch_kind(b)
+        kinds = tuple("failed" if b == "failed" else "wait" if c == p else branch_kind(b)
                       for p, c, b in zip(pos, choices, branches, strict=False))
         moves = _moves(grid, params, pos, choices, d.get("moves", ()), headings)
         duration = float(d.get("duration", params.t_c + max((m.duration for m in moves),

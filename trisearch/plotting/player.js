@@ -5,7 +5,7 @@ const D = JSON.parse(document.getElementById("run-data").textContent);
 const COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2",
                  "#17becf", "#bcbd22", "#d62728", "#7f7f7f"];
 const KINDS = ["to an unvisited vertex", "to a visited vertex", "BFS route", "waits", "other",
-               "a step"];
+               "a step", "failed"];
 const N = D.start.length, R = D.robots;
 const [OMEGA, ALPHA, VMAX, ACC] = D.limits;
 const canvas = document.getElementById("view"), ctx = canvas.getContext("2d");

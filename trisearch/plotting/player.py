@@ -42,7 +42,8 @@ __all__ = ["KIND_CODES", "MAX_ROBOT_LOOPS", "player_data", "player_html", "write
 #: Largest robots x loops a player holds (about 25 bytes each in the page).
 MAX_ROBOT_LOOPS = 400_000
 #: Kind of step -> the small integer stored in the page.
-KIND_CODES = {"explore": 0, "visited": 1, "bfs": 2, "wait": 3, "other": 4, "step": 5}
+KIND_CODES = {"explore": 0, "visited": 1, "bfs": 2, "wait": 3, "other": 4, "step": 5,
+              "failed": 6}
 
 
 def _rings(poly: Polygon) -> list[list[list[float]]]:

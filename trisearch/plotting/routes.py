@@ -89,7 +89,8 @@ def _steps(movie: Movie, robot: int) -> tuple[np.ndarray, np.ndarray, list[str],
         p, q = f.positions[robot], f.choices[robot]
         if p == q:
             branch = f.branches[robot] if robot < len(f.branches) else ""
-            waits["search" if branch == "route_incomplete" else "blocked"][p] += 1
+            if branch != "failed":  # a broken robot does not wait: it is gone or an obstacle
+                waits["search" if branch == "route_incomplete" else "blocked"][p] += 1
             continue
         segs.append([movie.grid.point(p), movie.grid.point(q)])
         loops.append(f.loop)
