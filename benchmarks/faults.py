@@ -2,7 +2,8 @@
 
     python benchmarks/faults.py [--runs 50] [--jobs 2] [--max-loops 5000] [--json FILE]
 
-On the built-in paper-fig1 and on examples/corridor.geojson (every assumption holds on it), with
+On the built-in maps paper-fig1 and corridor (two rooms, a one-lane corridor, every assumption
+holds on it), with
 3 robots, for S3 and the variant s3-replan, situations I and II, seeds 0..runs-1: no faults;
 robot 0 vanishes at loop 20; robot 0 stays at loop 20; robot 0 stays at loop 0 (before anybody
 heard where it stood); 10 % and 30 % of messages lost.  Prints, per cell, the share of runs
@@ -34,7 +35,7 @@ SCENARIOS = {
     "10 % of messages lost": Faults(message_loss=0.1),
     "30 % of messages lost": Faults(message_loss=0.3),
 }
-MAPS = {"paper-fig1": "builtin:paper-fig1", "corridor": str(ROOT / "examples" / "corridor.geojson")}
+MAPS = {"paper-fig1": "builtin:paper-fig1", "corridor": "builtin:corridor"}
 
 
 def _cell(job: tuple[str, str, str, int, int, int]) -> dict:

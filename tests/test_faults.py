@@ -17,12 +17,9 @@ from trisearch.algorithm.trace import ReplayError, replay, trace_lines
 from trisearch.algorithm.world import World
 from trisearch.cli.main import main
 from trisearch.errors import InputError
-from trisearch.maps import load_builtin, load_map
+from trisearch.maps import load_builtin
 from trisearch.params import Params
 from trisearch.verify.checks import check_completeness
-
-ROOT = Path(__file__).resolve().parent.parent
-CORRIDOR = ROOT / "examples" / "corridor.geojson"
 
 
 @pytest.fixture(scope="module")
@@ -112,7 +109,7 @@ def test_all_robots_failing_stops_the_search(fig1: World) -> None:
 def test_a_fixed_point_is_a_fixed_point() -> None:
     """S3 with a robot that stays from loop 0: the others wait forever; the stop 'deadlock'
     is honest (stepping on changes nothing)."""
-    world = World.build(load_map(CORRIDOR), Params(), robots=2)
+    world = World.build(load_builtin("corridor"), Params(), robots=2)
     e = Engine(world, robots=2, situation=1, seed=0, faults=Faults((RobotFailure(0, 0),)))
     r = e.run()
     assert r.reason.startswith("no working robot can ever move again") and not r.terminated
@@ -194,7 +191,7 @@ def test_verify_finds_a_robot_stopped_in_the_corridor(tmp_path: Path,
     """The issue's acceptance: a one-lane corridor and a robot failing in 'stays' mode: exit 1
     and a counterexample directory that trisearch replay reproduces."""
     out = tmp_path / "v"
-    code = main(["verify", str(CORRIDOR), "--robots", "2-3", "--algorithms", "s3",
+    code = main(["verify", "--builtin", "corridor", "--robots", "2-3", "--algorithms", "s3",
                  "--situation", "1", "--fail-drawn", "stay", "--examples", "20", "--out",
                  str(out), "--quiet", "--json"])
     assert code == 1
@@ -211,7 +208,7 @@ def test_verify_finds_a_robot_stopped_in_the_corridor(tmp_path: Path,
 def test_verify_with_vanishing_robots_holds_on_the_corridor(tmp_path: Path,
                                                             capsys: pytest.CaptureFixture
                                                             ) -> None:
-    code = main(["verify", str(CORRIDOR), "--robots", "2-3", "--algorithms", "s3",
+    code = main(["verify", "--builtin", "corridor", "--robots", "2-3", "--algorithms", "s3",
                  "--fail-drawn", "vanish", "--examples", "15", "--out", str(tmp_path / "v"),
                  "--quiet"])
     out = capsys.readouterr().out

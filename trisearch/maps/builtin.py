@@ -1,4 +1,4 @@
-"""Built-in maps, loadable by name: ``paper-fig1`` and ``tb3-sandbox``.
+"""Built-in maps, loadable by name: ``paper-fig1``, ``tb3-sandbox`` and ``corridor``.
 
 ``paper-fig1`` is a *reconstruction* of the paper's Figure 1 (the figure is only a picture):
 30 x 30 vertices of a T grid with a = 1 m, six thin walls that obey Ass. 2.4 (every passage at
@@ -90,14 +90,26 @@ def tb3_sandbox() -> SearchMap:
     )
 
 
+def corridor() -> SearchMap:
+    """Two rooms joined by a one-lane corridor (``data/corridor.geojson``; see its
+    description): every assumption holds, and a robot that stops in the corridor cuts V_a."""
+    from trisearch.maps.geojson import load_geojson
+
+    path = resources.files("trisearch.maps") / "data" / "corridor.geojson"
+    with resources.as_file(path) as p:
+        m = load_geojson(p)
+    return m.with_(name="corridor", source="builtin:corridor")
+
+
 BUILTIN_MAPS: dict[str, Callable[[], SearchMap]] = {
     "paper-fig1": paper_fig1,
     "tb3-sandbox": tb3_sandbox,
+    "corridor": corridor,
 }
 
 
 def load_builtin(name: str) -> SearchMap:
-    """Load a built-in map by name (``paper-fig1``, ``tb3-sandbox``)."""
+    """Load a built-in map by name (``paper-fig1``, ``tb3-sandbox``, ``corridor``)."""
     try:
         factory = BUILTIN_MAPS[name]
     except KeyError:
