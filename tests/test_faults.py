@@ -227,3 +227,16 @@ def test_pictures_show_a_failed_robot_as_failed(fig1: World) -> None:
     kinds = [f.kinds[2] == "failed" for f in movie.loops]
     assert kinds == [k >= 5 for k in range(len(movie.loops))]
     assert player_data(movie, smap)["kind"][6][2] == KIND_CODES["failed"]
+
+
+def test_compare_with_faults_runs_on_the_reference_and_keeps_its_own_rows(
+        tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    db = tmp_path / "c.sqlite"
+    base = ["compare", "--builtin", "corridor", "--algorithms", "s3", "--robots", "2",
+            "--runs", "3", "--situation", "2", "--db", str(db), "--no-progress", "--json"]
+    assert main(base + ["--fail", "0@0"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["faults"]["failures"] == [[0, 0, "stay"]]
+    assert s["cells"][0]["unterminated"] == 3  # S3 waits for ever on the stopped robot
+    assert main(base) == 2  # the same store without faults: refused, nothing mixed
+    assert "params_hash" in capsys.readouterr().err

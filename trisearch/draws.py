@@ -20,7 +20,8 @@ draw per robot and loop, over the options of eq. (1); the baselines use streams 
 and flight length).  Faults (:mod:`trisearch.algorithm.faults`, off by default) draw from
 streams at and above 2**32: robot i's failure in loop k from ``2**32``, the loss of its
 position, map and choice messages to robot j from ``2 * 2**32 + j``, ``3 * 2**32 + j`` and
-``4 * 2**32 + j`` -- so a run with faults draws its choices exactly as the same run without.  ``seed`` must be an integer in [0, 2**63).
+``4 * 2**32 + j`` -- so a run with faults draws its choices exactly as the same run without.
+``seed`` must be an integer in [0, 2**63).
 
 >>> draw_index(1, 0, 0, 6) == draw_index(1, 0, 0, 6)
 True

@@ -162,8 +162,11 @@ def run(args: argparse.Namespace) -> int:
         print(f"{planned} runs ({ran} now, {planned - ran} already in "
               f"{args.db}) in {wall:.1f} s")
         if faults.active:
-            print(f"faults in every run: {faults.describe()} (reference engine; 'unterminated' "
-                  f"counts runs that never stopped)")
+            stuck = ", ".join(f"{c.algorithm} {c.robots} robot(s) sit {c.situation}: "
+                              f"{c.unterminated} of {c.n}" for c in table.values()
+                              if c.unterminated)
+            print(f"faults in every run: {faults.describe()} (reference engine); runs that "
+                  f"never stopped (mean loops include them): {stuck or 'none'}")
         print(f"{'sit':>3} {'alg':>4} {'robots':>6} {'n':>4} {'mean loops':>11} "
               f"{'95% CI':>19} {'mean s':>10} {'collisions':>10}")
         for c in table.values():
