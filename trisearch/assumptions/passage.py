@@ -61,6 +61,16 @@ KAPPA = 2.0
 MIN_DETOUR = 1.0
 #: Chords of one passage: both ends within w of each other, directions within this angle.
 PASSAGE_TURN_DEG = 30.0
+#: A stretch of one ring turning by at most this much holds no facing pair (facing_chords).
+_PRUNE_TURN = 2.0 * math.acos((1.0 + 1e-6) / KAPPA)
+#: Pieces of ring queried as one: at most _PIECE_LEN x w of arc, _PIECE_TURN of turning.
+_PIECE_LEN = 0.5
+_PIECE_TURN = math.pi / 6.0
+#: Search radii tried in turn, as fractions of the reach; facing candidates tried per sample.
+_ROUNDS = tuple(2.0 ** -k for k in range(7, -1, -1))  # 1/128, 1/64, ..., 1
+_TRIES = 4
+#: Above this many holes, A_d is eroded piecewise (see _eroded).
+_ERODE_HOLES = 100
 
 
 def passage_width(params: Params) -> float:
@@ -111,8 +121,165 @@ def facing_chords(
 
     Returns ``(p, q, rings)``: the chord from sample ``p[i]`` to the facing point ``q[i]``
     (two ``(k, 2)`` arrays) and the ring numbers of both ends (``(k, 2)``), for the samples that
-    have a visible facing point within ``reach``.
+    have a visible facing point within ``reach``.  The same arrays as
+    :func:`_facing_chords_reference` (the explicit form), found with less work:
+
+    * **Pruning the sides of one bend.**  If the tangent of a stretch of ring turns by at most
+      ``theta`` in total (theta < pi), every tangent lies within theta/2 of one direction u, so
+      the chord between two of its points is at least ``cos(theta/2)`` times the way along the
+      ring between them (project the way onto u).  Two such points face each other only if
+      that way exceeds ``KAPPA`` times the chord, i.e. only if ``KAPPA cos(theta/2) < 1``: the
+      two ends of a stretch turning by at most ``2 arccos(1/KAPPA)`` (120 degrees) never face
+      each other, whatever its shape.  Nor do two points less than ``MIN_DETOUR w`` apart along
+      the ring.  The ring is cut into pieces (at most w/2 long, turning at most 30 degrees);
+      a sample and a piece of its own ring are dropped before any distance is computed when one
+      of the two ways between them along the ring turns by at most 120 degrees (less a 1e-6
+      margin for rounding) or lies wholly within ``MIN_DETOUR w`` of the sample.  A convex or
+      gently curved wall, a pixel speckle or a room corner thus costs nothing.
+    * **Nearest first.**  A sample keeps the first visible point among its ``_TRIES`` nearest
+      facing candidates; the search radius doubles through ``_ROUNDS`` x ``reach`` and a
+      sample whose answer is already decided within a radius (a visible candidate, or
+      ``_TRIES`` candidates tried) is not searched further.  Candidates are ordered by
+      distance, ties in the order of the sub-segment tree, exactly as in the explicit form.
     """
+    s = _sample_rings(rings_left_inside(fs), w / 4.0)
+    n = len(s["p"])
+    out_q, out_ring = np.zeros((n, 2)), np.full(n, -1)
+    if n == 0:
+        return np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 2), dtype=int)
+    s["turn"], s["ring_turn"] = _turning(s)
+    pieces = _pieces(s, w)
+    segs = shapely.linestrings(np.stack([s["a"], s["b"]], axis=1))
+    rank = np.empty(n, dtype=int)  # the order a query of the sub-segment tree returns them in
+    rank[shapely.STRtree(segs).query(shapely.box(*shapely.total_bounds(segs)))] = np.arange(n)
+    s["rank"], s["segs"] = rank, segs
+    shapely.prepare(fs)
+    todo = np.arange(n)
+    for k, frac in enumerate(_ROUNDS):
+        last = k == len(_ROUNDS) - 1
+        pi, q, d, qring = _candidates(fs, s, pieces, todo, reach * frac, w, final=last)
+        chosen, tried = _first_visible(fs, s["p"], pi, q, n)
+        found = todo[chosen[todo] >= 0]
+        out_q[found], out_ring[found] = q[chosen[found]], qring[chosen[found]]
+        settled = (chosen[todo] >= 0) | (tried[todo] >= _TRIES) | last
+        todo = todo[~settled]
+        if not len(todo):
+            break
+    ok = out_ring >= 0
+    return s["p"][ok], out_q[ok], np.column_stack([s["ring"][ok], out_ring[ok]])
+
+
+def _turning(s: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Absolute turning of the boundary from its ring's first sample to each sample, and each
+    ring's total (the turn at the first sample, closing the ring, is only in the total)."""
+    v = s["b"] - s["a"]
+    ang = np.arctan2(v[:, 1], v[:, 0])
+    ring = s["ring"]
+    first = np.flatnonzero(np.r_[True, ring[1:] != ring[:-1]])
+    prev = np.arange(len(ang)) - 1
+    prev[first] = np.r_[first[1:], len(ang)] - 1
+    turn = np.abs((ang - ang[prev] + math.pi) % (2.0 * math.pi) - math.pi)
+    total = np.bincount(ring, weights=turn)
+    turn[first] = 0.0
+    cum = np.cumsum(turn)
+    counts = np.diff(np.r_[first, len(ang)])
+    return cum - np.repeat(cum[first], counts), total
+
+
+def _pieces(s: dict[str, np.ndarray], w: float) -> dict[str, np.ndarray]:
+    """Runs of consecutive sub-segments of one ring (at most ``_PIECE_LEN w`` of arc and
+    ``_PIECE_TURN`` of turning each): their first and last sub-segment, ring and STRtree."""
+    ring, arc, turn = s["ring"], s["arc"], s["turn"]
+    bins = np.column_stack([np.floor(arc / (_PIECE_LEN * w)), np.floor(turn / _PIECE_TURN)])
+    new = np.r_[True, (ring[1:] != ring[:-1]) | np.any(bins[1:] != bins[:-1], axis=1)]
+    start = np.flatnonzero(new)
+    end = np.r_[start[1:], len(ring)] - 1
+    coords = np.insert(s["p"], end + 1, s["b"][end], axis=0)
+    lines = shapely.linestrings(coords, indices=np.repeat(np.arange(len(start)),
+                                                          end - start + 2))
+    return {"start": start, "end": end, "ring": ring[start], "tree": shapely.STRtree(lines)}
+
+
+def _cannot_face(s: dict[str, np.ndarray], pc: dict[str, np.ndarray], i: np.ndarray,
+                 g: np.ndarray, w: float) -> np.ndarray:
+    """True where sample ``i`` provably faces no point of piece ``g`` of its own ring (see
+    :func:`facing_chords`): a way between them turns little, or stays within MIN_DETOUR w."""
+    j0, j1 = pc["start"][g], pc["end"][g]
+    same = s["ring"][i] == pc["ring"][g]
+    tn = s["turn"]
+    direct = tn[np.maximum(i, j1)] - tn[np.minimum(i, j0)]
+    gap = np.where(i < j0, tn[j0] - tn[i], np.where(i > j1, tn[i] - tn[j1], 0.0))
+    wrap = s["ring_turn"][s["ring"][i]] - gap
+    arc, sub_len = s["arc"], np.hypot(*(s["b"] - s["a"]).T)
+    far = np.maximum(np.abs(arc[i] - arc[j0]), np.abs(arc[i] - arc[j1] - sub_len[j1]))
+    near = far < MIN_DETOUR * w * (1.0 - 1e-9)
+    return same & ((np.minimum(direct, wrap) <= _PRUNE_TURN) | near)
+
+
+def _candidates(fs: BaseGeometry, s: dict[str, np.ndarray], pc: dict[str, np.ndarray],
+                todo: np.ndarray, radius: float, w: float, *, final: bool
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Facing candidates ``(sample, q, d, ring of q)`` of the samples ``todo`` within
+    ``radius`` (less 1e-9 relative unless ``final``), sorted by sample, distance, tree order."""
+    p = s["p"]
+    ti, g = pc["tree"].query(shapely.points(p[todo]), predicate="dwithin", distance=radius)
+    i = todo[ti]
+    keep = ~_cannot_face(s, pc, i, g, w)
+    i, g = i[keep], g[keep]
+    cnt = pc["end"][g] - pc["start"][g] + 1
+    pi = np.repeat(i, cnt)
+    sj = np.repeat(pc["start"][g], cnt) + np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt,
+                                                                           cnt)
+    a, b = s["a"][sj], s["b"][sj]
+    ab = b - a
+    L2 = np.einsum("ij,ij->i", ab, ab)
+    t = np.clip(np.einsum("ij,ij->i", p[pi] - a, ab) / np.where(L2 > 0, L2, 1.0), 0.0, 1.0)
+    q = a + ab * t[:, None]
+    d = np.hypot(*(p[pi] - q).T)
+    same = s["ring"][pi] == s["ring"][sj]
+    darc = np.abs(s["arc"][pi] - (s["arc"][sj] + t * np.sqrt(L2)))
+    ring_len = s["ring_len"][s["ring"][pi]]
+    darc = np.minimum(darc, ring_len - darc)
+    facing = ~same | ((darc > KAPPA * d + 1e-9 * max(w, 1.0)) & (darc - d >= MIN_DETOUR * w))
+    cand = facing & (d <= (radius if final else radius * (1.0 - 1e-9)))
+    if final:  # at the edge of the reach, the tree's own distance decides, as in the oracle
+        edge = np.flatnonzero(cand & (d > radius * (1.0 - 1e-9)))
+        cand[edge] = shapely.dwithin(shapely.points(p[pi[edge]]), s["segs"][sj[edge]], radius)
+    for t_in in (0.5, 0.01, 0.99):  # the chord crosses A_d, it does not run along its boundary
+        idx = np.flatnonzero(cand)
+        inner = p[pi[idx]] + (q[idx] - p[pi[idx]]) * t_in
+        cand[idx] = shapely.contains_xy(fs, inner[:, 0], inner[:, 1])
+    pi, sj, q, d = pi[cand], sj[cand], q[cand], d[cand]
+    order = np.lexsort((s["rank"][sj], d, pi))
+    return pi[order], q[order], d[order], s["ring"][sj][order]
+
+
+def _first_visible(fs: BaseGeometry, p: np.ndarray, pi: np.ndarray, q: np.ndarray,
+                   n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per sample: the first of its candidates (sorted, at most ``_TRIES`` tried) whose chord
+    ``fs`` covers, or -1; and how many candidates it has."""
+    alive = np.ones(len(pi), dtype=bool)
+    done = np.zeros(n, dtype=bool)
+    best = np.full(n, -1)
+    for _ in range(_TRIES):  # the nearest facing point may be hidden; try the next few
+        idx = np.flatnonzero(alive & ~done[pi])
+        if len(idx) == 0:
+            break
+        first = idx[np.r_[True, pi[idx][1:] != pi[idx][:-1]]]
+        lines = shapely.linestrings(np.stack([p[pi[first]], q[first]], axis=1))
+        vis = shapely.covers(fs, lines)
+        done[pi[first[vis]]] = True
+        best[pi[first[vis]]] = first[vis]
+        alive[first[~vis]] = False
+    return best, np.bincount(pi, minlength=n)
+
+
+def _facing_chords_reference(
+    fs: BaseGeometry, w: float, reach: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`facing_chords` computed the explicit way: every sample against every sub-segment
+    within ``reach``, nothing pruned (quadratic on dense rings).  The oracle of the pruned form:
+    tests demand the same arrays from both."""
     h = w / 4.0
     s = _sample_rings(rings_left_inside(fs), h)
     p = s["p"]
@@ -240,11 +407,31 @@ def grid_bound_2_4(fs: BaseGeometry, params: Params, res: float | None, *,
     return a
 
 
+def _eroded(fs: BaseGeometry, r: float) -> list[BaseGeometry]:
+    """The pieces of ``fs`` eroded by a disc of radius ``r``: per component, its outer ring
+    eroded less its holes dilated (Minkowski: a disc fits in a polygon with holes iff it fits
+    in the outer ring and misses every hole).  The same set as ``fs.buffer(-r)``, built from
+    small buffers and a cascaded union: GEOS buffering a polygon with thousands of holes (a
+    speckled raster map) at once takes minutes.  With at most ``_ERODE_HOLES`` holes, GEOS
+    buffers ``fs`` at once, as it always did (the two differ by rounding, ~1e-10 m)."""
+    comps = polygons_of(fs)
+    if sum(len(c.interiors) for c in comps) <= _ERODE_HOLES:
+        return polygons_of(fs.buffer(-r, quad_segs=16))
+    out: list[BaseGeometry] = []
+    for comp in comps:
+        core = shapely.Polygon(comp.exterior).buffer(-r, quad_segs=16)
+        if len(comp.interiors) and not core.is_empty:
+            holes = shapely.buffer(shapely.polygons(list(comp.interiors)), r, quad_segs=16)
+            core = core.difference(shapely.union_all(holes))
+        out.extend(polygons_of(core))
+    return out
+
+
 def _erosion_necks(fs: BaseGeometry, w: float) -> list[tuple[BaseGeometry, str]]:
     """Places where eroding A_d by w/2 splits a component or makes it vanish."""
     out: list[tuple[BaseGeometry, str]] = []
     tiny = 1e-9 * w * w
-    eroded = [e for e in polygons_of(fs.buffer(-w / 2.0, quad_segs=16)) if e.area > tiny]
+    eroded = [e for e in _eroded(fs, w / 2.0) if e.area > tiny]
     comps = polygons_of(fs)
     owner = np.full(len(eroded), -1)
     if eroded:

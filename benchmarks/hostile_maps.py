@@ -1,0 +1,101 @@
+"""Benchmark: ``trisearch check`` on two maps that were slow (issue 14); prints time and memory.
+
+    python benchmarks/hostile_maps.py              # both maps
+    python benchmarks/hostile_maps.py circle       # one of them: circle, speckle
+
+* ``circle``: a GeoJSON disc of radius 20 m drawn as a polygon of 10 000 vertices (about 1.3 cm
+  apart, so thousands of neighbouring segments of one ring lie within a + 2 r_safe of each other).
+* ``speckle``: a 200 x 200 px ROS map_server map (PGM + YAML, 0.05 m/pixel) with 15 % of its
+  interior pixels occupied at random (seed 0): thousands of one-pixel obstacles.
+
+Each map is checked by ``trisearch check MAP --json`` in a fresh subprocess; the figures
+are the child's wall time, CPU time (user + system) and peak resident memory (``ru_maxrss`` of
+``RUSAGE_CHILDREN``, which is the child's own peak because only one child runs at a time).  The
+verdicts (which checks hold) are printed too, so a faster run that changes them shows at once.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+CIRCLE_VERTICES = 10_000
+CIRCLE_RADIUS = 20.0
+SPECKLE_PX = 200
+SPECKLE_FRACTION = 0.15
+RES = 0.05
+
+
+def circle_map(folder: Path, n: int = CIRCLE_VERTICES, radius: float = CIRCLE_RADIUS) -> Path:
+    """A GeoJSON disc drawn as a regular ``n``-gon; returns its path."""
+    t = np.linspace(0.0, 2.0 * math.pi, n, endpoint=False)
+    ring = [[radius * math.cos(a), radius * math.sin(a)] for a in t]
+    ring.append(ring[0])
+    doc = {"type": "FeatureCollection", "features": [
+        {"type": "Feature", "properties": {"role": "area"},
+         "geometry": {"type": "Polygon", "coordinates": [ring]}}]}
+    path = folder / f"circle_{n}.geojson"
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def speckle_map(folder: Path, px: int = SPECKLE_PX, fraction: float = SPECKLE_FRACTION,
+                seed: int = 0) -> Path:
+    """A ``px`` x ``px`` ROS map: free inside a one-pixel wall, ``fraction`` random speckle."""
+    rng = np.random.default_rng(seed)
+    img = np.full((px, px), 254, dtype=np.uint8)
+    img[0, :] = img[-1, :] = img[:, 0] = img[:, -1] = 0
+    inner = img[1:-1, 1:-1]
+    inner[rng.random(inner.shape) < fraction] = 0
+    Image.fromarray(img).save(folder / "speckle.pgm")
+    path = folder / "speckle.yaml"
+    path.write_text(f"image: speckle.pgm\nresolution: {RES}\norigin: [0.0, 0.0, 0.0]\n"
+                    "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    return path
+
+
+MAPS = {"circle": circle_map, "speckle": speckle_map}
+
+
+def measure(path: Path) -> dict[str, object]:
+    """Run ``trisearch check`` on ``path`` in a subprocess; wall, CPU, peak RSS, verdicts."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    proc = subprocess.run([sys.executable, "-m", "trisearch.cli.main", "check", str(path),
+                           "--json"], capture_output=True, text=True, check=False)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    if proc.returncode not in (0, 1):
+        raise SystemExit(f"check failed on {path.name}: {proc.stderr.strip()[-500:]}")
+    verdicts = {r["id"]: r["holds"] for r in json.loads(proc.stdout)}
+    return {"wall_s": wall, "cpu_s": cpu, "peak_mb": after.ru_maxrss / 1024.0,
+            "verdicts": verdicts, "exit": proc.returncode}
+
+
+def main(argv: list[str]) -> int:
+    names = argv or list(MAPS)
+    unknown = [n for n in names if n not in MAPS]
+    if unknown:
+        print(f"unknown map {unknown[0]!r}; choose from {', '.join(MAPS)}", file=sys.stderr)
+        return 2
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in names:
+            r = measure(MAPS[name](Path(tmp)))
+            bad = ",".join(k for k, v in r["verdicts"].items() if not v) or "-"  # type: ignore[union-attr]
+            print(f"{name:8} wall {r['wall_s']:6.2f} s  cpu {r['cpu_s']:6.2f} s  "
+                  f"peak {r['peak_mb']:7.1f} MB  exit {r['exit']}  violated {bad}", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
