@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import networkx as nx
 import numpy as np
 import shapely
+from shapely.geometry.base import BaseGeometry
 
 from trisearch.errors import InputError, TooLargeError
 from trisearch.grid import TriGrid, Vertex
@@ -55,6 +56,25 @@ def start_vertices(search_map: SearchMap, grid: TriGrid) -> tuple[Vertex | None,
     return tuple(grid.vertex_at(x, y, tolerance=1e-6 * grid.a) for x, y in search_map.starts)
 
 
+def _boundary_distance(boundary: BaseGeometry, geoms: np.ndarray) -> np.ndarray:
+    """``shapely.distance(boundary, geoms)``, through an STRtree of the boundary's segments.
+
+    The same numbers (GEOS takes the distance to a line as the least distance to one of its
+    segments), without measuring every geometry against every segment: a boundary of 10 000
+    vertices costs milliseconds, not seconds.
+    """
+    out = np.full(len(geoms), np.nan)
+    coords, part = shapely.get_coordinates(shapely.get_parts(boundary), return_index=True)
+    same = part[1:] == part[:-1]
+    if len(geoms) == 0 or not same.any():
+        return out
+    segs = shapely.linestrings(np.stack([coords[:-1][same], coords[1:][same]], axis=1))
+    (i, _), d = shapely.STRtree(segs).query_nearest(geoms, return_distance=True,
+                                                    all_matches=False)
+    out[i] = d
+    return out
+
+
 def accessibility(
     search_map: SearchMap,
     params: Params,
@@ -80,7 +100,7 @@ def accessibility(
     shapely.prepare(boundary)
     pts = grid.points(candidates) if candidates else np.zeros((0, 2))
     if len(candidates):
-        dist = shapely.distance(boundary, shapely.points(pts))
+        dist = _boundary_distance(boundary, shapely.points(pts))
         ok = dist >= params.r_safe - 1e-12
     else:
         ok = np.zeros(0, dtype=bool)
@@ -100,7 +120,7 @@ def accessibility(
                 pairs.append((v, w))
     if pairs:
         lines = shapely.linestrings([[pos[u], pos[w]] for u, w in pairs])
-        edge_ok = shapely.distance(boundary, lines) >= params.r_safe - 1e-12
+        edge_ok = _boundary_distance(boundary, lines) >= params.r_safe - 1e-12
     else:
         edge_ok = np.zeros(0, dtype=bool)
 

@@ -71,6 +71,8 @@ _ROUNDS = tuple(2.0 ** -k for k in range(7, -1, -1))  # 1/128, 1/64, ..., 1
 _TRIES = 4
 #: Above this many holes, A_d is eroded piecewise (see _eroded).
 _ERODE_HOLES = 100
+#: Chords whose neighbours _passages finds at once.
+_PAIR_CHUNK = 512
 
 
 def passage_width(params: Params) -> float:
@@ -336,22 +338,40 @@ def _passages(p: np.ndarray, q: np.ndarray, radius: float) -> list[np.ndarray]:
     (in either order, maximum norm) and they cross in nearly the same direction (within
     ``PASSAGE_TURN_DEG``): the chord slides along both sides of one passage.  A chord across
     the mouth of a side slot runs across the chords of the corridor it opens into, so a slot
-    and its corridor stay two passages.
+    and its corridor stay two passages.  Passages are numbered by their first chord.
+
+    The pairs are found ``_PAIR_CHUNK`` chords at a time (sorted by x, so a chunk is a strip of
+    the map) and folded into component labels at once: memory stays bounded on a speckled map,
+    where every chord has thousands of neighbours.  Links shorter than ``radius / 8`` are
+    followed first; when they already join every chord into one passage, that is the answer
+    (more links cannot split it) and the long ones are never enumerated.
     """
     n = len(p)
     if n == 0:
         return []
-    pts = np.vstack([np.hstack([p, q]), np.hstack([q, p])])
-    pairs = cKDTree(pts).query_pairs(radius, p=np.inf, output_type="ndarray")
-    i, j = pairs[:, 0] % n, pairs[:, 1] % n
+    fwd = np.hstack([p, q])
+    tree = cKDTree(np.vstack([fwd, np.hstack([q, p])]))
     u = q - p
     u /= np.maximum(np.hypot(u[:, 0], u[:, 1]), 1e-300)[:, None]
-    same_way = np.abs(np.einsum("ij,ij->i", u[i], u[j])) >= math.cos(
-        math.radians(PASSAGE_TURN_DEG))
-    i, j = i[same_way], j[same_way]
-    graph = coo_matrix((np.ones(len(i)), (i, j)), shape=(n, n))
-    k, comp = connected_components(graph, directed=False)
-    return [np.flatnonzero(comp == c) for c in range(k)]
+    cos_turn = math.cos(math.radians(PASSAGE_TURN_DEG))
+    label = np.arange(n)
+    order = np.lexsort((fwd[:, 1], fwd[:, 0]))
+    for r in (radius / 8.0, radius):  # a subset of the links first: one passage is then final
+        for chunk in np.array_split(order, -(-n // _PAIR_CHUNK)):
+            pairs = cKDTree(fwd[chunk]).sparse_distance_matrix(tree, r, p=np.inf,
+                                                               output_type="ndarray")
+            i, j = chunk[pairs["i"]], pairs["j"] % n
+            same_way = np.abs(np.einsum("ij,ij->i", u[i], u[j])) >= cos_turn
+            a, b = label[i[same_way]], label[j[same_way]]
+            graph = coo_matrix((np.ones(len(a)), (a, b)), shape=(n, n))
+            label = connected_components(graph, directed=False)[1][label]
+        if not label.any():
+            break
+    first = np.full(label.max() + 1, n)
+    np.minimum.at(first, label, np.arange(n))
+    rank = np.argsort(np.argsort(first))  # component number in the order of its first chord
+    comp = rank[label]
+    return [np.flatnonzero(comp == c) for c in range(int(comp.max()) + 1)]
 
 
 def _ring_names(fs: BaseGeometry, search_map: SearchMap) -> list[str]:
