@@ -69,7 +69,8 @@ CHECKS: tuple[Check, ...] = (
 
 
 def check_all(
-    search_map: SearchMap, params: Params, *, acc: Accessibility | None = None
+    search_map: SearchMap, params: Params, *, acc: Accessibility | None = None,
+    on_check: Callable[[str], None] | None = None,
 ) -> list[AssumptionResult]:
     """Run every check: ten results, ids ``2.1`` ... ``2.8``, ``coverage``, then our ``M.1``.
 
@@ -81,6 +82,8 @@ def check_all(
         The parameters.
     acc : Accessibility, optional
         Accessible vertices for this map and these parameters; computed once if not given.
+    on_check : callable, optional
+        Called with each check's name (``"check_2_4"`` ...) just before it runs (progress).
 
     A map that was never validated may hold invalid polygons: 2.1 reports them, and the other
     checks run on a copy repaired with ``shapely.make_valid`` (``acc`` is then recomputed).
@@ -93,6 +96,8 @@ def check_all(
     usable, groups = merged(usable)
     out = []
     for check in CHECKS:
+        if on_check is not None:
+            on_check(check.__name__)
         r = check(search_map if check is check_2_1 else usable, params, acc=acc)
         if check is check_2_1 and groups:
             r = r.with_(extra={**r.extra, "merged": [

@@ -20,6 +20,7 @@ from trisearch.cli.common import (
     params_from_args,
     starts_targets_from_args,
 )
+from trisearch.cli.progress import Progress, add_quiet_argument, show_progress
 from trisearch.errors import InputError
 from trisearch.io import check_scale
 
@@ -68,6 +69,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--max-witnesses", type=int, default=MAX_WITNESSES, metavar="N",
                    help=f"print at most N places per check (default {MAX_WITNESSES}); all are "
                    "counted and all are in --json")
+    add_quiet_argument(p)
     p.add_argument("--suggest", action="store_true",
                    help="print the largest grid size a, and the matching ranges of r_st, r_so "
                    "and r_c, for which every check holds on this map (or why none exists)")
@@ -117,15 +119,18 @@ def run(args: argparse.Namespace) -> int:
     if args.max_witnesses < 0:
         raise InputError(f"--max-witnesses must be >= 0, got {args.max_witnesses}")
     check_output_file(args.plot, "--plot", suffixes=PLOT_SUFFIXES)
-    from trisearch.assumptions import check_all  # the checker is the slow import
+    from trisearch.assumptions import CHECKS, check_all  # the checker is the slow import
 
     estimate = search_map.grid(params.a).count_vertices_in_bounds(search_map.area.bounds)
     if estimate > LARGE_MAP_VERTICES and estimate <= args.max_vertices:
         print(f"trisearch check: {search_map.name[:60]} spans about {estimate:,} grid vertices; "
               f"checking 2.1-2.8 and the coverage certificate may take a while ...",
               file=sys.stderr, flush=True)
-    acc = accessibility(search_map, params, max_vertices=args.max_vertices)
-    results = check_all(search_map, params, acc=acc)
+    with Progress(show_progress(args), desc="check", total=len(CHECKS) + 1,
+                  unit="stage") as bar:
+        bar.stage("accessibility")
+        acc = accessibility(search_map, params, max_vertices=args.max_vertices)
+        results = check_all(search_map, params, acc=acc, on_check=bar.stage)
     if args.suggest:
         from trisearch.assumptions.suggest import suggest
 

@@ -15,6 +15,7 @@ from trisearch.cli.common import (
     params_from_args,
     starts_targets_from_args,
 )
+from trisearch.cli.progress import add_quiet_argument, show_progress
 from trisearch.errors import InputError
 from trisearch.io import build_dir, check_scale, install_tree, prepare_out_dir
 from trisearch.sweep.plan import parse_robot_range
@@ -49,15 +50,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_start_target_arguments(p)
     add_param_arguments(p)
     p.add_argument("--algorithms", default="all", metavar="LIST",
-                   help="comma-separated list or 'all' (default all)")
+                   help="comma-separated list or 'all' (default all: S1-S3 and the "
+                   "baselines, as the paper's Figures 7-9)")
     p.add_argument("--robots", default="1-13", metavar="RANGE",
-                   help="robot counts: 1-13, 3, 1,3,5 (default 1-13)")
+                   help="robot counts: 1-13, 3, 1,3,5 (default 1-13, the paper's §4.2)")
     p.add_argument("--runs", type=int, default=100, metavar="N",
                    help="runs per point (default 100, as the paper)")
     p.add_argument("--situation", default="1", choices=["1", "2", "1,2"], metavar="1|2|1,2",
                    help="1: known number of targets, 2: unknown (cover everything), or 1,2 "
-                   "for both (default 1)")
-    p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes")
+                   "for both (default 1, as the paper's Figures 7 and 8)")
+    p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (1)")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run on a Dask distributed cluster at ADDRESS instead of locally")
     p.add_argument("--db", type=Path, default=Path("compare.sqlite"), metavar="FILE",
@@ -69,12 +71,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="write into an --out holding other files: only our own files are "
                    "replaced")
     p.add_argument("--max-loops", type=int, metavar="N",
-                   help="stop a run after N loops and record it as not terminated")
+                   help="stop a run after N loops and record it as not terminated (default "
+                   "100 |V_a|, at least 1000)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.add_argument("--engine", choices=("kernel", "reference"), default="kernel",
                    help="kernel (default: compiled, fast) or reference (the explicit engine); "
                    "both give the same runs (the differential property)")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_quiet_argument(p, old_spelling=True)
     p.set_defaults(func=run)
 
 
@@ -114,7 +117,7 @@ def run(args: argparse.Namespace) -> int:
     outcome = run_sweep(search_map, params, algorithms=algorithms, robots=robots,
                         situations=situations, runs=args.runs, db=args.db, jobs=args.jobs,
                         scheduler=args.scheduler, max_loops=args.max_loops,
-                        progress=not args.no_progress, engine=args.engine)
+                        progress=show_progress(args), engine=args.engine)
     rows, wall, ran, planned = outcome.rows, outcome.wall_time, outcome.ran, outcome.planned
     from trisearch.sweep.analysis import cells, paper_verdicts
 

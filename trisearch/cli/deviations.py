@@ -39,6 +39,7 @@ from trisearch.cli.common import (
     map_from_args,
     params_from_args,
 )
+from trisearch.cli.progress import Progress, add_quiet_argument, show_progress
 from trisearch.errors import InputError
 from trisearch.maps import load_builtin
 from trisearch.params import Params
@@ -81,14 +82,18 @@ def register(sub: argparse._SubParsersAction) -> None:
         epilog="example:\n  trisearch deviations --runs 100 --jobs 2")
     add_map_arguments(p)
     p.add_argument("--robots", default="3,7,13", metavar="LIST",
-                   help="comma-separated robot counts (3,7,13)")
-    p.add_argument("--situations", default="1,2", metavar="LIST", help="1, 2 or 1,2 (1,2)")
+                   help="comma-separated robot counts (3,7,13: three points of the paper's "
+                   "range 1-13)")
+    p.add_argument("--situation", "--situations", dest="situation", default="1,2",
+                   metavar="1|2|1,2", help="1, 2 or 1,2 for both (default 1,2: each deviation "
+                   "is measured under both stop rules)")
     p.add_argument("--runs", type=int, default=100, metavar="N", help="runs per cell (100)")
     p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (1)")
     p.add_argument("--out", type=Path, default=Path("reports/paper/deviations"),
                    metavar="PREFIX", help="write PREFIX.md and PREFIX.json "
                    "(reports/paper/deviations)")
     p.add_argument("--json", action="store_true", help="print the JSON instead of the table")
+    add_quiet_argument(p)
     add_param_arguments(p)
     p.set_defaults(func=run)
 
@@ -130,15 +135,22 @@ def _one(task: tuple[str, str, str, int, int, int]
 
 def run_deviations(search_map: Any, params: Params, *, robots: list[int],
                    situations: list[int], runs: int, jobs: int = 1,
-                   configs: tuple[Config, ...] = CONFIGS) -> list[tuple]:
+                   configs: tuple[Config, ...] = CONFIGS, progress: bool = False) -> list[tuple]:
     """Every run of every configuration: (label, robots, situation, loops, seconds, ok)."""
     tasks = [(c.label, c.algorithm, c.budget, m, s, seed) for c in configs for m in robots
              for s in situations for seed in range(runs)]
-    if jobs <= 1:
-        _init(search_map, params)
-        return [_one(t) for t in tasks]
-    with ProcessPoolExecutor(jobs, initializer=_init, initargs=(search_map, params)) as ex:
-        return list(ex.map(_one, tasks, chunksize=max(1, len(tasks) // (8 * jobs))))
+    with Progress(progress, desc="deviations", total=len(tasks), unit="run") as bar:
+        if jobs <= 1:
+            _init(search_map, params)
+            return [_counted(_one(t), bar) for t in tasks]
+        with ProcessPoolExecutor(jobs, initializer=_init, initargs=(search_map, params)) as ex:
+            return [_counted(r, bar) for r in
+                    ex.map(_one, tasks, chunksize=max(1, len(tasks) // (8 * jobs)))]
+
+
+def _counted(row: tuple, bar: Progress) -> tuple:
+    bar(text=f"{row[0]} m={row[1]}")
+    return row
 
 
 # -- statistics -------------------------------------------------------------------------------
@@ -246,7 +258,7 @@ def run(args: argparse.Namespace) -> int:
     if args.jobs < 1:
         raise InputError(f"--jobs must be at least 1, got {args.jobs}")
     robots = _int_list(args.robots, "--robots")
-    situations = _int_list(args.situations, "--situations", (1, 2))
+    situations = _int_list(args.situation, "--situation", (1, 2))
     search_map = (map_from_args(args) if (args.map or args.builtin)
                   else load_builtin("paper-fig1"))
     params = params_from_args(args)
@@ -256,7 +268,7 @@ def run(args: argparse.Namespace) -> int:
             raise InputError(f"--out: directory {p.parent} does not exist")
     t0 = time.perf_counter()
     rows = run_deviations(search_map, params, robots=robots, situations=situations,
-                          runs=args.runs, jobs=args.jobs)
+                          runs=args.runs, jobs=args.jobs, progress=show_progress(args))
     summary = summarise(rows)
     meta = {"map": search_map.name, "runs": args.runs, "jobs": args.jobs,
             "robots": robots, "situations": situations,

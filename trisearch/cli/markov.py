@@ -22,6 +22,7 @@ from trisearch.cli.common import (
     param_flags,
     params_from_args,
 )
+from trisearch.cli.progress import Progress, add_quiet_argument, show_progress
 from trisearch.errors import InputError
 
 __all__ = ["register", "run_markov", "relative_difference"]
@@ -52,7 +53,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--algorithm", default="s3", choices=sorted(VARIANTS),
                    help="s3 (default: the paper's eq. (1)), s1, s2, s3-replan, s3-first-tie, "
                    "s3-v1, s3-unordered")
-    p.add_argument("--robots", type=int, default=1, metavar="N", help="number of robots (1)")
+    p.add_argument("--robots", type=int, default=1, metavar="N",
+                   help="number of robots (1: the chain grows exponentially with the team)")
     p.add_argument("--situation", type=int, default=1, choices=(1, 2),
                    help="1: stop by eq. (2) (targets known); 2: stop by eq. (3)")
     p.add_argument("--max-states", type=int, default=200_000, metavar="N",
@@ -64,6 +66,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-storm", action="store_true", help="skip the Storm cross-check")
     p.add_argument("--drn", metavar="FILE.drn", help="also write the chain in Storm's DRN format")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
+    add_quiet_argument(p)
     add_param_arguments(p)
     p.set_defaults(func=run_markov)
 
@@ -115,10 +118,14 @@ def run_markov(args: argparse.Namespace) -> int:
     engine = Engine(world, robots=args.robots, situation=args.situation,
                     variant=args.algorithm)
     t0 = time.perf_counter()
-    print(f"trisearch markov: exploring the chain (at most {args.max_states} states, "
-          f"{args.max_seconds:g} s) ...", file=sys.stderr, flush=True)
-    chain = chain_from_engine(engine, max_states=args.max_states,
-                              max_seconds=args.max_seconds, symmetry=not args.no_symmetry)
+    if not args.quiet:
+        print(f"trisearch markov: exploring the chain (at most {args.max_states} states, "
+              f"{args.max_seconds:g} s) ...", file=sys.stderr, flush=True)
+    with Progress(show_progress(args), desc="markov: states expanded", unit="state") as bar:
+        chain = chain_from_engine(
+            engine, max_states=args.max_states, max_seconds=args.max_seconds,
+            symmetry=not args.no_symmetry,
+            on_progress=lambda done, found: bar(done, text=f"{found} found"))
     analysis = analyse(chain)
     storm = None
     if not args.no_storm:

@@ -10,6 +10,7 @@ from pathlib import Path
 
 from trisearch import __version__
 from trisearch.cli.common import command_line
+from trisearch.cli.progress import add_quiet_argument, show_progress
 from trisearch.errors import InputError
 from trisearch.maps import load_builtin
 from trisearch.params import Params
@@ -33,12 +34,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                        description=DESCRIPTION,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--runs", type=int, default=100, metavar="N", help="runs per point (100)")
-    p.add_argument("--robots", default="1-13", metavar="RANGE", help="robot counts (1-13)")
-    p.add_argument("--jobs", type=int, default=2, metavar="N", help="worker processes (2)")
+    p.add_argument("--robots", default="1-13", metavar="RANGE",
+                   help="robot counts (1-13, the paper's §4.2)")
+    p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (1)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler instead")
     p.add_argument("--out", type=Path, default=Path("reports/paper"), metavar="DIR",
                    help="output directory (default reports/paper)")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_quiet_argument(p, old_spelling=True)
     p.add_argument("--engine", choices=("kernel", "reference"), default="kernel",
                    help="kernel (default: compiled, fast) or reference (the explicit engine); "
                    "both give the same runs (the differential property)")
@@ -68,7 +70,7 @@ def run(args: argparse.Namespace) -> int:
     db = args.out / "runs.sqlite"
     t0 = time.perf_counter()
     common = dict(robots=robots, runs=args.runs, db=db, jobs=args.jobs,
-                  scheduler=args.scheduler, progress=not args.no_progress,
+                  scheduler=args.scheduler, progress=show_progress(args),
                   engine=args.engine)
     first = run_sweep(search_map, params, algorithms=list(ALGORITHMS), situations=[1],
                       desc="situation I", **common)

@@ -6,6 +6,7 @@ import argparse
 import json
 
 from trisearch.cli.common import add_param_arguments, params_from_args
+from trisearch.cli.progress import add_quiet_argument
 from trisearch.params import PARAM_DOCS, PARAM_SOURCES
 
 __all__ = ["register", "sources"]
@@ -17,6 +18,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                        "With --toml, print a file usable as --config.")
     add_param_arguments(p)
     p.add_argument("--json", action="store_true", help="machine-readable output")
+    add_quiet_argument(p, help="accepted by every command; params draws no progress")
     p.add_argument("--toml", action="store_true", help="print as a TOML [params] table")
     p.set_defaults(func=run)
 

@@ -9,6 +9,7 @@ from pathlib import Path
 from trisearch.algorithm import replay
 from trisearch.algorithm.trace import read_trace
 from trisearch.cli.common import check_output_file
+from trisearch.cli.progress import add_quiet_argument, show_progress
 from trisearch.cli.run import format_summary
 from trisearch.errors import InputError
 from trisearch.params import Params
@@ -64,7 +65,8 @@ def _add_view_arguments(p: argparse.ArgumentParser) -> None:
                    help="animation: frames per second (8)")
     g.add_argument("--width", type=int, default=560, metavar="PX",
                    help="animation: width in pixels (560)")
-    g.add_argument("--quiet", action="store_true", help="no progress bar while rendering")
+    add_quiet_argument(g, help="no progress bar while rendering (shown only when stderr is "
+                       "a terminal)")
     g.add_argument("--no-check", action="store_true",
                    help="only draw the trace as recorded, without re-running it (e.g. a trace "
                    "of an older engine); needs --animate, --html or --plot")
@@ -97,7 +99,7 @@ def _views(args: argparse.Namespace, trace: Path, search_map: object) -> None:
         plan = animate(movie, search_map, args.animate, stride=args.stride,  # type: ignore
                        substeps=args.substeps, max_frames=args.max_frames, fps=args.fps,
                        width_px=args.width,
-                       progress=not args.quiet)
+                       progress=show_progress(args))
         print(f"replay: {len(plan.instants)} frames (every {plan.stride} loop(s), "
               f"{plan.substeps} per loop) written to {args.animate}"
               + (f"; {plan.note}" if plan.note else ""))

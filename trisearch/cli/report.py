@@ -16,6 +16,7 @@ from trisearch.cli.common import (
     params_from_args,
     starts_targets_from_args,
 )
+from trisearch.cli.progress import add_quiet_argument, show_progress
 from trisearch.errors import InputError
 from trisearch.io import check_scale
 from trisearch.io.limits import MAX_ROBOTS, bounded
@@ -97,7 +98,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="write into an --out holding other files: only the report's own "
                    "files are replaced, nothing else is touched")
     p.add_argument("--robots", default="1,3", metavar="LIST",
-                   help="robot counts, e.g. 1,3 or 1-4 (default 1,3)")
+                   help="robot counts, e.g. 1,3 or 1-4 (default 1,3: one robot and a team, "
+                   "a page in minutes)")
     p.add_argument("--algorithms", default="s1,s2,s3", metavar="LIST",
                    help="algorithms among s1,s2,s3 (default all three)")
     p.add_argument("--seeds", type=int, default=5, metavar="N",
@@ -122,7 +124,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="largest exact Markov chain to build per configuration (20000)")
     p.add_argument("--markov-max-seconds", type=float, default=3.0, metavar="S",
                    help="time limit for building each exact chain (3 s)")
-    p.add_argument("--quiet", action="store_true", help="no progress bars on stderr")
+    add_quiet_argument(p)
     add_param_arguments(p)
     p.set_defaults(func=run)
 
@@ -171,7 +173,7 @@ def run(args: argparse.Namespace, *, command: str | None = None) -> int:
         moments=parse_float_list(args.moments, "--moments"), checkpoints=args.checkpoints,
         verification=verification, spec_dir=spec_dir,
         markov_max_states=args.markov_max_states, markov_max_seconds=args.markov_max_seconds,
-        max_vertices=args.max_vertices, max_loops=args.max_loops, progress=not args.quiet,
+        max_vertices=args.max_vertices, max_loops=args.max_loops, progress=show_progress(args),
         command=command, map_args=_map_args(args), param_args=param_flags(args))
     summary = build_report(search_map, params, args.out, opts, force=getattr(args, "force", False))
     ok = summary["assumptions_hold"]

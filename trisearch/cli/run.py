@@ -20,6 +20,7 @@ from trisearch.cli.common import (
     params_from_args,
     starts_targets_from_args,
 )
+from trisearch.cli.progress import add_quiet_argument
 from trisearch.errors import InputError
 from trisearch.io import atomic_path, atomic_write, check_scale
 from trisearch.params import Params
@@ -41,7 +42,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--algorithm", default="s3", choices=sorted(VARIANTS),
                    help="s3 (default: the paper's eq. (1)), s1, s2, our variants s3-replan, "
                    "s3-first-tie, s3-v1, or s3-unordered (broken on purpose, for tests)")
-    p.add_argument("--robots", type=int, default=3, metavar="N", help="number of robots (3)")
+    p.add_argument("--robots", type=int, default=3, metavar="N",
+                   help="number of robots (3, the team of the paper's Figure 6)")
     p.add_argument("--situation", type=int, default=1, choices=(1, 2),
                    help="1: number of targets known, stop by eq. (2); 2: unknown, eq. (3)")
     p.add_argument("--seed", type=int, default=0, metavar="N", help="random seed (0)")
@@ -52,6 +54,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "choice, branch and support) or kernel (compiled, the same run, for big "
                    "maps; its trace holds positions and replays against the reference)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    add_quiet_argument(p, help="accepted by every command; run draws no progress")
     p.add_argument("--trace", type=Path, metavar="FILE", help="write a JSON Lines trace")
     p.add_argument("--plot", type=Path, metavar="FILE.png",
                    help="draw the routes of all robots (like Figure 6)")

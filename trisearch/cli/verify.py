@@ -51,12 +51,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_map_arguments(p)
     g = p.add_argument_group("on a map")
     g.add_argument("--robots", default="1-4", metavar="N|A-B",
-                   help="robot counts to draw from (default 1-4)")
+                   help="robot counts to draw from (default 1-4: small teams, small "
+                   "counterexamples)")
     g.add_argument("--algorithms", default="s1,s2,s3", metavar="LIST",
                    help="comma-separated algorithms (default s1,s2,s3; 'all': every variant "
                    "but the deliberately broken s3-unordered)")
-    g.add_argument("--situation", default="both", choices=("1", "2", "both"),
-                   help="1, 2 or both (default)")
+    g.add_argument("--situation", default="1,2", choices=("1", "2", "1,2", "both"),
+                   metavar="1|2|1,2", help="1, 2 or 1,2 for both (default: both stop rules "
+                   "are claims to verify); 'both' is the old spelling of 1,2")
     g.add_argument("--starts", default="auto", choices=("auto", "map", "random"),
                    help="auto (default): the map's starts if it has enough, else random "
                    "admissible ones near a corner")
@@ -120,7 +122,7 @@ def _on_map(args: argparse.Namespace) -> int:
 
     robots = parse_robots(args.robots)
     algorithms = _algorithms(args.algorithms)
-    situations = (1, 2) if args.situation == "both" else (int(args.situation),)
+    situations = (1, 2) if args.situation in ("1,2", "both") else (int(args.situation),)
     if args.examples < 1:
         raise InputError(f"--examples must be >= 1, got {args.examples}")
     if args.seed < 0:

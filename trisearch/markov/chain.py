@@ -46,6 +46,8 @@ __all__ = ["MarkovChain", "StateSpaceTooLarge", "build_chain", "chain_from_engin
 
 #: Stop reasons whose absorbing states mean "all targets detected" (Theorem 3.1).
 SUCCESS = ("targets", "explored")
+#: chain_from_engine reports its progress every this many expanded states.
+PROGRESS_EVERY = 500
 
 
 class StateSpaceTooLarge(InputError):
@@ -180,7 +182,8 @@ def _expand(restore: Callable[[StateKey], Engine], key: StateKey
 def chain_from_engine(engine: Engine, *, max_states: int | None = 200_000,
                       max_seconds: float | None = None, symmetry: bool = True,
                       map_name: str | None = None,
-                      clock: Callable[[], float] = time.perf_counter) -> MarkovChain:
+                      clock: Callable[[], float] = time.perf_counter,
+                      on_progress: Callable[[int, int], None] | None = None) -> MarkovChain:
     """Explore every state reachable from ``engine``'s current state (breadth first).
 
     ``engine`` is not changed; its loop cap is ignored (the chain has none).  Raises
@@ -188,20 +191,23 @@ def chain_from_engine(engine: Engine, *, max_states: int | None = 200_000,
     exploration runs longer than ``max_seconds`` on ``clock`` (wall time by default;
     ``time.process_time`` measures CPU time, steadier on a loaded machine).  The cyclic
     garbage collector is paused meanwhile (the states are acyclic; it would rescan them all).
+    ``on_progress(expanded, found)`` is called every ``PROGRESS_EVERY`` expanded states.
     """
     if max_states is not None and (isinstance(max_states, bool) or max_states < 1):
         raise InputError(f"max_states must be a positive integer or None, got {max_states!r}")
     was_enabled = gc.isenabled()
     gc.disable()
     try:
-        return _explore(engine, max_states, max_seconds, symmetry, map_name, clock)
+        return _explore(engine, max_states, max_seconds, symmetry, map_name, clock,
+                        on_progress)
     finally:
         if was_enabled:
             gc.enable()
 
 
 def _explore(engine: Engine, max_states: int | None, max_seconds: float | None,
-             symmetry: bool, map_name: str | None, clock: Callable[[], float]) -> MarkovChain:
+             symmetry: bool, map_name: str | None, clock: Callable[[], float],
+             on_progress: Callable[[int, int], None] | None = None) -> MarkovChain:
     t0 = clock()
     codec = StateCodec(template(engine), symmetry=symmetry)
     key0 = codec.key(engine)
@@ -218,6 +224,8 @@ def _explore(engine: Engine, max_states: int | None, max_seconds: float | None,
     while queue:
         s = queue.popleft()  # states are numbered in BFS order, so s == len(stop)
         reason, leaves = _expand(restore, states[s])
+        if on_progress is not None and s % PROGRESS_EVERY == 0:
+            on_progress(s, len(states))
         leaves_run += max(1, len(leaves))
         stop.append(reason)
         if reason is not None:
