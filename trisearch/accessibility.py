@@ -56,23 +56,27 @@ def start_vertices(search_map: SearchMap, grid: TriGrid) -> tuple[Vertex | None,
     return tuple(grid.vertex_at(x, y, tolerance=1e-6 * grid.a) for x, y in search_map.starts)
 
 
-def _boundary_distance(boundary: BaseGeometry, geoms: np.ndarray) -> np.ndarray:
-    """``shapely.distance(boundary, geoms)``, through an STRtree of the boundary's segments.
+def _clear_of(boundary: BaseGeometry, geoms: np.ndarray, r: float) -> np.ndarray:
+    """``shapely.distance(boundary, geoms) >= r``, through an STRtree of the boundary's segments.
 
-    The same numbers (GEOS takes the distance to a line as the least distance to one of its
-    segments), without measuring every geometry against every segment: a boundary of 10 000
-    vertices costs milliseconds, not seconds.
+    The same answers (GEOS takes the distance to a line as the least distance to one of its
+    segments): a geometry no segment is within ``r`` of is clear; the distance is computed
+    only for the others, near the boundary, where a nearest-segment search is quick.  A
+    boundary of 10 000 vertices costs milliseconds, not seconds.
     """
-    out = np.full(len(geoms), np.nan)
+    ok = np.zeros(len(geoms), dtype=bool)
     coords, part = shapely.get_coordinates(shapely.get_parts(boundary), return_index=True)
     same = part[1:] == part[:-1]
     if len(geoms) == 0 or not same.any():
-        return out
+        return ok  # no boundary: the distance is NaN, never >= r
     segs = shapely.linestrings(np.stack([coords[:-1][same], coords[1:][same]], axis=1))
-    (i, _), d = shapely.STRtree(segs).query_nearest(geoms, return_distance=True,
-                                                    all_matches=False)
-    out[i] = d
-    return out
+    tree = shapely.STRtree(segs)
+    ok[:] = True
+    near = np.unique(tree.query(geoms, predicate="dwithin", distance=r)[0])
+    if len(near):
+        (i, _), d = tree.query_nearest(geoms[near], return_distance=True, all_matches=False)
+        ok[near[i]] = d >= r
+    return ok
 
 
 def accessibility(
@@ -100,8 +104,7 @@ def accessibility(
     shapely.prepare(boundary)
     pts = grid.points(candidates) if candidates else np.zeros((0, 2))
     if len(candidates):
-        dist = _boundary_distance(boundary, shapely.points(pts))
-        ok = dist >= params.r_safe - 1e-12
+        ok = _clear_of(boundary, shapely.points(pts), params.r_safe - 1e-12)
     else:
         ok = np.zeros(0, dtype=bool)
     accessible = [v for v, flag in zip(candidates, ok, strict=True) if flag]
@@ -120,7 +123,7 @@ def accessibility(
                 pairs.append((v, w))
     if pairs:
         lines = shapely.linestrings([[pos[u], pos[w]] for u, w in pairs])
-        edge_ok = _boundary_distance(boundary, lines) >= params.r_safe - 1e-12
+        edge_ok = _clear_of(boundary, lines, params.r_safe - 1e-12)
     else:
         edge_ok = np.zeros(0, dtype=bool)
 

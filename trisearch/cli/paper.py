@@ -4,20 +4,30 @@ from __future__ import annotations
 
 import argparse
 import platform
+import shutil
 import subprocess
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from trisearch import __version__
 from trisearch.cli.common import command_line
 from trisearch.cli.progress import add_quiet_argument, show_progress
 from trisearch.errors import InputError
+from trisearch.io import build_dir, default_mode, install_tree, prepare_out_dir
 from trisearch.maps import load_builtin
 from trisearch.params import Params
 from trisearch.sweep.plan import parse_robot_range
 from trisearch.sweep.runner import ALGORITHMS
 
+if TYPE_CHECKING:
+    from trisearch.maps.model import SearchMap
+    from trisearch.sweep.sweep import SweepOutcome
+
 __all__ = ["register", "run"]
+
+#: The resumable store of runs, grown in place in --out (see trisearch.io.outdir).
+DB = "runs.sqlite"
 
 DESCRIPTION = """\
 Reproduce §4.2 of the paper on the built-in reconstruction of Figure 1 (paper-fig1): all eight
@@ -39,7 +49,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (1)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler instead")
     p.add_argument("--out", type=Path, default=Path("reports/paper"), metavar="DIR",
-                   help="output directory (default reports/paper)")
+                   help="output directory (default reports/paper, the committed report); a "
+                   "directory holding files trisearch paper did not write is refused")
+    p.add_argument("--force", action="store_true",
+                   help="write into an --out holding other files: only paper's own files "
+                   "are replaced, nothing else is touched")
     add_quiet_argument(p, old_spelling=True)
     p.add_argument("--engine", choices=("kernel", "reference"), default="kernel",
                    help="kernel (default: compiled, fast) or reference (the explicit engine); "
@@ -57,8 +71,7 @@ def _git_commit() -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from trisearch.sweep.analysis import cells, paper_verdicts
-    from trisearch.sweep.outputs import write_outputs
+    from trisearch.sweep.analysis import paper_verdicts
     from trisearch.sweep.sweep import run_sweep
 
     if args.runs < 1:
@@ -66,8 +79,9 @@ def run(args: argparse.Namespace) -> int:
     robots = parse_robot_range(args.robots)
     search_map = load_builtin("paper-fig1")
     params = Params()
-    args.out.mkdir(parents=True, exist_ok=True)
-    db = args.out / "runs.sqlite"
+    prepare_out_dir(args.out, flag="--out", force=args.force, in_place=(DB,))
+    args.out.mkdir(mode=default_mode(directory=True), exist_ok=True)
+    db = args.out / DB
     t0 = time.perf_counter()
     common = dict(robots=robots, runs=args.runs, db=db, jobs=args.jobs,
                   scheduler=args.scheduler, progress=show_progress(args),
@@ -78,13 +92,32 @@ def run(args: argparse.Namespace) -> int:
                        desc="situation II", **common)
     wall = time.perf_counter() - t0
     rows = first.rows + second.rows
+    ran = first.ran + second.ran
+    with build_dir(args.out) as tmp:
+        _write(args, tmp, rows=rows, first=first, second=second, wall=wall, db=db,
+               search_map=search_map, params=params)
+        install_tree(tmp, args.out, flag="--out", force=args.force, in_place=(DB,))
+    for v in paper_verdicts(rows):
+        print(f"{v.verdict:>16}  {v.claim} ({v.metric}): {v.detail}")
+    print(f"{ran} runs in {wall:.1f} s; written to {args.out}")
+    return 0
+
+
+def _write(args: argparse.Namespace, tmp: Path, *, rows: list, first: SweepOutcome,
+           second: SweepOutcome, wall: float, db: Path, search_map: SearchMap,
+           params: Params) -> None:
+    """Every output file of ``paper`` into ``tmp`` (installed into --out afterwards)."""
+    from trisearch.sweep.analysis import cells, paper_verdicts
+    from trisearch.sweep.outputs import write_outputs
+
     table = cells(rows)
     verdicts = paper_verdicts(rows)
     ran = first.ran + second.ran
-    note = args.out / "TIMING.md"
-    if ran == 0 and note.exists():
-        print(f"every run was already in {db}; {note} (the timing of the call that ran them) "
+    note, kept = tmp / "TIMING.md", args.out / "TIMING.md"
+    if ran == 0 and kept.is_file() and not kept.is_symlink():
+        print(f"every run was already in {db}; {kept} (the timing of the call that ran them) "
               f"is kept")
+        shutil.copyfile(kept, note)
     else:
         note.write_text(
             f"# How this reproduction was made\n\n"
@@ -99,13 +132,9 @@ def run(args: argparse.Namespace) -> int:
     timing = "\n".join(ln for ln in note.read_text().splitlines() if ln.startswith("- "))
     from trisearch.plotting.compare import comparison_figures
 
-    figures = comparison_figures(args.out, table, map_name=search_map.name)
-    write_outputs(args.out, rows, table, verdicts, search_map=search_map, params=params,
+    figures = comparison_figures(tmp, table, map_name=search_map.name)
+    write_outputs(tmp, rows, table, verdicts, search_map=search_map, params=params,
                   figures=figures,
                   command=command_line(args), wall_time=wall, ran=ran, jobs=args.jobs,
                   timing_note="The runs were made by this call (from `TIMING.md`):\n\n"
                   + timing)
-    for v in verdicts:
-        print(f"{v.verdict:>16}  {v.claim} ({v.metric}): {v.detail}")
-    print(f"{ran} runs in {wall:.1f} s; written to {args.out}")
-    return 0

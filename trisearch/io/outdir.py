@@ -7,6 +7,8 @@ or one of ours the user edited -- is *foreign*: without ``force`` the whole run 
 before anything is written; with ``force`` the foreign entries are left exactly as they are
 and only the files this run writes are replaced.  Nothing is ever deleted that is not listed,
 unchanged, in the ledger.  Targets that are links, FIFOs or devices are refused, never replaced.
+A file the program keeps growing in place (``paper``'s resumable ``runs.sqlite``) is named in
+``in_place``: listed in the ledger, it stays ours whatever its content.
 
 >>> import tempfile, pathlib
 >>> root = pathlib.Path(tempfile.mkdtemp())
@@ -42,6 +44,13 @@ __all__ = ["LEDGER", "build_dir", "foreign_entries", "install_tree", "prepare_ou
 
 #: The ledger of the files trisearch wrote into an output directory.
 LEDGER = ".trisearch-files"
+
+
+def _lstat_mode(path: Path) -> int:
+    try:
+        return os.lstat(path).st_mode
+    except OSError:
+        return 0
 
 
 def _sha256(path: Path) -> str:
@@ -81,10 +90,15 @@ def _own_unchanged(out: Path, ledger: dict[str, str]) -> set[str]:
     return own
 
 
-def foreign_entries(out: str | Path) -> list[str]:
-    """Entries under ``out`` that trisearch did not write (or that changed since), sorted."""
+def foreign_entries(out: str | Path, *, in_place: tuple[str, ...] = (),
+                    written: tuple[str, ...] = ()) -> list[str]:
+    """Entries under ``out`` that trisearch did not write (or that changed since), sorted;
+    a file of ``in_place`` in the ledger is ours even when it changed, and so is one of
+    ``written`` (written there by the running command)."""
     root = Path(out)
-    own = _own_unchanged(root, _ledger(root)) | {LEDGER}
+    ledger = _ledger(root)
+    own = (_own_unchanged(root, ledger) | {LEDGER} | (set(in_place) & set(ledger))
+           | set(written))
     foreign = []
     for dirpath, dirnames, filenames in os.walk(root):
         rel_dir = Path(dirpath).relative_to(root)
@@ -95,11 +109,14 @@ def foreign_entries(out: str | Path) -> list[str]:
     return sorted(foreign)
 
 
-def prepare_out_dir(out: str | Path, *, flag: str, force: bool = False) -> Path:
+def prepare_out_dir(out: str | Path, *, flag: str, force: bool = False,
+                    in_place: tuple[str, ...] = (), written: tuple[str, ...] = ()) -> Path:
     """Check, before any work, that ``out`` can take this program's output; return it.
 
     Refused: an empty name, a path that exists and is not a directory, a missing or
-    unwritable parent, and (unless ``force``) a directory holding foreign entries.
+    unwritable parent, and (unless ``force``) a directory holding foreign entries.  A file
+    of ``in_place`` that is foreign is refused even with ``force``: the command would write
+    into it.
     """
     text = str(out)
     if not text.strip():
@@ -123,7 +140,12 @@ def prepare_out_dir(out: str | Path, *, flag: str, force: bool = False) -> Path:
         raise InputError(f"{flag} {name}: exists and is not a directory")
     if not os.access(root, os.W_OK | os.X_OK):
         raise InputError(f"{flag} {name}: directory is not writable")
-    foreign = foreign_entries(root)
+    foreign = foreign_entries(root, in_place=in_place, written=written)
+    grown = sorted(set(foreign) & set(in_place))
+    if grown:
+        raise InputError(f"{flag} {name}: {bounded(grown[0], 40)} there was not written by "
+                         f"trisearch (it is not in {LEDGER}); move it away or choose another "
+                         f"directory (--force does not help: it would be written into)")
     if foreign and not force:
         raise InputError(f"{flag} {name}: holds {len(foreign)} file(s) trisearch did not "
                          f"write (e.g. {bounded(foreign[0], 40)}); choose a new or empty "
@@ -167,17 +189,20 @@ def _plan(tmp: Path, root: Path, flag: str, force: bool) -> list[str]:
     return files
 
 
-def install_tree(tmp: str | Path, out: str | Path, *, flag: str, force: bool = False) -> None:
+def install_tree(tmp: str | Path, out: str | Path, *, flag: str, force: bool = False,
+                 in_place: tuple[str, ...] = ()) -> None:
     """Move every file built in ``tmp`` into ``out``, one atomic rename per file.
 
     Files of an earlier run that this run does not write are removed only when they are in
-    the ledger and unchanged; everything else in ``out`` stays as it is.
+    the ledger and unchanged; everything else in ``out`` stays as it is.  The files of
+    ``in_place`` that this run wrote directly into ``out`` are recorded in the ledger as they
+    are now, and never removed.
     """
     src, root = Path(tmp), Path(out)
-    prepare_out_dir(root, flag=flag, force=force)
+    prepare_out_dir(root, flag=flag, force=force, in_place=in_place, written=in_place)
     files = _plan(src, root, flag, force)
     old = _ledger(root) if root.is_dir() else {}
-    stale = _own_unchanged(root, old) - set(files) if old else set()
+    stale = _own_unchanged(root, old) - set(files) - set(in_place) if old else set()
     try:
         root.mkdir(mode=default_mode(directory=True), exist_ok=True)
         digests = {}
@@ -190,6 +215,9 @@ def install_tree(tmp: str | Path, out: str | Path, *, flag: str, force: bool = F
         for rel in stale:
             with contextlib.suppress(OSError):
                 (root / rel).unlink()
+        for rel in in_place:
+            if stat.S_ISREG(_lstat_mode(root / rel)):
+                digests[rel] = _sha256(root / rel)
         ledger = json.dumps({"written_by": "trisearch", "files": digests}, indent=1,
                             sort_keys=True)
         tmp_ledger = src / LEDGER
