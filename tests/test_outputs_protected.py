@@ -65,3 +65,13 @@ def test_in_place_file_is_ours_only_when_in_the_ledger(tmp_path: Path) -> None:
     (out / "runs.sqlite").write_text("grown by us")
     assert foreign_entries(out, in_place=("runs.sqlite",)) == []
     assert foreign_entries(out) == ["runs.sqlite"]  # without the exemption it changed
+
+
+def test_deviations_refuses_a_fifo_at_its_prefix_without_reading_it(tmp_path: Path) -> None:
+    import os
+
+    prefix = tmp_path / "dev"
+    os.mkfifo(prefix.with_suffix(".md"))  # reading it would block for ever
+    assert main(["deviations", "--runs", "2", "--robots", "3", "--situation", "2",
+                 "--quiet", "--out", str(prefix)]) == 2
+    assert not prefix.with_suffix(".json").exists()

@@ -24,7 +24,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
@@ -41,6 +40,7 @@ from trisearch.cli.common import (
 )
 from trisearch.cli.progress import Progress, add_quiet_argument, show_progress
 from trisearch.errors import InputError
+from trisearch.io import atomic_write, check_output_file
 from trisearch.maps import load_builtin
 from trisearch.params import Params
 from trisearch.sweep.analysis import t_critical
@@ -226,10 +226,9 @@ def markdown(summary: list[dict[str, Any]], meta: dict[str, Any]) -> str:
 
 
 def _check_ours(path: Path) -> None:
+    check_output_file(path, "--out")  # a link, FIFO, device or directory is refused
     if not path.exists():
         return
-    if path.is_dir():
-        raise InputError(f"--out: {path} is a directory")
     head = path.read_text(encoding="utf-8", errors="replace")[:4000]
     ours = head.startswith(MARK) if path.suffix == ".md" else f'"{GENERATOR}"' in head
     if not ours:
@@ -246,9 +245,7 @@ def write_outputs(prefix: Path, summary: list[dict[str, Any]], meta: dict[str, A
         _check_ours(p)
     payload = json.dumps({"generator": GENERATOR, **meta, "cells": summary}, indent=1)
     for p, text in ((md, markdown(summary, meta)), (js, payload + "\n")):
-        tmp = p.with_name(f".{p.name}.tmp")
-        tmp.write_text(text, encoding="utf-8")
-        os.replace(tmp, p)
+        atomic_write(p, text, flag="--out")
 
 
 def run(args: argparse.Namespace) -> int:
