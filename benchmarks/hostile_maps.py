@@ -8,7 +8,7 @@
 * ``speckle``: a 200 x 200 px ROS map_server map (PGM + YAML, 0.05 m/pixel) with 15 % of its
   interior pixels occupied at random (seed 0): thousands of one-pixel obstacles.
 
-Each map is checked by ``trisearch check MAP --json`` in a fresh subprocess; the figures
+Each map is checked by ``trisearch check MAP --json --quiet`` in a fresh subprocess; the figures
 are the child's wall time, CPU time (user + system) and peak resident memory (``ru_maxrss`` of
 ``RUSAGE_CHILDREN``, which is the child's own peak because only one child runs at a time).  The
 verdicts (which checks hold) are printed too, so a faster run that changes them shows at once.
@@ -71,7 +71,7 @@ def measure(path: Path) -> dict[str, object]:
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     proc = subprocess.run([sys.executable, "-m", "trisearch.cli.main", "check", str(path),
-                           "--json"], capture_output=True, text=True, check=False)
+                           "--json", "--quiet"], capture_output=True, text=True, check=False)
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)

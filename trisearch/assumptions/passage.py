@@ -41,9 +41,6 @@ import math
 
 import numpy as np
 import shapely
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
-from scipy.spatial import cKDTree
 from shapely.geometry import LineString
 from shapely.geometry.base import BaseGeometry
 
@@ -349,6 +346,10 @@ def _passages(p: np.ndarray, q: np.ndarray, radius: float) -> list[np.ndarray]:
     n = len(p)
     if n == 0:
         return []
+    from scipy.sparse import coo_matrix  # scipy is a slow import: only when there are chords
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
     fwd = np.hstack([p, q])
     tree = cKDTree(np.vstack([fwd, np.hstack([q, p])]))
     u = q - p
