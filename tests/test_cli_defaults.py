@@ -29,9 +29,10 @@ EXCEPTIONS: dict[str, tuple[dict[str, object], str]] = {
     "situation": ({"run": 1, "markov": 1, "compare": "1", "report": 2, "verify": "1,2",
                    "deviations": "1,2"},
                   "report covers maps without targets; verify and deviations judge both rules"),
-    "engine": ({"run": "reference", "verify": None, "compare": "kernel", "paper": "kernel"},
+    "engine": ({"run": "reference", "verify": None, "compare": None, "paper": "kernel"},
                "run's trace records every choice only with the reference engine; sweeps need "
-               "the compiled one; verify follows $TRISEARCH_ENGINE"),
+               "the compiled one; verify follows $TRISEARCH_ENGINE; compare's None is kernel, "
+               "or reference when faults are given (the only engine that simulates them)"),
     "algorithms": ({"compare": "all", "verify": "s1,s2,s3", "report": "s1,s2,s3"},
                    "compare draws the paper's Figures 7-9 with the baselines"),
     "out": ({"verify": Path("verify-out"), "compare": None, "report": None,
