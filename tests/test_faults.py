@@ -240,3 +240,10 @@ def test_compare_with_faults_runs_on_the_reference_and_keeps_its_own_rows(
     assert s["cells"][0]["unterminated"] == 3  # S3 waits for ever on the stopped robot
     assert main(base) == 2  # the same store without faults: refused, nothing mixed
     assert "params_hash" in capsys.readouterr().err
+
+
+def test_the_exact_chain_refuses_an_engine_with_faults(fig1: World) -> None:
+    from trisearch.markov import chain_from_engine
+
+    with pytest.raises(InputError, match="no fault model"):
+        chain_from_engine(Engine(fig1, robots=2, faults=Faults(message_loss=0.1)))

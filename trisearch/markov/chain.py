@@ -195,6 +195,9 @@ def chain_from_engine(engine: Engine, *, max_states: int | None = 200_000,
     """
     if max_states is not None and (isinstance(max_states, bool) or max_states < 1):
         raise InputError(f"max_states must be a positive integer or None, got {max_states!r}")
+    if getattr(engine, "faults", None) is not None and engine.faults.active:
+        raise InputError("the exact chain has no fault model (failures and losses are drawn "
+                         "per loop, which its states do not hold): use an engine without faults")
     was_enabled = gc.isenabled()
     gc.disable()
     try:
