@@ -1,7 +1,7 @@
 """Mutation testing of the core: how many deliberately broken programs does the suite catch?
 
     python benchmarks/mutation.py [--sample N] [--seed S] [--modules GLOB ...] [--timeout T]
-                                  [--json FILE] [--list]
+                                  [--json FILE] [--list] [--rerun FILE [--fixed]]
 
 Our own AST mutator (no extra dependency).  For each module it finds every *mutation point*
 (one small change each): a comparison operator swapped (``<``/``<=``, ``>``/``>=``,
@@ -55,21 +55,26 @@ TESTS: dict[str, list[str]] = {
     "trisearch/algorithm/loop.py": ["tests/test_engine_run.py", "tests/test_mutation_gaps.py",
                                     "tests/test_engine_choose.py", "tests/test_engine_cli.py",
                                     "tests/test_faults.py", "properties/test_collisions.py"],
-    "trisearch/algorithm/checks.py": ["tests/test_engine_run.py", "tests/test_mutation_gaps.py"],
+    "trisearch/algorithm/checks.py": ["tests/test_engine_run.py", "tests/test_mutation_gaps.py",
+                                      "tests/test_faults.py"],
     "trisearch/algorithm/faults.py": ["tests/test_faults.py", "properties/test_faults.py"],
     "trisearch/verify/continuous.py": ["tests/test_mutation_gaps.py",
                                        "properties/test_collisions.py"],
     "trisearch/verify/checks.py": ["tests/test_mutation_gaps.py", "tests/test_verify_map.py",
-                                   "properties/test_suite_can_fail.py"],
-    "trisearch/verify/cases.py": ["tests/test_verify_map.py"],
-    "trisearch/verify/onmap.py": ["tests/test_verify_map.py"],
+                                   "tests/test_faults.py", "properties/test_suite_can_fail.py"],
+    "trisearch/verify/cases.py": ["tests/test_verify_map.py", "tests/test_mutation_gaps.py",
+                                  "tests/test_faults.py"],
+    "trisearch/verify/onmap.py": ["tests/test_verify_map.py", "tests/test_mutation_gaps.py",
+                                  "tests/test_faults.py"],
     "trisearch/assumptions/passage.py": ["tests/test_assumptions.py",
                                          "tests/test_mutation_gaps.py",
-                                         "tests/test_rosmap.py"],
+                                         "tests/test_rosmap.py", "tests/test_check_real_maps.py"],
     "trisearch/assumptions/curvature.py": ["tests/test_assumptions.py",
                                            "tests/test_mutation_gaps.py",
-                                           "tests/test_rosmap.py"],
-    "trisearch/markov/chain.py": ["tests/test_markov.py", "tests/test_mutation_gaps.py"],
+                                           "tests/test_rosmap.py",
+                                           "tests/test_check_real_maps.py"],
+    "trisearch/markov/chain.py": ["tests/test_markov.py", "tests/test_mutation_gaps.py",
+                                  "properties/test_markov_properties.py"],
 }
 
 _CMP_SWAP = {ast.Lt: ast.LtE, ast.LtE: ast.Lt, ast.Gt: ast.GtE, ast.GtE: ast.Gt,
@@ -91,6 +96,7 @@ class Mutant:
     after: str
     outcome: str = ""  # killed / survived / timeout / skipped
     seconds: float = 0.0
+    note: str = ""  # e.g. the code at the point was fixed after this mutant revealed a bug
 
 
 class _Points(ast.NodeVisitor):
@@ -291,6 +297,9 @@ def main() -> None:
     ap.add_argument("--rerun", type=Path, metavar="FILE.json",
                     help="re-run only the survivors of an earlier --json result (after tests "
                     "were added) and print the combined table")
+    ap.add_argument("--fixed", action="store_true",
+                    help="with --rerun: a survivor whose code was fixed since (same kind of "
+                    "point, same index) is re-run as the mutant now at its point")
     args = ap.parse_args()
     if args.rerun:
         return _rerun(args)
@@ -335,9 +344,15 @@ def _rerun(args: argparse.Namespace) -> None:
                                            for g in args.modules):
             src = (ROOT / m.module).read_text()
             point = mutation_points(src)[m.index]
-            new, _, after = make_mutant(src, point)
+            new, before, after = make_mutant(src, point)
             if after != m.after:
-                sys.exit(f"mutation.py: {m.module} changed since {args.rerun}; run afresh")
+                if not args.fixed or point[1] != m.kind:
+                    sys.exit(f"mutation.py: {m.module} changed since {args.rerun}; run afresh "
+                             f"(or --fixed, if only the mutated code was fixed)")
+                # the survivor revealed a bug and the code at its point was fixed: the mutant
+                # at that point now is (in general) the old code, which the new test must kill
+                m.note = f"code fixed after this mutant; re-run as {after[:120]!r}"
+                print(f"fixed point {m.module}:{m.line}: now {after[:90]}", flush=True)
             plan.append((m, new))
     with tempfile.TemporaryDirectory(prefix="trisearch-mutants-") as tmp:
         work = Path(tmp)

@@ -217,3 +217,114 @@ def test_verify_with_vanishing_robots_holds_on_the_corridor(tmp_path: Path,
     out = capsys.readouterr().out
     assert code == 0, out
     assert out.count("holds") == 4 and "vanishes at a drawn loop" in out
+
+
+# -- gaps found by mutation testing (benchmarks/README.md, "Mutation score") -----------------
+
+def test_lost_messages_take_robots_out_of_the_repulsion(fig1: World) -> None:
+    """Def. 2.3 repels a robot only from what it heard: with every message lost nobody is
+    repelled (no "umax" choice) although robots meet within r_c; without loss they are."""
+    def branches(loss: float) -> set[str]:
+        r = simulate(None, world=fig1, robots=3, seed=2, situation=2, algorithm="s2",
+                     faults=Faults(message_loss=loss), max_loops=60)
+        assert any(any(c) for rec in r.records for c in rec.comm)  # robots did meet
+        return {b for rec in r.records if rec.stop is None for b in rec.branches}
+    assert "umax" in branches(0.0) and "umax" in branches(0.5)
+    assert "umax" not in branches(1.0) and "u" in branches(1.0)
+
+
+def test_repulsion_points_are_what_arrived(fig1: World) -> None:
+    """A neighbour's sent choice when that message arrived, else its position when that one
+    arrived, else nothing (module docstring of faults.py), worked out by hand."""
+    e = Engine(fig1, robots=3, seed=0, faults=Faults(message_loss=0.5))
+    P = [(0, 0), (1, 0), (2, 0)]
+    comm = [[1, 2], [0, 2], [0, 1]]
+    heard = [[1], [0, 2], []]
+    told = [[2], [], [0, 1]]
+    chosen = {2: (5, 5), 0: (6, 6)}  # robots 2 then 0 have chosen; robot 1 has not
+    assert e._repulsion_points(0, P, comm, heard, told, chosen) == ((1, 0), (5, 5))
+    assert e._repulsion_points(1, P, comm, heard, told, chosen) == ((0, 0), (2, 0))
+    assert e._repulsion_points(2, P, comm, heard, told, chosen) == ((6, 6),)
+    # nothing lost (the engine passes comm itself): choices where made, else positions
+    assert e._repulsion_points(1, P, comm, comm, comm, chosen) == ((6, 6), (5, 5))
+    assert e._repulsion_points(2, P, comm, comm, comm, chosen) == ((6, 6), (1, 0))
+
+
+def test_fault_draws_follow_the_documented_streams() -> None:
+    """The draw scheme is part of what a trace means (a trace stores the faults and the seed;
+    replay draws again), so its streams are pinned: message (kind, j -> i) in loop k is lost
+    when draw_uniform(seed, k, j, stream(kind) + i) < p, with streams 2, 3, 4 << 32 for
+    position, map, choice; robot i fails at a rate p when draw_uniform(seed, k, i, 1 << 32) <
+    p.  Every (kind, receiver) stream differs from every other and from the choice stream 0."""
+    from trisearch.algorithm.faults import FAIL_STREAM, LOSS_KINDS, LOSS_STREAM
+    from trisearch.draws import draw_uniform
+
+    streams = {"position": 2 << 32, "map": 3 << 32, "choice": 4 << 32}
+    assert LOSS_STREAM == streams and FAIL_STREAM == 1 << 32 and LOSS_KINDS == tuple(streams)
+    f = Faults(message_loss=0.4)
+    nb = [[1, 2, 3], [0, 2], [0, 1, 3], [0, 2]]
+    lost = 0
+    for seed in (0, 7):
+        for k in range(5):
+            for kind, s in streams.items():
+                want = [[j for j in js if draw_uniform(seed, k, j, s + i) >= 0.4]
+                        for i, js in enumerate(nb)]
+                assert f.received(seed, k, kind, nb) == want
+                lost += sum(len(a) - len(b) for a, b in zip(nb, want, strict=True))
+    assert 0 < lost < sum(map(len, nb)) * 2 * 5 * 3
+    rate = Faults(fail_rate=0.3, rate_mode="vanish")
+    for k in range(20):
+        for i in range(4):
+            want = "vanish" if draw_uniform(5, k, i, 1 << 32) < 0.3 else None
+            assert rate.failing(5, k, i) == want
+
+
+def test_describe_names_each_fault() -> None:
+    assert Faults().describe() == "no faults"
+    f = Faults((RobotFailure(1, 20, "stay"), RobotFailure(0, 3, "vanish")))
+    assert f.describe() == "robot 0 vanishes at loop 3; robot 1 stays at loop 20"
+    assert Faults(fail_rate=0.01, rate_mode="vanish", message_loss=0.1).describe() == (
+        "each robot fails (vanish) with probability 0.01 per loop; "
+        "each message lost with probability 0.1")
+    assert Faults(message_loss=1.0).describe() == "each message lost with probability 1"
+    assert Faults(fail_rate=0.5).describe() == "each robot fails (stay) with probability 0.5 " \
+        "per loop"
+
+
+def test_a_fault_model_is_a_value() -> None:
+    """Frozen and hashable (it is part of a run's identity in the store): equal models hash
+    alike and no field can be set."""
+    import dataclasses
+
+    a = Faults((RobotFailure(1, 4),), 0.01, "vanish", 0.2)
+    b = Faults((RobotFailure(1, 4),), 0.01, "vanish", 0.2)
+    assert a == b and hash(a) == hash(b) and len({a, b, Faults()}) == 2
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        a.message_loss = 0.5
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        RobotFailure(1, 4).loop = 5
+
+
+def test_a_collision_just_before_a_robot_vanishes_is_counted(fig1: World) -> None:
+    """Every choice message lost: robots 0 and 1 both end loop 1 on one vertex (seed 0).  If
+    robot 1 vanishes at the start of loop 2, the collision has still happened (in loop 1, both
+    working): the engine's counter and the verify check both see it, not only the continuous
+    check (found by mutation testing: both once left the robot out at its vanishing loop)."""
+    from trisearch.verify.checks import check_continuous_collisions, check_discrete_collisions
+
+    smap = load_builtin("paper-fig1")
+    plain = simulate(None, world=fig1, robots=3, seed=0, situation=2, max_loops=80,
+                     faults=Faults(message_loss=1.0))
+    assert plain.paths[0][2] == plain.paths[1][2] and plain.paths[0][1] != plain.paths[1][1]
+    r = simulate(None, world=fig1, robots=3, seed=0, situation=2, max_loops=80,
+                 faults=Faults((RobotFailure(1, 2, "vanish"),), message_loss=1.0))
+    assert [p[:3] for p in r.paths] == [p[:3] for p in plain.paths]
+    assert r.collisions["same_vertex"] >= 1
+    assert any("loop 2: two robots on one vertex" in m for m in check_discrete_collisions(smap, r))
+    assert check_continuous_collisions(smap, r)
+    # from loop 3 on the vertex robot 1 vanished at is free: entering it is no collision
+    e = Engine(fig1, robots=3, seed=0, faults=Faults((RobotFailure(1, 2, "vanish"),)))
+    e.run()
+    present = e.presence()
+    assert present is not None and present[1][:3] == [True] * 3 and not any(present[1][3:])
+    assert all(present[0]) and all(present[2])

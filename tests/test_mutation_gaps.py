@@ -430,3 +430,209 @@ def test_2_4_to_change_counts_a_gap_of_exactly_2_r_safe_as_passable() -> None:
     assert sorted(round(pl["width"], 9) for pl in res.places) == [0.3, 0.6, 1.0]
     assert "1 gap(s) are narrower than 2 r_safe" in res.to_change
     assert res.to_change.endswith("among the passable ones 2.4 needs a < 0 m")
+
+
+# -- survivors of `mutation.py --sample 12 --seed 2026` (benchmarks/README.md) ---------------
+
+def test_no_route_with_visited_neighbours_takes_one_of_them_and_lowers_the_flag() -> None:
+    """eq. (1), last case with the replan fix: no unvisited vertex is reachable through the
+    free neighbours, so f_i(k+1) = 0 (no route is followed) and the option is any free visited
+    neighbour, c_v.  A flag left up would give the robot a choosing priority it has not."""
+    from trisearch.algorithm.choose import ChoiceView, choose
+    from trisearch.algorithm.variants import get_variant
+
+    visited = frozenset((i, 0) for i in range(6))  # (6, 0) .. (11, 0) are unvisited
+    # at (3, 0); (4, 0) is taken by a robot: the way to the unvisited part is shut
+    for flag in (True, False):
+        view = ChoiceView(position=(3, 0), free=((2, 0),), visited=visited, adjacency=LINE,
+                          flag=flag)
+        for name in ("s3-replan", "s3-v1"):
+            c = choose(view, get_variant(name))
+            assert (c.branch, c.support, c.flag, c.route) == ("v_no_route", ((2, 0),), False,
+                                                              ())
+            assert c.checks > 0
+        lit = choose(view, get_variant("s3"))  # the paper: it stays, flag down
+        assert (lit.branch, lit.support, lit.flag) == ("no_route", ((3, 0),), False)
+
+
+def test_a_hand_made_search_in_progress_has_done_no_checks() -> None:
+    """BfsProgress is public: one built with the defaults (as start_bfs builds it) has done 0
+    checks, so the first incomplete resume records exactly the checks it used."""
+    from collections import deque
+
+    from trisearch.algorithm.bfs import BfsProgress, start_bfs
+
+    made = BfsProgress((0, 0), ((1, 0),), {(0, 0): None, (1, 0): (0, 0)}, deque([(1, 0)]),
+                       depth={(0, 0): 0, (1, 0): 1})
+    assert made.checks == 0 and made.found == ()
+    assert made == start_bfs((0, 0), ((1, 0),))
+    visited = {(i, 0) for i in range(11)}
+    res = bfs_route((0, 0), [(1, 0)], visited, LINE, budget=3, progress=made)
+    assert res.status == "incomplete" and res.checks == 3 and res.progress.checks == 3
+
+
+def test_progress_depth_is_the_breadth() -> None:
+    """BfsProgress.depth is the breadth of every discovered vertex: on a line (and on the
+    hexagonal grid, the lattice distance) it is the distance from the origin."""
+    from trisearch.grid import TriGrid
+
+    visited = {(i, 0) for i in range(11)}
+    res = bfs_route((0, 0), [(1, 0)], visited, LINE, budget=4)
+    assert res.status == "incomplete"
+    assert res.progress.depth == {(i, 0): i for i in range(6)}
+    verts = {(i, j) for i in range(-4, 5) for j in range(-4, 5) if abs(i + j) <= 4}
+    adj = {v: tuple(w for w in TriGrid.neighbours(v) if w in verts) for v in verts}
+    res = bfs_route((0, 0), adj[(0, 0)], verts - {(4, 0)}, adj, budget=40)
+    assert res.status == "incomplete"
+    for v, d in res.progress.depth.items():
+        assert d == max(abs(v[0]), abs(v[1]), abs(v[0] + v[1])), v
+    assert max(res.progress.depth.values()) >= 3
+
+
+def _one_loop(moves: list[tuple[tuple[float, float], tuple[float, float]]],
+              failed: tuple = ()):  # noqa: ANN202
+    """A stand-in run of one loop in which robot i moves from moves[i][0] to moves[i][1]."""
+    from types import SimpleNamespace
+
+    from trisearch.algorithm.motion import plan_move
+
+    p = Params()
+    mv = tuple(plan_move(a, b, 0.0, p) for a, b in moves)
+    rec = SimpleNamespace(stop=None, moves=mv, loop=0, failed=failed)
+    return SimpleNamespace(robots=len(moves), params=p, records=[rec])
+
+
+def test_min_separation_of_two_robots_far_and_near() -> None:
+    """Two robots moving side by side: a pair whose segments stay >= 2 r_rob + a = 1.5 m apart
+    is reported at its exact segment distance; a nearer pair is sampled, and its certified
+    bound is the sampled distance less v_max dt."""
+    p = Params()
+    assert 2 * p.r_rob + p.a == 1.5
+    far = min_separation(_one_loop([((0, 0), (1, 0)), ((0, 1.6), (1, 1.6))]))
+    assert (far.lower_bound, far.sampled, far.loop, far.robots) == (1.6, 1.6, 0, (0, 1))
+    assert far.lower_bound == pytest.approx(
+        LineString([(0, 0), (1, 0)]).distance(LineString([(0, 1.6), (1, 1.6)])))
+    near = min_separation(_one_loop([((0, 0), (1, 0)), ((0, 1.0), (1, 1.0))]))
+    assert near.sampled == pytest.approx(1.0) and near.robots == (0, 1)
+    assert near.lower_bound == pytest.approx(1.0 - p.v_max * near.dt)
+
+
+@pytest.mark.parametrize("gone", [0, 1])
+def test_min_separation_leaves_out_only_the_vanished_robot(gone: int) -> None:
+    """Robot ``gone`` has vanished on top of another robot (distance 0, not a collision); the
+    remaining pair, 1.6 m apart, is still compared."""
+    others = [r for r in range(3) if r != gone]
+    where = {others[0]: (0.0, 0.0), others[1]: (0.0, 1.6), gone: (0.0, 0.0)}
+    moves = [(where[r], (where[r][0] + 1, where[r][1])) for r in range(3)]
+    sep = min_separation(_one_loop(moves, failed=((gone, "vanish"),)))
+    assert sep.robots == tuple(others) and sep.lower_bound == pytest.approx(1.6)
+    stays = min_separation(_one_loop(moves, failed=((gone, "stay"),)))  # a stopped one counts
+    assert stays.lower_bound < 0 and gone in stays.robots
+
+
+@pytest.mark.parametrize("paths,kinds", [
+    ([[(0, 0), (1, 0)], [(1, 0), (0, 0)]], ["swap", "swap"]),                # swap (each)
+    ([[(0, 0), (1, 0)], [(1, 0), (2, 0)]], ["enters a vertex being left"]),  # follow-in
+    ([[(0, 0), (0, 0)], [(1, 0), (2, 0)]], []),                              # apart
+    ([[(0, 0), (1, 0), (1, 0)], [(2, 0), (2, 0), (3, 0)]], []),
+])
+def test_check_discrete_collisions_known_answers(paths, kinds) -> None:
+    """The verify check reports every swap and follow-in of hand-made paths (an independent
+    oracle of the engine's own counters: robot i entered a vertex robot j stood on)."""
+    from types import SimpleNamespace
+
+    from trisearch.algorithm.checks import discrete_collisions
+    from trisearch.verify.checks import check_discrete_collisions
+
+    out = check_discrete_collisions(None, SimpleNamespace(paths=paths, fault_report=None))
+    assert len(out) == len(kinds) and all(k in m for k, m in zip(kinds, out, strict=True))
+    counted = discrete_collisions(paths)
+    assert (counted["swap"], counted["follow"]) == (kinds.count("swap") // 2,
+                                                    kinds.count("enters a vertex being left"))
+
+
+def test_check_discrete_collisions_with_a_vanished_robot() -> None:
+    """Robot 1 vanishes at loop 1: at loop 1 it still stands where loop 0 took it (robot 0
+    arriving there collides); from loop 2 on its vertex is free."""
+    from types import SimpleNamespace
+
+    from trisearch.verify.checks import check_discrete_collisions
+
+    report = {"failed": [[1, 1, "vanish"]], "working_at_end": 1}
+    clash = [[(0, 0), (1, 0)], [(2, 0), (1, 0)]]
+    out = check_discrete_collisions(None, SimpleNamespace(paths=clash, fault_report=report))
+    assert len(out) == 1 and "loop 1: two robots on one vertex" in out[0]
+    later = [[(0, 0), (1, 0), (2, 0)], [(3, 0), (2, 0), (2, 0)]]
+    assert check_discrete_collisions(None, SimpleNamespace(paths=later,
+                                                           fault_report=report)) == []
+    stays = {"failed": [[1, 1, "stay"]], "working_at_end": 1}
+    assert check_discrete_collisions(None, SimpleNamespace(paths=later, fault_report=stays))
+
+
+@pytest.mark.parametrize("distance,fails", [(0.5, False), (0.5 - 5e-10, False),
+                                            (0.5 - 2e-9, True), (0.3, True)])
+def test_exact_clearance_of_exactly_2_r_rob_passes(distance: float, fails: bool) -> None:
+    """Touching (centres exactly 2 r_rob apart) is no collision; the tolerance is 1e-9 m."""
+    from types import SimpleNamespace
+
+    from trisearch.verify.checks import check_continuous_collisions
+
+    run = SimpleNamespace(records=None, params=Params(),
+                          clearance=SimpleNamespace(min_distance=distance, overlaps=0))
+    assert bool(check_continuous_collisions(None, run)) is fails
+
+
+@pytest.mark.parametrize("how", ["argument", "environment"])
+def test_a_case_with_faults_runs_on_the_reference_engine(how: str, monkeypatch) -> None:
+    """The kernel has no fault model: a faulty case asked of the kernel (by argument or by
+    $TRISEARCH_ENGINE) runs on the reference engine, faults and all (the same run as asking
+    for the reference); a case without faults stays on the kernel."""
+    from trisearch.algorithm.faults import Faults, RobotFailure
+    from trisearch.verify.cases import Case, run_case
+
+    m = load_builtin("paper-fig1")
+    faults = Faults((RobotFailure(1, 5, "vanish"),))
+    case = Case(m.with_(starts=m.starts[:3]), Params(), "s3", 3, 2, 7, faults, 200)
+    engine = "kernel"
+    if how == "environment":
+        monkeypatch.setenv("TRISEARCH_ENGINE", "kernel")
+        engine = None
+    got = run_case(case, engine=engine)
+    want = simulate(case.search_map, case.params, robots=3, situation=2, seed=7,
+                    faults=faults, max_loops=200)
+    assert got.fault_report["failed"] == [[1, 5, "vanish"]]
+    assert got.paths == want.paths and got.summary() == want.summary()
+
+
+def test_an_empty_verification_has_no_bound_no_cap_and_passes() -> None:
+    """MapVerification is public: one built without examples (its defaults) has absorption
+    bound 0, loop cap 0 and no faults, and vacuously passes."""
+    from trisearch.verify.onmap import MapVerification
+
+    v = MapVerification("nothing", 0, {}, {})
+    assert v.passed and (v.bound, v.max_loops_cap, v.faults) == (0, 0, "")
+    assert v.to_dict() == {"map": "nothing", "examples": 0, "passed": True, "properties": [],
+                           "worst": [], "absorption_bound": 0, "loop_cap": 0, "faults": None}
+
+
+def test_verify_map_counts_every_example_once_per_property(tmp_path) -> None:
+    """Every property is checked on every example; the absorption bound is the formula's at
+    the largest robot count drawn, 80 |V_a| 3|V_a| + 10 |V_a| (m + 1)."""
+    import re
+
+    from trisearch.algorithm import World
+    from trisearch.strategies import MapSpace
+    from trisearch.verify.onmap import verify_map
+
+    m = load_builtin("paper-fig1")
+    lines: list[str] = []
+    found = verify_map(MapSpace.of(m), robots=(1, 3), algorithms=("s3",), situations=(2,),
+                       examples=5, seed=2, out=tmp_path, progress=lines.append,
+                       write_worst=False)
+    assert found.passed and found.examples == 5
+    assert [p.examples for p in found.properties.values()] == [5] * len(found.properties)
+    assert [p["examples"] for p in found.to_dict()["properties"]] == [5] * len(found.properties)
+    most = max(int(g.group(1)) for g in (re.search(r"(\d+) robot\(s\)", s) for s in lines) if g)
+    n = len(World.build(m, Params(), robots=most).V_a)
+    assert found.bound == 80 * n * 3 * n + 10 * n * (most + 1)
+    assert found.max_loops_cap > 0

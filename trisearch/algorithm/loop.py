@@ -515,13 +515,15 @@ class Engine:
                          present=present)
 
     def presence(self) -> list[list[bool]] | None:
-        """``present[i][k]``: robot i is in the world at loop k (False once it has vanished);
-        None when no robot vanished."""
+        """``present[i][k]``: robot i stands at ``paths[i][k]`` in the world, None when no
+        robot vanished.  A robot that vanishes at the start of loop k still reached
+        ``paths[i][k]`` in loop k - 1 (two robots that both end loop k - 1 on one vertex
+        collide before one of them vanishes): it is present at k and absent from k + 1 on."""
         gone = {i: k for i, k in self.failed_at.items() if self.down[i] == "vanish"}
         if not gone:
             return None
         n = len(self.robots[0].path)
-        return [[k < gone.get(i, n) for k in range(n)] for i in range(len(self.robots))]
+        return [[k <= gone.get(i, n) for k in range(n)] for i in range(len(self.robots))]
 
     def fault_report(self) -> dict[str, Any] | None:
         """What failed and what was lost (the ``faults`` member of the summary), or None

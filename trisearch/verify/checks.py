@@ -18,8 +18,9 @@ __all__ = ["CHECKS", "absorption_bound", "check_absorption", "check_completeness
 
 
 def vanished(result: RunResult) -> dict[int, int]:
-    """Robots that vanished (:mod:`trisearch.algorithm.faults`) -> the loop they vanished at;
-    from the loop on they are not in the world and no check counts them."""
+    """Robots that vanished (:mod:`trisearch.algorithm.faults`) -> the loop k they vanished at;
+    after loop k they are not in the world and no check counts them (at loop k they still
+    stand where their last move, in loop k - 1, took them)."""
     report = getattr(result, "fault_report", None) or {}
     return {int(i): int(k) for i, k, mode in report.get("failed", ()) if mode == "vanish"}
 
@@ -72,7 +73,7 @@ def check_discrete_collisions(search_map: SearchMap, result: RunResult) -> list[
     m = len(paths)
     gone = vanished(result)
     for k in range(len(paths[0])):
-        live = [i for i in range(m) if gone.get(i, k + 1) > k]
+        live = [i for i in range(m) if gone.get(i, k + 1) >= k]
         here = [paths[i][k] for i in range(m)]
         if len({here[i] for i in live}) < len(live):
             out.append(f"loop {k}: two robots on one vertex {[here[i] for i in live]}")
