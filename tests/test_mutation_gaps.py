@@ -636,3 +636,169 @@ def test_verify_map_counts_every_example_once_per_property(tmp_path) -> None:
     n = len(World.build(m, Params(), robots=most).V_a)
     assert found.bound == 80 * n * 3 * n + 10 * n * (most + 1)
     assert found.max_loops_cap > 0
+
+
+def test_verify_map_defaults_draw_both_situations_and_the_seed_decides(tmp_path) -> None:
+    """By default both situations are drawn (I and II, nothing else); the search is
+    reproducible from ``seed`` and another seed draws other examples."""
+    from trisearch.strategies import MapSpace
+    from trisearch.verify.onmap import verify_map
+
+    space = MapSpace.of(load_builtin("paper-fig1"))
+
+    def lines(seed: int) -> list[str]:
+        out: list[str] = []
+        verify_map(space, robots=(1, 1), algorithms=("s3",), examples=6, seed=seed,
+                   out=tmp_path / str(seed), progress=out.append, write_worst=False)
+        return out
+
+    first = lines(1)
+    assert len(first) == 6
+    situations = {s.split("situation ")[1].split(",")[0] for s in first}
+    assert situations == {"I", "II"}
+    assert lines(1) == first
+    assert lines(2) != first
+
+
+def test_facing_chords_without_chords_are_empty_k_by_2_arrays() -> None:
+    """The documented shapes hold when nothing faces: (0, 2) points, (0, 2) points and (0, 2)
+    integer ring numbers (an open 10 m square: its sides are farther apart than the reach)."""
+    from trisearch.assumptions.geometry import free_space
+
+    w = passage.passage_width(Params())
+    fs = free_space(SearchMap(area=box(0, 0, 10, 10), name="open"))
+    p, q, rings = passage.facing_chords(fs, w, 2 * w)
+    assert p.shape == q.shape == rings.shape == (0, 2)
+    assert rings.dtype.kind == "i" and p.dtype.kind == q.dtype.kind == "f"
+    p2, q2, r2 = passage.facing_chords(free_space(_gaps_map(1, 0.5 * w)), w, 2 * w)
+    assert len(p2) > 0 and p2.shape == q2.shape == r2.shape == (len(p2), 2)
+
+
+@pytest.mark.parametrize("extra,narrow", [(0.0, False), (1e-6, True)])
+def test_2_4_a_notch_exactly_half_w_deep_is_an_alcove(extra: float, narrow: bool) -> None:
+    """A slot w wide: its mouth corners face each other when the way round the slot, 2 D + w,
+    exceeds kappa d = 2 w, strictly: a slot exactly w / 2 deep is an alcove, a deeper one a
+    dead-end passage of width w."""
+    params = Params()
+    w = passage.passage_width(params)
+    half, d = w / 2, w / 2 + extra * w
+    area = Polygon([(0, 0), (10, 0), (10, 5), (5 + half, 5), (5 + half, 5 + d),
+                    (5 - half, 5 + d), (5 - half, 5), (0, 5)])
+    res = passage.check_2_4(SearchMap(area=area, name="slot"), params)
+    assert res.holds is not narrow
+    assert (res.measured is None) is not narrow
+    if narrow:
+        assert res.measured == pytest.approx(w)
+
+
+@pytest.mark.parametrize("off", [0.0, 100.0])
+def test_2_4_a_side_slot_and_its_corridor_are_two_passages(off: float) -> None:
+    """A 1 m corridor between two rooms with a 0.8 m dead-end slot off its middle: the slot's
+    chords run across the corridor's, so they are two passages (widest first), wherever the
+    map lies (the grouping compares chord directions q - p, not positions)."""
+    from shapely.ops import unary_union
+
+    parts = [box(0, 0, 6, 6), box(14, 0, 20, 6), box(6, 2.5, 14, 3.5), box(9.6, 3.5, 10.4, 7)]
+    area = unary_union([shapely_translate(b, off, off) for b in parts])
+    res = passage.check_2_4(SearchMap(area=area, name="tee"), Params())
+    assert not res.holds and len(res.witnesses) == 2
+    assert [round(pl["width"], 9) for pl in res.places] == [1.0, 0.8]
+    assert res.measured == pytest.approx(0.8)
+    corridor, slot = res.places  # a place's length: how far its chords slide along it
+    assert corridor["length"] == pytest.approx(8.0) and 1.5 < slot["length"] < 3.5
+
+
+def shapely_translate(g, dx: float, dy: float):  # noqa: ANN201
+    from shapely.affinity import translate
+
+    return translate(g, dx, dy)
+
+
+def test_2_4_to_change_names_the_r_safe_that_would_open_the_gaps() -> None:
+    """Gaps of 0.3 m are shut (< 2 r_safe = 0.6 m): r_safe below half the widest, 0.15 m,
+    would open them.  A gap of exactly 2 r_safe is passable but leaves no room for any grid
+    size (a < 0.6 - 0.6 = 0): no grid size helps."""
+    m = SearchMap(area=box(0, 0, 20, 10), obstacles=(box(0.6, 2, 8, 8), box(8.3, 2, 19, 8)),
+                  name="gaps")
+    res = passage.check_2_4(m, Params())
+    assert "or r_safe < 0.15 m)" in res.to_change
+    exact = SearchMap(area=box(0, 0, 20, 10), obstacles=(box(0.6, 2, 19, 8),), name="exact")
+    res = passage.check_2_4(exact, Params())
+    assert not res.holds and sorted(round(pl["width"], 9) for pl in res.places) == [0.6, 1.0]
+    assert res.to_change == "no grid size helps: a passage is narrower than 2 r_safe = 0.6 m"
+
+
+def test_smooth_ring_is_a_closed_ring_near_the_circle() -> None:
+    """A circle of radius 5 m smoothed at 0.5 m: a closed ring (last point = first, no
+    point repeated), every point within the Gaussian's shrinkage sigma^2 / (2 R) of radius 5."""
+    from trisearch.assumptions.curvature import smooth_ring
+
+    t = np.linspace(0, 2 * np.pi, 721)
+    ring = np.c_[5 * np.cos(t), 5 * np.sin(t)]
+    ring[-1] = ring[0]
+    out = smooth_ring(ring, 0.5)
+    assert np.array_equal(out[0], out[-1])
+    assert np.all(np.hypot(*np.diff(out, axis=0).T) > 1e-6)
+    r = np.hypot(out[:, 0], out[:, 1])
+    assert np.all(np.abs(r - 5) <= 0.5 ** 2 / (2 * 5) + 1e-3)
+    perimeter = float(np.sum(np.hypot(*np.diff(out, axis=0).T)))
+    assert perimeter == pytest.approx(2 * np.pi * 5, rel=0.01)
+
+
+@pytest.mark.parametrize("radius", [1.0, 5.0])
+def test_2_8_highlights_the_tightest_place_whether_or_not_it_holds(radius: float) -> None:
+    """A round room: the tightest convex place is marked (label with its radius, a point on
+    the wall) both when 2.8 fails (1 m < r_st) and when it holds (5 m)."""
+    from trisearch.assumptions.curvature import check_2_8
+    from trisearch.assumptions.result import fmt_len
+
+    res = check_2_8(SearchMap(area=Point(0, 0).buffer(radius, quad_segs=64), name="round"),
+                    Params())
+    assert res.holds is (radius > 1.3)
+    (h,) = res.highlights
+    assert h.label == f"2.8 tightest {fmt_len(res.measured)} m"
+    assert res.measured == pytest.approx(radius, rel=0.01)
+    assert math.hypot(h.geometry.x, h.geometry.y) == pytest.approx(radius, rel=0.01)
+
+
+def test_markov_chain_defaults() -> None:
+    """MarkovChain is public: built without them, a chain is symmetry-reduced (the default of
+    build_chain), named "map", with no time, no engine loops and no info."""
+    from trisearch.markov.chain import MarkovChain
+
+    c = MarkovChain([], np.zeros(1, dtype=np.int64), np.zeros(0, dtype=np.int64),
+                    np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64), [], "s1", 1, 1)
+    assert (c.symmetry, c.map_name, c.seconds, c.leaves, c.info) == (True, "map", 0.0, 0, {})
+
+
+def test_chain_leaves_count_every_engine_loop_run(monkeypatch) -> None:
+    """``MarkovChain.leaves`` is the number of loops the engine ran while the chain was
+    built (one per outcome of a transient state, one for each absorbing state's stop loop),
+    counted here independently by wrapping Engine.step."""
+    from trisearch.algorithm.loop import Engine
+    from trisearch.markov import example
+    from trisearch.markov.chain import build_chain
+
+    calls = []
+    step = Engine.step
+    monkeypatch.setattr(Engine, "step", lambda self, chooser=None: calls.append(1)
+                        or step(self, chooser))
+    for robots, algorithm in ((1, "s1"), (1, "s3")):
+        m, p = example("path-3")
+        calls.clear()
+        chain = build_chain(m, p, robots=robots, algorithm=algorithm, situation=2,
+                            symmetry=False)
+        absorbing = sum(s is not None for s in chain.stop)
+        assert absorbing >= 1 and chain.leaves == len(calls) > absorbing
+
+
+def test_the_state_cap_defaults_agree() -> None:
+    """build_chain, chain_from_engine and ``trisearch markov --max-states`` share one default
+    cap (200 000 states, as the CLI's help says)."""
+    import inspect
+
+    from trisearch.markov.chain import build_chain, chain_from_engine
+
+    caps = {inspect.signature(f).parameters["max_states"].default
+            for f in (build_chain, chain_from_engine)}
+    assert caps == {200_000}
