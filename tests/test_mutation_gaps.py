@@ -802,3 +802,32 @@ def test_the_state_cap_defaults_agree() -> None:
     caps = {inspect.signature(f).parameters["max_states"].default
             for f in (build_chain, chain_from_engine)}
     assert caps == {200_000}
+
+
+@pytest.mark.parametrize("s0", [0.325, 0.5])
+def test_radius_profile_refines_up_to_32_s0(s0: float, monkeypatch) -> None:
+    """Module docstring of curvature.py: smooth stretches are re-read at s0 sqrt(2)^j *up to
+    32 s0*.  A circle of radius 100 m is smooth at every scale, and long enough (length / 6 =
+    105 m) not to cap the scale itself: the scales read are s0 sqrt(2)^j up to 32 s0 = s0
+    sqrt(2)^10 (that last one in or out by rounding)."""
+    from trisearch.assumptions import curvature
+
+    seen: list[float] = []
+    fit = curvature._fit_curvature
+    monkeypatch.setattr(curvature, "_fit_curvature",
+                        lambda pts, k, scale: seen.append(scale) or fit(pts, k, scale))
+    t = np.linspace(0, 2 * np.pi, 4097)
+    ring = np.c_[100 * np.cos(t), 100 * np.sin(t)]
+    _, r, _ = curvature.radius_profile(ring, s0)
+    assert len(seen) in (10, 11) and max(seen) <= 32 * s0 * (1 + 1e-9)
+    assert seen[:10] == pytest.approx([s0 * math.sqrt(2) ** j for j in range(10)])
+    assert np.all(np.abs(r - 100) < 1.0)
+
+
+def test_min_separation_goes_on_after_a_far_pair() -> None:
+    """Robot 0 is far from robot 1 (2 m) and near robot 2 (1 m): the far pair does not end
+    the search among robot 0's pairs; the closest approach is pair (0, 2)."""
+    p = Params()
+    sep = min_separation(_one_loop([((0, 0), (1, 0)), ((0, 2), (1, 2)), ((0, -1), (1, -1))]))
+    assert sep.robots == (0, 2) and sep.sampled == pytest.approx(1.0)
+    assert sep.lower_bound == pytest.approx(1.0 - p.v_max * sep.dt)
