@@ -831,3 +831,25 @@ def test_min_separation_goes_on_after_a_far_pair() -> None:
     sep = min_separation(_one_loop([((0, 0), (1, 0)), ((0, 2), (1, 2)), ((0, -1), (1, -1))]))
     assert sep.robots == (0, 2) and sep.sampled == pytest.approx(1.0)
     assert sep.lower_bound == pytest.approx(1.0 - p.v_max * sep.dt)
+
+
+def test_average_position_of_unsymmetric_points() -> None:
+    """p_ave of Def. 2.3 coordinate by coordinate, worked out by hand; and the repulsion
+    distances are n^2 times the squared lattice distance of each candidate from it."""
+    from fractions import Fraction
+
+    from trisearch.algorithm.repulsion import (
+        average_position,
+        lattice_sq_norm,
+        repulsion_distances_sq,
+    )
+
+    pts = [(3, 0), (0, 1), (0, -5)]
+    assert average_position(pts) == (Fraction(1), Fraction(-4, 3))
+    assert average_position([(1, 2)]) == (1, 2)
+    ax, ay = average_position(pts)
+    for v, d in zip([(0, 0), (2, -1), (-1, 3)], repulsion_distances_sq([(0, 0), (2, -1), (-1, 3)],
+                                                                      pts), strict=True):
+        di, dj = 3 * (v[0] - ax), 3 * (v[1] - ay)
+        assert di.denominator == dj.denominator == 1
+        assert d == lattice_sq_norm(int(di), int(dj))
