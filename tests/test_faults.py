@@ -328,3 +328,18 @@ def test_a_collision_just_before_a_robot_vanishes_is_counted(fig1: World) -> Non
     present = e.presence()
     assert present is not None and present[1][:3] == [True] * 3 and not any(present[1][3:])
     assert all(present[0]) and all(present[2])
+
+
+def test_the_vertex_of_a_vanished_robot_is_free_for_the_clearance(fig1: World) -> None:
+    """Robot 1 vanishes at loop 3 (seed 0); robot 0 later stands on its last vertex.  That is
+    no overlap: the continuous-time clearance leaves the vanished robot out from loop 3 on."""
+    r = simulate(None, world=fig1, robots=3, seed=0, situation=2,
+                 faults=Faults((RobotFailure(1, 3, "vanish"),)))
+    gone_at = r.paths[1][3]
+    assert any(r.paths[0][t] == gone_at for t in range(4, len(r.paths[0])))
+    assert r.clearance.overlaps == 0 and r.collisions["total"] == 0
+    assert r.clearance.min_distance >= 2 * r.params.r_rob
+
+
+def test_faults_from_nothing_are_no_faults() -> None:
+    assert Faults.from_dict(None) == Faults() and not Faults.from_dict(None).active

@@ -569,10 +569,11 @@ def test_check_discrete_collisions_with_a_vanished_robot() -> None:
     assert check_discrete_collisions(None, SimpleNamespace(paths=later, fault_report=stays))
 
 
-@pytest.mark.parametrize("distance,fails", [(0.5, False), (0.5 - 5e-10, False),
+@pytest.mark.parametrize("distance,fails", [(0.5, False), (0.5 - 5e-10, False), (0.5 - 1e-9, False),
                                             (0.5 - 2e-9, True), (0.3, True)])
 def test_exact_clearance_of_exactly_2_r_rob_passes(distance: float, fails: bool) -> None:
-    """Touching (centres exactly 2 r_rob apart) is no collision; the tolerance is 1e-9 m."""
+    """Touching (centres exactly 2 r_rob apart) is no collision; the tolerance is 1e-9 m,
+    inclusive."""
     from types import SimpleNamespace
 
     from trisearch.verify.checks import check_continuous_collisions
