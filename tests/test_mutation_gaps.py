@@ -814,12 +814,21 @@ def test_radius_profile_refines_up_to_32_s0(s0: float, monkeypatch) -> None:
     from trisearch.assumptions import curvature
 
     seen: list[float] = []
+    windows: list[tuple[int, int, float]] = []
     fit = curvature._fit_curvature
-    monkeypatch.setattr(curvature, "_fit_curvature",
-                        lambda pts, k, scale: seen.append(scale) or fit(pts, k, scale))
+
+    def spy(pts, k, scale):  # noqa: ANN001, ANN202
+        seen.append(scale)
+        windows.append((len(pts), k, scale))
+        return fit(pts, k, scale)
+
+    monkeypatch.setattr(curvature, "_fit_curvature", spy)
     t = np.linspace(0, 2 * np.pi, 4097)
     ring = np.c_[100 * np.cos(t), 100 * np.sin(t)]
     _, r, _ = curvature.radius_profile(ring, s0)
+    length = float(np.sum(np.hypot(*np.diff(ring, axis=0).T)))
+    for n, k, scale in windows:  # every scale is read from samples every scale / 16
+        assert n == max(math.ceil(length / (scale / 16)), 16) and k == 16
     assert len(seen) in (10, 11) and max(seen) <= 32 * s0 * (1 + 1e-9)
     assert seen[:10] == pytest.approx([s0 * math.sqrt(2) ** j for j in range(10)])
     assert np.all(np.abs(r - 100) < 1.0)
@@ -854,3 +863,37 @@ def test_average_position_of_unsymmetric_points() -> None:
         di, dj = 3 * (v[0] - ax), 3 * (v[1] - ay)
         assert di.denominator == dj.denominator == 1
         assert d == lattice_sq_norm(int(di), int(dj))
+
+
+def test_facing_chords_of_a_slot_mouth_are_its_two_corners() -> None:
+    """A slot w wide, just deeper than w / 2: only its two mouth corners face each other,
+    so facing_chords gives exactly the two chords between them, one from each corner."""
+    from trisearch.assumptions.geometry import free_space
+
+    w = passage.passage_width(Params())
+    half, d = w / 2, w / 2 + 1e-6 * w
+    area = Polygon([(0, 0), (10, 0), (10, 5), (5 + half, 5), (5 + half, 5 + d),
+                    (5 - half, 5 + d), (5 - half, 5), (0, 5)])
+    p, q, _ = passage.facing_chords(free_space(SearchMap(area=area, name="slot")), w, 2 * w)
+    corners = {(round(5 - half, 9), 5.0), (round(5 + half, 9), 5.0)}
+    assert len(p) == 2
+    assert {tuple(np.round(x, 9)) for x in p} == corners == {tuple(np.round(x, 9)) for x in q}
+
+
+def test_2_8_raster_smallest_visible_turn_is_scale_free() -> None:
+    """The smallest turn a raster reading can see is 0.98 s0 / threshold radians: a ratio of
+    two lengths, so the same pixel disc at twice the size, pixel and r_st sees the same turn,
+    and the detail quotes it."""
+    from trisearch.assumptions.curvature import check_2_8
+
+    seen = []
+    for k in (1, 2):
+        m = SearchMap(area=_pixel_disc(3.0 * k, 0.05 * k), name="disc",
+                      raster_resolution=0.05 * k)
+        res = check_2_8(m, Params(r_st=1.3 * k, r_so=1.3 * k))
+        threshold = 1.3 * k - res.tolerance
+        deg = res.extra["smallest_visible_turn_deg"]
+        assert deg == pytest.approx(math.degrees(0.98 * res.extra["scale"] / threshold))
+        assert f"more than about {deg:.0f} " in res.detail
+        seen.append(deg)
+    assert seen[0] == pytest.approx(seen[1]) and 5 < seen[0] < 60
