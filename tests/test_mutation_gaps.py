@@ -430,3 +430,470 @@ def test_2_4_to_change_counts_a_gap_of_exactly_2_r_safe_as_passable() -> None:
     assert sorted(round(pl["width"], 9) for pl in res.places) == [0.3, 0.6, 1.0]
     assert "1 gap(s) are narrower than 2 r_safe" in res.to_change
     assert res.to_change.endswith("among the passable ones 2.4 needs a < 0 m")
+
+
+# -- survivors of `mutation.py --sample 12 --seed 2026` (benchmarks/README.md) ---------------
+
+def test_no_route_with_visited_neighbours_takes_one_of_them_and_lowers_the_flag() -> None:
+    """eq. (1), last case with the replan fix: no unvisited vertex is reachable through the
+    free neighbours, so f_i(k+1) = 0 (no route is followed) and the option is any free visited
+    neighbour, c_v.  A flag left up would give the robot a choosing priority it has not."""
+    from trisearch.algorithm.choose import ChoiceView, choose
+    from trisearch.algorithm.variants import get_variant
+
+    visited = frozenset((i, 0) for i in range(6))  # (6, 0) .. (11, 0) are unvisited
+    # at (3, 0); (4, 0) is taken by a robot: the way to the unvisited part is shut
+    for flag in (True, False):
+        view = ChoiceView(position=(3, 0), free=((2, 0),), visited=visited, adjacency=LINE,
+                          flag=flag)
+        for name in ("s3-replan", "s3-v1"):
+            c = choose(view, get_variant(name))
+            assert (c.branch, c.support, c.flag, c.route) == ("v_no_route", ((2, 0),), False,
+                                                              ())
+            assert c.checks > 0
+        lit = choose(view, get_variant("s3"))  # the paper: it stays, flag down
+        assert (lit.branch, lit.support, lit.flag) == ("no_route", ((3, 0),), False)
+
+
+def test_a_hand_made_search_in_progress_has_done_no_checks() -> None:
+    """BfsProgress is public: one built with the defaults (as start_bfs builds it) has done 0
+    checks, so the first incomplete resume records exactly the checks it used."""
+    from collections import deque
+
+    from trisearch.algorithm.bfs import BfsProgress, start_bfs
+
+    made = BfsProgress((0, 0), ((1, 0),), {(0, 0): None, (1, 0): (0, 0)}, deque([(1, 0)]),
+                       depth={(0, 0): 0, (1, 0): 1})
+    assert made.checks == 0 and made.found == ()
+    assert made == start_bfs((0, 0), ((1, 0),))
+    visited = {(i, 0) for i in range(11)}
+    res = bfs_route((0, 0), [(1, 0)], visited, LINE, budget=3, progress=made)
+    assert res.status == "incomplete" and res.checks == 3 and res.progress.checks == 3
+
+
+def test_progress_depth_is_the_breadth() -> None:
+    """BfsProgress.depth is the breadth of every discovered vertex: on a line (and on the
+    hexagonal grid, the lattice distance) it is the distance from the origin."""
+    from trisearch.grid import TriGrid
+
+    visited = {(i, 0) for i in range(11)}
+    res = bfs_route((0, 0), [(1, 0)], visited, LINE, budget=4)
+    assert res.status == "incomplete"
+    assert res.progress.depth == {(i, 0): i for i in range(6)}
+    verts = {(i, j) for i in range(-4, 5) for j in range(-4, 5) if abs(i + j) <= 4}
+    adj = {v: tuple(w for w in TriGrid.neighbours(v) if w in verts) for v in verts}
+    res = bfs_route((0, 0), adj[(0, 0)], verts - {(4, 0)}, adj, budget=40)
+    assert res.status == "incomplete"
+    for v, d in res.progress.depth.items():
+        assert d == max(abs(v[0]), abs(v[1]), abs(v[0] + v[1])), v
+    assert max(res.progress.depth.values()) >= 3
+
+
+def _one_loop(moves: list[tuple[tuple[float, float], tuple[float, float]]],
+              failed: tuple = ()):  # noqa: ANN202
+    """A stand-in run of one loop in which robot i moves from moves[i][0] to moves[i][1]."""
+    from types import SimpleNamespace
+
+    from trisearch.algorithm.motion import plan_move
+
+    p = Params()
+    mv = tuple(plan_move(a, b, 0.0, p) for a, b in moves)
+    rec = SimpleNamespace(stop=None, moves=mv, loop=0, failed=failed)
+    return SimpleNamespace(robots=len(moves), params=p, records=[rec])
+
+
+def test_min_separation_of_two_robots_far_and_near() -> None:
+    """Two robots moving side by side: a pair whose segments stay >= 2 r_rob + a = 1.5 m apart
+    is reported at its exact segment distance; a nearer pair is sampled, and its certified
+    bound is the sampled distance less v_max dt."""
+    p = Params()
+    assert 2 * p.r_rob + p.a == 1.5
+    far = min_separation(_one_loop([((0, 0), (1, 0)), ((0, 1.6), (1, 1.6))]))
+    assert (far.lower_bound, far.sampled, far.loop, far.robots) == (1.6, 1.6, 0, (0, 1))
+    assert far.lower_bound == pytest.approx(
+        LineString([(0, 0), (1, 0)]).distance(LineString([(0, 1.6), (1, 1.6)])))
+    near = min_separation(_one_loop([((0, 0), (1, 0)), ((0, 1.0), (1, 1.0))]))
+    assert near.sampled == pytest.approx(1.0) and near.robots == (0, 1)
+    assert near.lower_bound == pytest.approx(1.0 - p.v_max * near.dt)
+
+
+@pytest.mark.parametrize("gone", [0, 1])
+def test_min_separation_leaves_out_only_the_vanished_robot(gone: int) -> None:
+    """Robot ``gone`` has vanished on top of another robot (distance 0, not a collision); the
+    remaining pair, 1.6 m apart, is still compared."""
+    others = [r for r in range(3) if r != gone]
+    where = {others[0]: (0.0, 0.0), others[1]: (0.0, 1.6), gone: (0.0, 0.0)}
+    moves = [(where[r], (where[r][0] + 1, where[r][1])) for r in range(3)]
+    sep = min_separation(_one_loop(moves, failed=((gone, "vanish"),)))
+    assert sep.robots == tuple(others) and sep.lower_bound == pytest.approx(1.6)
+    stays = min_separation(_one_loop(moves, failed=((gone, "stay"),)))  # a stopped one counts
+    assert stays.lower_bound < 0 and gone in stays.robots
+
+
+@pytest.mark.parametrize("paths,kinds", [
+    ([[(0, 0), (1, 0)], [(1, 0), (0, 0)]], ["swap", "swap"]),                # swap (each)
+    ([[(0, 0), (1, 0)], [(1, 0), (2, 0)]], ["enters a vertex being left"]),  # follow-in
+    ([[(0, 0), (0, 0)], [(1, 0), (2, 0)]], []),                              # apart
+    ([[(0, 0), (1, 0), (1, 0)], [(2, 0), (2, 0), (3, 0)]], []),
+])
+def test_check_discrete_collisions_known_answers(paths, kinds) -> None:
+    """The verify check reports every swap and follow-in of hand-made paths (an independent
+    oracle of the engine's own counters: robot i entered a vertex robot j stood on)."""
+    from types import SimpleNamespace
+
+    from trisearch.algorithm.checks import discrete_collisions
+    from trisearch.verify.checks import check_discrete_collisions
+
+    out = check_discrete_collisions(None, SimpleNamespace(paths=paths, fault_report=None))
+    assert len(out) == len(kinds) and all(k in m for k, m in zip(kinds, out, strict=True))
+    counted = discrete_collisions(paths)
+    assert (counted["swap"], counted["follow"]) == (kinds.count("swap") // 2,
+                                                    kinds.count("enters a vertex being left"))
+
+
+def test_check_discrete_collisions_with_a_vanished_robot() -> None:
+    """Robot 1 vanishes at loop 1: at loop 1 it still stands where loop 0 took it (robot 0
+    arriving there collides); from loop 2 on its vertex is free."""
+    from types import SimpleNamespace
+
+    from trisearch.verify.checks import check_discrete_collisions
+
+    report = {"failed": [[1, 1, "vanish"]], "working_at_end": 1}
+    clash = [[(0, 0), (1, 0)], [(2, 0), (1, 0)]]
+    out = check_discrete_collisions(None, SimpleNamespace(paths=clash, fault_report=report))
+    assert len(out) == 1 and "loop 1: two robots on one vertex" in out[0]
+    later = [[(0, 0), (1, 0), (2, 0)], [(3, 0), (2, 0), (2, 0)]]
+    assert check_discrete_collisions(None, SimpleNamespace(paths=later,
+                                                           fault_report=report)) == []
+    stays = {"failed": [[1, 1, "stay"]], "working_at_end": 1}
+    assert check_discrete_collisions(None, SimpleNamespace(paths=later, fault_report=stays))
+
+
+@pytest.mark.parametrize("distance,fails", [(0.5, False), (0.5 - 5e-10, False), (0.5 - 1e-9, False),
+                                            (0.5 - 2e-9, True), (0.3, True)])
+def test_exact_clearance_of_exactly_2_r_rob_passes(distance: float, fails: bool) -> None:
+    """Touching (centres exactly 2 r_rob apart) is no collision; the tolerance is 1e-9 m,
+    inclusive."""
+    from types import SimpleNamespace
+
+    from trisearch.verify.checks import check_continuous_collisions
+
+    run = SimpleNamespace(records=None, params=Params(),
+                          clearance=SimpleNamespace(min_distance=distance, overlaps=0))
+    assert bool(check_continuous_collisions(None, run)) is fails
+
+
+@pytest.mark.parametrize("how", ["argument", "environment"])
+def test_a_case_with_faults_runs_on_the_reference_engine(how: str, monkeypatch) -> None:
+    """The kernel has no fault model: a faulty case asked of the kernel (by argument or by
+    $TRISEARCH_ENGINE) runs on the reference engine, faults and all (the same run as asking
+    for the reference); a case without faults stays on the kernel."""
+    from trisearch.algorithm.faults import Faults, RobotFailure
+    from trisearch.verify.cases import Case, run_case
+
+    m = load_builtin("paper-fig1")
+    faults = Faults((RobotFailure(1, 5, "vanish"),))
+    case = Case(m.with_(starts=m.starts[:3]), Params(), "s3", 3, 2, 7, faults, 200)
+    engine = "kernel"
+    if how == "environment":
+        monkeypatch.setenv("TRISEARCH_ENGINE", "kernel")
+        engine = None
+    got = run_case(case, engine=engine)
+    want = simulate(case.search_map, case.params, robots=3, situation=2, seed=7,
+                    faults=faults, max_loops=200)
+    assert got.fault_report["failed"] == [[1, 5, "vanish"]]
+    assert got.paths == want.paths and got.summary() == want.summary()
+
+
+def test_an_empty_verification_has_no_bound_no_cap_and_passes() -> None:
+    """MapVerification is public: one built without examples (its defaults) has absorption
+    bound 0, loop cap 0 and no faults, and vacuously passes."""
+    from trisearch.verify.onmap import MapVerification
+
+    v = MapVerification("nothing", 0, {}, {})
+    assert v.passed and (v.bound, v.max_loops_cap, v.faults) == (0, 0, "")
+    assert v.to_dict() == {"map": "nothing", "examples": 0, "passed": True, "properties": [],
+                           "worst": [], "absorption_bound": 0, "loop_cap": 0, "faults": None}
+
+
+def test_verify_map_counts_every_example_once_per_property(tmp_path) -> None:
+    """Every property is checked on every example; the absorption bound is the formula's at
+    the largest robot count drawn, 80 |V_a| 3|V_a| + 10 |V_a| (m + 1)."""
+    import re
+
+    from trisearch.algorithm import World
+    from trisearch.strategies import MapSpace
+    from trisearch.verify.onmap import verify_map
+
+    m = load_builtin("paper-fig1")
+    lines: list[str] = []
+    found = verify_map(MapSpace.of(m), robots=(1, 3), algorithms=("s3",), situations=(2,),
+                       examples=5, seed=2, out=tmp_path, progress=lines.append,
+                       write_worst=False)
+    assert found.passed and found.examples == 5
+    assert [p.examples for p in found.properties.values()] == [5] * len(found.properties)
+    assert [p["examples"] for p in found.to_dict()["properties"]] == [5] * len(found.properties)
+    most = max(int(g.group(1)) for g in (re.search(r"(\d+) robot\(s\)", s) for s in lines) if g)
+    n = len(World.build(m, Params(), robots=most).V_a)
+    assert found.bound == 80 * n * 3 * n + 10 * n * (most + 1)
+    assert found.max_loops_cap > 0
+
+
+def test_verify_map_defaults_draw_both_situations_and_the_seed_decides(tmp_path) -> None:
+    """By default both situations are drawn (I and II, nothing else); the search is
+    reproducible from ``seed`` and another seed draws other examples."""
+    from trisearch.strategies import MapSpace
+    from trisearch.verify.onmap import verify_map
+
+    space = MapSpace.of(load_builtin("paper-fig1"))
+
+    def lines(seed: int) -> list[str]:
+        out: list[str] = []
+        verify_map(space, robots=(1, 1), algorithms=("s3",), examples=6, seed=seed,
+                   out=tmp_path / str(seed), progress=out.append, write_worst=False)
+        return out
+
+    first = lines(1)
+    assert len(first) == 6
+    situations = {s.split("situation ")[1].split(",")[0] for s in first}
+    assert situations == {"I", "II"}
+    assert lines(1) == first
+    assert lines(2) != first
+
+
+def test_facing_chords_without_chords_are_empty_k_by_2_arrays() -> None:
+    """The documented shapes hold when nothing faces: (0, 2) points, (0, 2) points and (0, 2)
+    integer ring numbers (an open 10 m square: its sides are farther apart than the reach)."""
+    from trisearch.assumptions.geometry import free_space
+
+    w = passage.passage_width(Params())
+    fs = free_space(SearchMap(area=box(0, 0, 10, 10), name="open"))
+    p, q, rings = passage.facing_chords(fs, w, 2 * w)
+    assert p.shape == q.shape == rings.shape == (0, 2)
+    assert rings.dtype.kind == "i" and p.dtype.kind == q.dtype.kind == "f"
+    p2, q2, r2 = passage.facing_chords(free_space(_gaps_map(1, 0.5 * w)), w, 2 * w)
+    assert len(p2) > 0 and p2.shape == q2.shape == r2.shape == (len(p2), 2)
+
+
+@pytest.mark.parametrize("extra,narrow", [(0.0, False), (1e-6, True)])
+def test_2_4_a_notch_exactly_half_w_deep_is_an_alcove(extra: float, narrow: bool) -> None:
+    """A slot w wide: its mouth corners face each other when the way round the slot, 2 D + w,
+    exceeds kappa d = 2 w, strictly: a slot exactly w / 2 deep is an alcove, a deeper one a
+    dead-end passage of width w."""
+    params = Params()
+    w = passage.passage_width(params)
+    half, d = w / 2, w / 2 + extra * w
+    area = Polygon([(0, 0), (10, 0), (10, 5), (5 + half, 5), (5 + half, 5 + d),
+                    (5 - half, 5 + d), (5 - half, 5), (0, 5)])
+    res = passage.check_2_4(SearchMap(area=area, name="slot"), params)
+    assert res.holds is not narrow
+    assert (res.measured is None) is not narrow
+    if narrow:
+        assert res.measured == pytest.approx(w)
+
+
+@pytest.mark.parametrize("off", [0.0, 100.0])
+def test_2_4_a_side_slot_and_its_corridor_are_two_passages(off: float) -> None:
+    """A 1 m corridor between two rooms with a 0.8 m dead-end slot off its middle: the slot's
+    chords run across the corridor's, so they are two passages (widest first), wherever the
+    map lies (the grouping compares chord directions q - p, not positions)."""
+    from shapely.ops import unary_union
+
+    parts = [box(0, 0, 6, 6), box(14, 0, 20, 6), box(6, 2.5, 14, 3.5), box(9.6, 3.5, 10.4, 7)]
+    area = unary_union([shapely_translate(b, off, off) for b in parts])
+    res = passage.check_2_4(SearchMap(area=area, name="tee"), Params())
+    assert not res.holds and len(res.witnesses) == 2
+    assert [round(pl["width"], 9) for pl in res.places] == [1.0, 0.8]
+    assert res.measured == pytest.approx(0.8)
+    corridor, slot = res.places  # a place's length: how far its chords slide along it
+    assert corridor["length"] == pytest.approx(8.0) and 1.5 < slot["length"] < 3.5
+
+
+def shapely_translate(g, dx: float, dy: float):  # noqa: ANN201
+    from shapely.affinity import translate
+
+    return translate(g, dx, dy)
+
+
+def test_2_4_to_change_names_the_r_safe_that_would_open_the_gaps() -> None:
+    """Gaps of 0.3 m are shut (< 2 r_safe = 0.6 m): r_safe below half the widest, 0.15 m,
+    would open them.  A gap of exactly 2 r_safe is passable but leaves no room for any grid
+    size (a < 0.6 - 0.6 = 0): no grid size helps."""
+    m = SearchMap(area=box(0, 0, 20, 10), obstacles=(box(0.6, 2, 8, 8), box(8.3, 2, 19, 8)),
+                  name="gaps")
+    res = passage.check_2_4(m, Params())
+    assert "or r_safe < 0.15 m)" in res.to_change
+    exact = SearchMap(area=box(0, 0, 20, 10), obstacles=(box(0.6, 2, 19, 8),), name="exact")
+    res = passage.check_2_4(exact, Params())
+    assert not res.holds and sorted(round(pl["width"], 9) for pl in res.places) == [0.6, 1.0]
+    assert res.to_change == "no grid size helps: a passage is narrower than 2 r_safe = 0.6 m"
+
+
+def test_smooth_ring_is_a_closed_ring_near_the_circle() -> None:
+    """A circle of radius 5 m smoothed at 0.5 m: a closed ring (last point = first, no
+    point repeated), every point within the Gaussian's shrinkage sigma^2 / (2 R) of radius 5."""
+    from trisearch.assumptions.curvature import smooth_ring
+
+    t = np.linspace(0, 2 * np.pi, 721)
+    ring = np.c_[5 * np.cos(t), 5 * np.sin(t)]
+    ring[-1] = ring[0]
+    out = smooth_ring(ring, 0.5)
+    assert np.array_equal(out[0], out[-1])
+    assert np.all(np.hypot(*np.diff(out, axis=0).T) > 1e-6)
+    r = np.hypot(out[:, 0], out[:, 1])
+    assert np.all(np.abs(r - 5) <= 0.5 ** 2 / (2 * 5) + 1e-3)
+    perimeter = float(np.sum(np.hypot(*np.diff(out, axis=0).T)))
+    assert perimeter == pytest.approx(2 * np.pi * 5, rel=0.01)
+
+
+@pytest.mark.parametrize("radius", [1.0, 5.0])
+def test_2_8_highlights_the_tightest_place_whether_or_not_it_holds(radius: float) -> None:
+    """A round room: the tightest convex place is marked (label with its radius, a point on
+    the wall) both when 2.8 fails (1 m < r_st) and when it holds (5 m)."""
+    from trisearch.assumptions.curvature import check_2_8
+    from trisearch.assumptions.result import fmt_len
+
+    res = check_2_8(SearchMap(area=Point(0, 0).buffer(radius, quad_segs=64), name="round"),
+                    Params())
+    assert res.holds is (radius > 1.3)
+    (h,) = res.highlights
+    assert h.label == f"2.8 tightest {fmt_len(res.measured)} m"
+    assert res.measured == pytest.approx(radius, rel=0.01)
+    assert math.hypot(h.geometry.x, h.geometry.y) == pytest.approx(radius, rel=0.01)
+
+
+def test_markov_chain_defaults() -> None:
+    """MarkovChain is public: built without them, a chain is symmetry-reduced (the default of
+    build_chain), named "map", with no time, no engine loops and no info."""
+    from trisearch.markov.chain import MarkovChain
+
+    c = MarkovChain([], np.zeros(1, dtype=np.int64), np.zeros(0, dtype=np.int64),
+                    np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64), [], "s1", 1, 1)
+    assert (c.symmetry, c.map_name, c.seconds, c.leaves, c.info) == (True, "map", 0.0, 0, {})
+
+
+def test_chain_leaves_count_every_engine_loop_run(monkeypatch) -> None:
+    """``MarkovChain.leaves`` is the number of loops the engine ran while the chain was
+    built (one per outcome of a transient state, one for each absorbing state's stop loop),
+    counted here independently by wrapping Engine.step."""
+    from trisearch.algorithm.loop import Engine
+    from trisearch.markov import example
+    from trisearch.markov.chain import build_chain
+
+    calls = []
+    step = Engine.step
+    monkeypatch.setattr(Engine, "step", lambda self, chooser=None: calls.append(1)
+                        or step(self, chooser))
+    for robots, algorithm in ((1, "s1"), (1, "s3")):
+        m, p = example("path-3")
+        calls.clear()
+        chain = build_chain(m, p, robots=robots, algorithm=algorithm, situation=2,
+                            symmetry=False)
+        absorbing = sum(s is not None for s in chain.stop)
+        assert absorbing >= 1 and chain.leaves == len(calls) > absorbing
+
+
+def test_the_state_cap_defaults_agree() -> None:
+    """build_chain, chain_from_engine and ``trisearch markov --max-states`` share one default
+    cap (200 000 states, as the CLI's help says)."""
+    import inspect
+
+    from trisearch.markov.chain import build_chain, chain_from_engine
+
+    caps = {inspect.signature(f).parameters["max_states"].default
+            for f in (build_chain, chain_from_engine)}
+    assert caps == {200_000}
+
+
+@pytest.mark.parametrize("s0", [0.325, 0.5])
+def test_radius_profile_refines_up_to_32_s0(s0: float, monkeypatch) -> None:
+    """Module docstring of curvature.py: smooth stretches are re-read at s0 sqrt(2)^j *up to
+    32 s0*.  A circle of radius 100 m is smooth at every scale, and long enough (length / 6 =
+    105 m) not to cap the scale itself: the scales read are s0 sqrt(2)^j up to 32 s0 = s0
+    sqrt(2)^10 (that last one in or out by rounding)."""
+    from trisearch.assumptions import curvature
+
+    seen: list[float] = []
+    windows: list[tuple[int, int, float]] = []
+    fit = curvature._fit_curvature
+
+    def spy(pts, k, scale):  # noqa: ANN001, ANN202
+        seen.append(scale)
+        windows.append((len(pts), k, scale))
+        return fit(pts, k, scale)
+
+    monkeypatch.setattr(curvature, "_fit_curvature", spy)
+    t = np.linspace(0, 2 * np.pi, 4097)
+    ring = np.c_[100 * np.cos(t), 100 * np.sin(t)]
+    _, r, _ = curvature.radius_profile(ring, s0)
+    length = float(np.sum(np.hypot(*np.diff(ring, axis=0).T)))
+    for n, k, scale in windows:  # every scale is read from samples every scale / 16
+        assert n == max(math.ceil(length / (scale / 16)), 16) and k == 16
+    assert len(seen) in (10, 11) and max(seen) <= 32 * s0 * (1 + 1e-9)
+    assert seen[:10] == pytest.approx([s0 * math.sqrt(2) ** j for j in range(10)])
+    assert np.all(np.abs(r - 100) < 1.0)
+
+
+def test_min_separation_goes_on_after_a_far_pair() -> None:
+    """Robot 0 is far from robot 1 (2 m) and near robot 2 (1 m): the far pair does not end
+    the search among robot 0's pairs; the closest approach is pair (0, 2)."""
+    p = Params()
+    sep = min_separation(_one_loop([((0, 0), (1, 0)), ((0, 2), (1, 2)), ((0, -1), (1, -1))]))
+    assert sep.robots == (0, 2) and sep.sampled == pytest.approx(1.0)
+    assert sep.lower_bound == pytest.approx(1.0 - p.v_max * sep.dt)
+
+
+def test_average_position_of_unsymmetric_points() -> None:
+    """p_ave of Def. 2.3 coordinate by coordinate, worked out by hand; and the repulsion
+    distances are n^2 times the squared lattice distance of each candidate from it."""
+    from fractions import Fraction
+
+    from trisearch.algorithm.repulsion import (
+        average_position,
+        lattice_sq_norm,
+        repulsion_distances_sq,
+    )
+
+    pts = [(3, 0), (0, 1), (0, -5)]
+    assert average_position(pts) == (Fraction(1), Fraction(-4, 3))
+    assert average_position([(1, 2)]) == (1, 2)
+    ax, ay = average_position(pts)
+    for v, d in zip([(0, 0), (2, -1), (-1, 3)], repulsion_distances_sq([(0, 0), (2, -1), (-1, 3)],
+                                                                      pts), strict=True):
+        di, dj = 3 * (v[0] - ax), 3 * (v[1] - ay)
+        assert di.denominator == dj.denominator == 1
+        assert d == lattice_sq_norm(int(di), int(dj))
+
+
+def test_facing_chords_of_a_slot_mouth_are_its_two_corners() -> None:
+    """A slot w wide, just deeper than w / 2: only its two mouth corners face each other,
+    so facing_chords gives exactly the two chords between them, one from each corner."""
+    from trisearch.assumptions.geometry import free_space
+
+    w = passage.passage_width(Params())
+    half, d = w / 2, w / 2 + 1e-6 * w
+    area = Polygon([(0, 0), (10, 0), (10, 5), (5 + half, 5), (5 + half, 5 + d),
+                    (5 - half, 5 + d), (5 - half, 5), (0, 5)])
+    p, q, _ = passage.facing_chords(free_space(SearchMap(area=area, name="slot")), w, 2 * w)
+    corners = {(round(5 - half, 9), 5.0), (round(5 + half, 9), 5.0)}
+    assert len(p) == 2
+    assert {tuple(np.round(x, 9)) for x in p} == corners == {tuple(np.round(x, 9)) for x in q}
+
+
+def test_2_8_raster_smallest_visible_turn_is_scale_free() -> None:
+    """The smallest turn a raster reading can see is 0.98 s0 / threshold radians: a ratio of
+    two lengths, so the same pixel disc at twice the size, pixel and r_st sees the same turn,
+    and the detail quotes it."""
+    from trisearch.assumptions.curvature import check_2_8
+
+    seen = []
+    for k in (1, 2):
+        m = SearchMap(area=_pixel_disc(3.0 * k, 0.05 * k), name="disc",
+                      raster_resolution=0.05 * k)
+        res = check_2_8(m, Params(r_st=1.3 * k, r_so=1.3 * k))
+        threshold = 1.3 * k - res.tolerance
+        deg = res.extra["smallest_visible_turn_deg"]
+        assert deg == pytest.approx(math.degrees(0.98 * res.extra["scale"] / threshold))
+        assert f"more than about {deg:.0f} " in res.detail
+        seen.append(deg)
+    assert seen[0] == pytest.approx(seen[1]) and 5 < seen[0] < 60
