@@ -310,19 +310,7 @@ def _facing_chords_reference(
         return empty
     order = np.lexsort((d, pi))
     pi, q, d, qring = pi[order], q[order], d[order], qring[order]
-    alive = np.ones(len(pi), dtype=bool)
-    done = np.zeros(len(p), dtype=bool)
-    best = np.full(len(p), -1)
-    for _ in range(4):  # the nearest facing point may be hidden; try the next few
-        idx = np.flatnonzero(alive & ~done[pi])
-        if len(idx) == 0:
-            break
-        first = idx[np.r_[True, pi[idx][1:] != pi[idx][:-1]]]
-        lines = shapely.linestrings(np.stack([p[pi[first]], q[first]], axis=1))
-        vis = shapely.covers(fs, lines)
-        done[pi[first[vis]]] = True
-        best[pi[first[vis]]] = first[vis]
-        alive[first[~vis]] = False
+    best, _ = _first_visible(fs, p, pi, q, len(p))  # the visibility step is not pruned
     ok = best >= 0
     rings = np.column_stack([s["ring"][ok], qring[best[ok]]])
     return p[ok], q[best[ok]], rings
