@@ -208,3 +208,19 @@ def test_absorption_bound_formula() -> None:
 
     r = SimpleNamespace(V_a=10, robots=3)
     assert absorption_bound(r) == 80 * 10 * 30 + 10 * 10 * 4
+
+
+def test_thorough_suites_get_a_longer_per_test_limit(tmp_path, monkeypatch) -> None:
+    """The thorough profile runs 30-50x the examples: CI's 300 s per-test limit would cut a long
+    property (the baselines' differential passes it on a loaded machine), so verify lifts it."""
+    import pytest as pytest_module
+
+    from trisearch.cli.verify import THOROUGH_TIMEOUT
+
+    seen: list[list[str]] = []
+    monkeypatch.setattr(pytest_module, "main", lambda argv: seen.append(list(argv)) or 0)
+    for profile in ("ci", "thorough"):
+        assert main(["verify", "--suite", str(ROOT / "properties"), "--profile", profile,
+                     "--record", str(tmp_path / f"{profile}.json")]) == 0
+    assert not any(a.startswith("--timeout") for a in seen[0])
+    assert f"--timeout={THOROUGH_TIMEOUT}" in seen[1] and THOROUGH_TIMEOUT > 300

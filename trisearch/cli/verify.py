@@ -18,6 +18,9 @@ if TYPE_CHECKING:
 
 __all__ = ["format_verification", "parse_robots", "register", "run"]
 
+#: Per-test time limit (s) of the thorough profile (pytest-timeout; CI's default is 300 s).
+THOROUGH_TIMEOUT = 3600
+
 DESCRIPTION = """\
 With a map (MAP or --builtin NAME): run hypothesis-driven properties on that map, from the
 installed package. Each example is one search with random admissible starts (Ass. 2.2: distinct
@@ -215,6 +218,8 @@ def _suites(args: argparse.Namespace) -> int:
     argv = [str(suite), "-p", "trisearch.verify.pytest_plugin", verbosity,
             f"--hypothesis-profile={args.profile}", "-p", "no:cacheprovider",
             f"--rootdir={suite.parent}"]
+    if args.profile == "thorough":  # 30-50x the examples: the per-test limit of CI (300 s)
+        argv.append(f"--timeout={THOROUGH_TIMEOUT}")  # would cut a long property, not a hang
     if args.k:
         argv += ["-k", args.k]
     saved = {k: os.environ.get(k) for k in settings}
