@@ -215,6 +215,25 @@ def _cannot_face(s: dict[str, np.ndarray], pc: dict[str, np.ndarray], i: np.ndar
     return same & ((np.minimum(direct, wrap) <= _PRUNE_TURN) | near)
 
 
+def _facing(s: dict[str, np.ndarray], pi: np.ndarray, sj: np.ndarray, w: float
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For pairs (sample ``pi``, sub-segment ``sj``): the nearest point ``q`` of the
+    sub-segment, the distance ``d`` to it, and whether the two face each other (other ring, or
+    along the ring a detour longer than KAPPA d and than d + MIN_DETOUR w)."""
+    p, a, b = s["p"][pi], s["a"][sj], s["b"][sj]
+    ab = b - a
+    L2 = np.einsum("ij,ij->i", ab, ab)
+    t = np.clip(np.einsum("ij,ij->i", p - a, ab) / np.where(L2 > 0, L2, 1.0), 0.0, 1.0)
+    q = a + ab * t[:, None]
+    d = np.hypot(*(p - q).T)
+    same = s["ring"][pi] == s["ring"][sj]
+    darc = np.abs(s["arc"][pi] - (s["arc"][sj] + t * np.sqrt(L2)))
+    ring_len = s["ring_len"][s["ring"][pi]]
+    darc = np.minimum(darc, ring_len - darc)
+    facing = ~same | ((darc > KAPPA * d + 1e-9 * max(w, 1.0)) & (darc - d >= MIN_DETOUR * w))
+    return q, d, facing
+
+
 def _candidates(fs: BaseGeometry, s: dict[str, np.ndarray], pc: dict[str, np.ndarray],
                 todo: np.ndarray, radius: float, w: float, *, final: bool
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -229,17 +248,7 @@ def _candidates(fs: BaseGeometry, s: dict[str, np.ndarray], pc: dict[str, np.nda
     pi = np.repeat(i, cnt)
     sj = np.repeat(pc["start"][g], cnt) + np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt,
                                                                            cnt)
-    a, b = s["a"][sj], s["b"][sj]
-    ab = b - a
-    L2 = np.einsum("ij,ij->i", ab, ab)
-    t = np.clip(np.einsum("ij,ij->i", p[pi] - a, ab) / np.where(L2 > 0, L2, 1.0), 0.0, 1.0)
-    q = a + ab * t[:, None]
-    d = np.hypot(*(p[pi] - q).T)
-    same = s["ring"][pi] == s["ring"][sj]
-    darc = np.abs(s["arc"][pi] - (s["arc"][sj] + t * np.sqrt(L2)))
-    ring_len = s["ring_len"][s["ring"][pi]]
-    darc = np.minimum(darc, ring_len - darc)
-    facing = ~same | ((darc > KAPPA * d + 1e-9 * max(w, 1.0)) & (darc - d >= MIN_DETOUR * w))
+    q, d, facing = _facing(s, pi, sj, w)
     cand = facing & (d <= (radius if final else radius * (1.0 - 1e-9)))
     if final:  # at the edge of the reach, the tree's own distance decides, as in the oracle
         edge = np.flatnonzero(cand & (d > radius * (1.0 - 1e-9)))
@@ -288,18 +297,7 @@ def _facing_chords_reference(
     segs = shapely.linestrings(np.stack([s["a"], s["b"]], axis=1))
     tree = shapely.STRtree(segs)
     pi, sj = tree.query(shapely.points(p), predicate="dwithin", distance=reach)
-    a, b = s["a"][sj], s["b"][sj]
-    ab = b - a
-    L2 = np.einsum("ij,ij->i", ab, ab)
-    t = np.clip(np.einsum("ij,ij->i", p[pi] - a, ab) / np.where(L2 > 0, L2, 1.0), 0.0, 1.0)
-    q = a + ab * t[:, None]
-    d = np.hypot(*(p[pi] - q).T)
-    same = s["ring"][pi] == s["ring"][sj]
-    seg_len = np.sqrt(L2)
-    darc = np.abs(s["arc"][pi] - (s["arc"][sj] + t * seg_len))
-    ring_len = s["ring_len"][s["ring"][pi]]
-    darc = np.minimum(darc, ring_len - darc)
-    facing = ~same | ((darc > KAPPA * d + 1e-9 * max(w, 1.0)) & (darc - d >= MIN_DETOUR * w))
+    q, d, facing = _facing(s, pi, sj, w)
     shapely.prepare(fs)
     cand = facing & (d <= reach)
     for t_in in (0.5, 0.01, 0.99):  # the chord crosses A_d, it does not run along its boundary
