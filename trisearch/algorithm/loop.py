@@ -507,9 +507,9 @@ class Engine:
         t_rot = np.array([[mv.t_rot for mv in ms] for ms in moved])
         t_trans = np.array([[mv.t_trans for mv in ms] for ms in moved])
         present = None
-        if any(mode == "vanish" for mode in self.down.values()):
-            present = np.array([[i not in dict(rec.failed) or dict(rec.failed)[i] != "vanish"
-                                 for i in range(m)]
+        gone = self._vanished()
+        if gone:  # a robot that vanishes at the start of loop k is absent from k's motion on
+            present = np.array([[rec.loop < gone.get(i, rec.loop + 1) for i in range(m)]
                                 for rec in self.records if rec.stop is None and rec.moves])
         return clearance(starts, ends, self.world.params, t_rot=t_rot, t_trans=t_trans,
                          present=present)
@@ -519,11 +519,15 @@ class Engine:
         robot vanished.  A robot that vanishes at the start of loop k still reached
         ``paths[i][k]`` in loop k - 1 (two robots that both end loop k - 1 on one vertex
         collide before one of them vanishes): it is present at k and absent from k + 1 on."""
-        gone = {i: k for i, k in self.failed_at.items() if self.down[i] == "vanish"}
+        gone = self._vanished()
         if not gone:
             return None
         n = len(self.robots[0].path)
         return [[k <= gone.get(i, n) for k in range(n)] for i in range(len(self.robots))]
+
+    def _vanished(self) -> dict[int, int]:
+        """Robots that vanished -> the loop at whose start they did."""
+        return {i: k for i, k in self.failed_at.items() if self.down[i] == "vanish"}
 
     def fault_report(self) -> dict[str, Any] | None:
         """What failed and what was lost (the ``faults`` member of the summary), or None

@@ -80,10 +80,15 @@ class KernelRun:
         self.reason, self.targets_total = s["reason"], s["targets_total"]
 
 
+def _engine_name(engine: str | None) -> str:
+    """``engine``, else ``$TRISEARCH_ENGINE``, else ``reference``."""
+    return engine or os.environ.get("TRISEARCH_ENGINE", "reference")
+
+
 def simulator(engine: str | None = None) -> Callable[..., RunResult]:
     """The ``simulate`` function of ``engine`` (default ``$TRISEARCH_ENGINE``, else
     ``reference``); :class:`InputError` for an unknown or unavailable engine."""
-    engine = engine or os.environ.get("TRISEARCH_ENGINE", "reference")
+    engine = _engine_name(engine)
     if engine == "reference":
         from trisearch.algorithm.loop import simulate
 
@@ -107,7 +112,7 @@ def run_case(case: Case, *, engine: str | None = None, world: Any = None) -> Run
     :class:`~trisearch.algorithm.World` of exactly this map and parameters, if any."""
     extra: dict[str, Any] = {"max_loops": case.max_loops}
     if case.faults.active:
-        if (engine or os.environ.get("TRISEARCH_ENGINE", "reference")) == "kernel":
+        if _engine_name(engine) == "kernel":
             engine = "reference"  # the kernel has no fault model
         extra["faults"] = case.faults
     simulate = simulator(engine)
