@@ -129,7 +129,7 @@ def test_eq1_route_when_all_neighbours_visited_first_tie() -> None:
 def test_eq1_route_ties_drawn_among_all_nearest_unvisited() -> None:
     visited = {C, *RING}
     c = choose(view(visited=visited), S3)
-    assert c.branch == "route" and c.flag is True and c.checks == 6 + 12
+    assert c.branch == "route" and c.flag is True and c.checks == 12  # breadth 1 is free
     # one option per vertex at breadth 2, each reached through its BFS father
     ends = [c.outcome(n)[1][-1] for n in range(len(c.support))]
     assert sorted(ends) == sorted(RING2) and len(c.support) == 12
@@ -158,25 +158,49 @@ def test_route_recomputed_when_target_became_visited() -> None:
 
 
 def test_route_not_complete_stays_def24() -> None:
-    visited = {C, *RING}
-    c = choose(view(visited=visited, budget=3), FIRST)
+    visited = {C, *RING, (2, 0), (1, 1), (2, -1)}
+    c = choose(view(visited=visited, budget=2), FIRST)
     assert c.branch == "route_incomplete" and c.support == (C,) and c.flag is True
-    assert c.route == () and c.progress is not None and c.checks == 3
-    # next loop the search resumes; 6 visited breadth-1 vertices, then (2, 0) is the 7th check
-    c2 = choose(view(visited=visited, budget=3, flag=True, progress=c.progress), FIRST)
-    assert c2.branch == "route_incomplete" and c2.progress.checks == 6
-    c3 = choose(view(visited=visited, budget=3, flag=True, progress=c2.progress), FIRST)
-    assert c3.branch == "route" and c3.support == ((1, 0),) and c3.route == ((2, 0),)
+    # breadth 1 (the six visited sensing neighbours) costs nothing: (2, 0), (1, 1) are checked
+    assert c.route == () and c.progress is not None and c.checks == 2
+    # next loop the search resumes: (2, -1) visited, then (0, 2) unvisited
+    c2 = choose(view(visited=visited, budget=2, flag=True, progress=c.progress), FIRST)
+    assert c2.branch == "route" and c2.checks == 2
+    assert c2.support == ((0, 1),) and c2.route == ((0, 2),)
 
 
 def test_budget_counts_the_whole_nearest_breadth_with_random_ties() -> None:
     visited = {C, *RING}
     c = choose(view(visited=visited, budget=10), S3)
     assert c.branch == "route_incomplete" and c.checks == 10
-    assert len(c.progress.found) == 4  # checks 7..10 found four breadth-2 vertices
+    assert len(c.progress.found) == 10  # breadth 1 is free: checks 1..10 are breadth 2
     c2 = choose(view(visited=visited, budget=10, flag=True, progress=c.progress), S3)
-    assert c2.branch == "route" and c2.checks == 8 and len(c2.support) == 12
-    assert c.progress.checks == 10 and len(c.progress.found) == 4  # the input is not changed
+    assert c2.branch == "route" and c2.checks == 2 and len(c2.support) == 12
+    assert c.progress.checks == 10 and len(c.progress.found) == 10  # the input is not changed
+
+
+def test_resumed_search_drops_found_vertices_that_became_visited() -> None:
+    """§3.2: "the target unvisited vertex may become a visited one based on the updated
+    explored map in step 3"; a resumed search re-checks what it found."""
+    c = choose(view(visited={C, *RING}, budget=10), S3)
+    found = c.progress.found
+    assert found[:2] == ((2, 0), (1, 1))
+    now = {C, *RING, (2, 0), (1, 1)}  # learnt from a neighbour's map since
+    c2 = choose(view(visited=now, budget=10, flag=True, progress=c.progress), S3)
+    assert c2.branch == "route" and len(c2.support) == 10
+    ends = [(s,) + r for s, r in zip(c2.support, c2.routes, strict=True)]
+    assert all(route[-1] not in now for route in ends)
+    assert {route[-1] for route in ends} == RING2 - {(2, 0), (1, 1)}
+
+
+def test_resumed_search_goes_on_when_every_found_vertex_went_stale() -> None:
+    c = choose(view(visited={C, *RING}, budget=10), S3)
+    everything = set(ADJ)
+    c2 = choose(view(visited=everything, flag=True, progress=c.progress), S3)
+    assert c2.branch == "no_route"  # nothing unvisited is left: no stale route offered
+    inner = {C, *RING, *RING2} - {(0, -2)}
+    c3 = choose(view(visited=inner, flag=True, progress=c.progress), S3)
+    assert c3.branch == "route" and c3.support == ((0, -1),) and c3.route == ((0, -2),)
 
 
 def test_head_on_wait_is_the_paper_replan_is_ours() -> None:

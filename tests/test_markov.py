@@ -359,22 +359,22 @@ def test_s3_path4_known_answer_with_default_and_tiny_budget() -> None:
     """Path 0-1-2-3, one robot at 1, situation II, the paper's ``s3``.
 
     Default budget (10 checks per loop, never reached on 4 vertices).  Loop 0: V_u = {0, 2},
-    each w.p. 1/2.  (a) 0: at 0 nothing unvisited is adjacent; the BFS checks 1 (visited,
-    expanding 2) and 2 (unvisited): route (1, 2); loops 1, 2 walk it, loop 3 takes 3 (V_u),
-    loop 4 stops: T = 4.  (b) 2, then 3 (V_u) at T = 2; the BFS checks 2, 1, 0: route
-    (2, 1, 0), three loops, stop at T = 5.  E T = 4.5, Var T = 1/4.
+    each w.p. 1/2.  (a) 0: at 0 nothing unvisited is adjacent; the BFS expands 1 (breadth 1,
+    known visited, no check) and checks 2 (unvisited): route (1, 2); loops 1, 2 walk it, loop 3
+    takes 3 (V_u), loop 4 stops: T = 4.  (b) 2, then 3 (V_u) at T = 2; the BFS expands 2,
+    checks 1 and 0: route (2, 1, 0), three loops, stop at T = 5.  E T = 4.5, Var T = 1/4.
 
-    Budget 1 check per loop (Def. 2.4: the route is not complete, the robot stays and goes on
-    searching next loop).  (a) at 0: loop 1 checks 1 (stay), loop 2 checks 2 -> route (1, 2)
-    and the step to 1; loop 3 takes 2 (now V_u = {2}), loop 4 takes 3, stop: T = 5.
-    (b) at 3 after loop 1: loops 2, 3 check 2 and 1 (stay), loop 4 checks 0 and steps to 2,
-    loops 5, 6 reach 0, stop: T = 7.  E T = 6, Var T = 1.  The chain, Storm and the hand
-    derivation agree.
+    Budget 1 check per loop (an integer budget: no movement-phase checks; Def. 2.4: the route
+    is not complete, the robot stays and goes on searching next loop).  (a) at 0: loop 1
+    checks 2 (one check): route (1, 2) at once, as with the default: T = 4.  (b) at 3 after
+    loop 1: loop 2 checks 1 (visited; stay), loop 3 checks 0 and steps to 2, loops 4, 5 reach
+    0, stop: T = 6.  E T = 5, Var T = 1.  The chain, Storm and the hand derivation agree.
+    (Before the paper's breadth counting, breadth 1 cost a check: E T = 6.)
     """
     m, p = example("path-4")
     for params, mean, var, law in ((p, 4.5, 0.25, {3: 0.0, 4: 0.5, 5: 1.0}),
-                                   (p.replace(max_bfs_checks=1), 6.0, 1.0,
-                                    {4: 0.0, 5: 0.5, 6: 0.5, 7: 1.0})):
+                                   (p.replace(max_bfs_checks=1), 5.0, 1.0,
+                                    {3: 0.0, 4: 0.5, 5: 0.5, 6: 1.0})):
         chain = build_chain(m, params, robots=1, algorithm="s3", situation=2)
         a = analyse(chain)
         assert a.absorbing_with_probability_1
@@ -438,13 +438,15 @@ def test_s3_two_robots_random_bfs_tie_known_answer() -> None:
     assert takes == {4, 5, 6, 7}
 
 
-def test_s3_replan_with_a_budget_livelocks_but_the_papers_s3_does_not() -> None:
-    """The finding of the corridor property (thorough profile): two rooms and a one-lane corridor,
-    2 robots, situation II (reports/counterexamples/markov-s3-replan-livelock). s3-replan
-    with the default BFS budget has reachable closed classes that never absorb (the robots
-    keep changing each other's free first steps, so their budgeted searches restart for
-    ever); Storm agrees. The paper's s3, and s3-replan without a budget, absorb with
-    probability 1 on the same map."""
+def test_the_s3_replan_livelock_does_not_survive_the_papers_breadth_counting() -> None:
+    """The finding of the corridor property: two rooms and a one-lane corridor, 2 robots,
+    situation II (reports/counterexamples/markov-s3-replan-livelock).  With breadth 1 counted
+    as checks (our first versions' budget rule) s3-replan had reachable closed classes that
+    never absorb, P(absorbed) = 0.9913: the robots kept changing each other's free first
+    steps, so their budgeted searches restarted for ever.  With the paper's counting (breadth 1
+    is known visited, §3.2) a search here fits the budget: s3-replan, s3 and the old budget
+    rule s3-choose-budget all absorb with probability 1, for every budget down to one check;
+    Storm agrees."""
     import shapely.wkt
 
     from trisearch.maps.model import SearchMap
@@ -453,12 +455,10 @@ def test_s3_replan_with_a_budget_livelocks_but_the_papers_s3_does_not() -> None:
                     / "markov-s3-replan-livelock" / "chain.json").read_text())
     m = SearchMap(area=shapely.wkt.loads(d["area"]), starts=tuple(map(tuple, d["starts"])),
                   grid_origin=tuple(d["grid_origin"]))
-    p = Params.from_mapping(d["params"])
-    trap = build_chain(m, p, robots=2, algorithm="s3-replan", situation=2)
-    a = analyse(trap, distribution=False)
-    assert a.trap_classes and 0.98 < a.absorption_probability < 1 - 1e-6
-    assert abs(storm_check(trap).absorption_probability - a.absorption_probability) < 1e-9
-    for alg, budget in (("s3", "auto"), ("s3-replan", "none")):
+    for alg, budget in (("s3-replan", "auto"), ("s3-replan", 1), ("s3", "auto"),
+                        ("s3-choose-budget", "auto"), ("s3-replan", "none")):
         q = Params.from_mapping({**d["params"], "max_bfs_checks": budget})
-        b = analyse(build_chain(m, q, robots=2, algorithm=alg, situation=2), distribution=False)
+        chain = build_chain(m, q, robots=2, algorithm=alg, situation=2)
+        b = analyse(chain, distribution=False)
         assert not b.trap_classes and b.absorption_probability == pytest.approx(1.0, abs=1e-12)
+    assert storm_check(chain).absorption_probability == pytest.approx(1.0, abs=1e-9)

@@ -17,11 +17,15 @@ The paper gives no numbers; it says its parameters are "based on the Pioneer 3-D
 * the BFS time budget of §3.2 and Def. 2.4 ("the current time in making choice ... will be
   compared with t_c - t_p"): the paper says t_c is "small but enough for only a few check
   loops and the path generation".  We model it as ``bfs_budget = floor((t_c - t_p) *
-  check_rate)`` vertex checks per loop (at least 1: the search also goes on "in the movement
-  step"), with ``t_p = 0.05 s`` for path generation and ``check_rate = 200`` checks per second,
-  *our stated assumption* that turns "a few check loops" into 10 checks per loop at the default
-  t_c = 0.1 s.  ``max_bfs_checks = "auto"`` (default) uses that formula; an integer fixes the
-  budget; ``None`` (``"none"`` in files and flags) is unbounded (the first version's default).
+  check_rate)`` vertex checks in the choose phase of a loop (at least 1), with ``t_p = 0.05 s``
+  for path generation and ``check_rate = 200`` checks per second, *our stated assumption* that
+  turns "a few check loops" into 10 checks at the default t_c = 0.1 s.  A robot whose search is
+  unfinished then stays and "in the movement step it will continue its calculation until the
+  next loop k+1" (§3.2): ``move_checks(T) = floor(T * check_rate)`` more checks, T the loop's
+  movement phase (the slowest robot's rotation + translation, §3.3; T = 0 when every robot
+  stays: the next loop starts at once).  ``max_bfs_checks = "auto"`` (default) is that rule; an
+  integer N fixes the budget to N checks per loop in all (no movement-phase checks); ``None``
+  (``"none"`` in files and flags) is unbounded (the first version's default).
 
 Example
 -------
@@ -68,8 +72,9 @@ PARAM_DOCS: dict[str, str] = {
     "alpha_max": "rotation acceleration (rad/s^2)",
     "t_p": "time for path generation t_p (s); the BFS may check until t_c - t_p",
     "check_rate": "vertex checks per second of the robot's computer (our assumption)",
-    "max_bfs_checks": "BFS checks per loop: auto = floor((t_c - t_p) * check_rate), "
-    "an integer, or none = unbounded",
+    "max_bfs_checks": "BFS checks per loop: auto = floor((t_c - t_p) * check_rate) in the "
+    "choose phase + floor(T_move * check_rate) in the movement phase (§3.2); an integer N = N "
+    "per loop in all; none = unbounded",
 }
 
 #: Where each default comes from ("paper" = stated in the paper; otherwise our source/choice).
@@ -88,7 +93,8 @@ PARAM_SOURCES: dict[str, str] = {
     "alpha_max": "Pioneer 3-DX figure (PAPER-NOTES)",
     "t_p": "our assumption (§2 names t_p, gives no value)",
     "check_rate": "our assumption: 'a few check loops' per t_c (§2) = 10 at t_c = 0.1 s",
-    "max_bfs_checks": "derived: floor((t_c - t_p) * check_rate), §3.2 / Def. 2.4",
+    "max_bfs_checks": "derived: floor((t_c - t_p) * check_rate) + floor(T_move * check_rate), "
+    "§3.2 ('continue its calculation' in the movement step) / Def. 2.4",
 }
 
 
@@ -148,10 +154,20 @@ class Params:
 
     @property
     def bfs_budget(self) -> int | None:
-        """Checks the BFS may do per loop (§3.2, Def. 2.4); None = unbounded."""
+        """Checks the BFS may do in a loop's choose phase, until t_c - t_p (§3.2, Def. 2.4);
+        None = unbounded."""
         if self.max_bfs_checks == "auto":
             return max(1, math.floor((self.t_c - self.t_p) * self.check_rate + 1e-9))
         return self.max_bfs_checks  # type: ignore[return-value]
+
+    def move_checks(self, seconds: float) -> int:
+        """Checks an unfinished BFS goes on doing during a movement phase of ``seconds``
+        (§3.2: "in the movement step it will continue its calculation until the next loop"),
+        at the same rate: floor(seconds * check_rate) with the ``auto`` budget; 0 with a fixed
+        budget (``--bfs-budget N``: N checks per loop in all) or none (nothing is unfinished)."""
+        if self.max_bfs_checks != "auto" or seconds <= 0:
+            return 0
+        return math.floor(seconds * self.check_rate + 1e-9)
 
     # -- construction -----------------------------------------------------------------------
     @classmethod

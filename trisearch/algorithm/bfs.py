@@ -18,9 +18,23 @@ deterministic tie-break in lattice order.  Each vertex keeps one father (the fir
 so there is one route per target.
 
 The check budget (the t_c - t_p limit of §3.2): one *check* is testing the visitation state of
-one vertex.  With ``budget`` checks per loop a search may not finish; then the route is not
-complete, |V_r,i(k)| = 0 (Def. 2.4), the robot stays, and the search resumes next loop from
-:class:`BfsProgress`.
+one vertex at breadth 2 or more.  The breadth-1 vertices are the free sensing neighbours, known
+visited (that is why the search runs: "As the sensing neighbors are visited, the breadth is
+increased to 2"), so they cost no check; they are expanded all the same.  With ``budget`` checks
+per loop a search may not finish; then the route is not complete, |V_r,i(k)| = 0 (Def. 2.4), the
+robot stays, goes on checking during the loop's movement phase (:func:`continue_search`, §3.2:
+"in the movement step it will continue its calculation until the next loop k+1") and the search
+resumes next loop from :class:`BfsProgress`.
+
+A resumed search keeps its father tree and frontier, but *re-checks what it found*: a found
+vertex that has become visited in the robot's map since (received positions, shared maps of
+step 3) is no longer a target (§3.2: "the target unvisited vertex may become a visited one based
+on the updated explored map in step 3.  In these two situations, rob_i still needs to generate
+the path"): it is dropped and expanded like any visited vertex, and the search goes on from
+where it stopped until it finds unvisited ones.  Testing a found vertex again costs no check,
+as testing the end of a route being followed costs none (choose.py).  Every checked visited
+vertex is expanded, also after the nearest breadth has been found, so that the frontier is
+whole when found vertices go stale.
 
 Example
 -------
@@ -37,7 +51,7 @@ from dataclasses import dataclass
 
 from trisearch.grid import Vertex
 
-__all__ = ["BfsProgress", "BfsResult", "bfs_route", "start_bfs"]
+__all__ = ["BfsProgress", "BfsResult", "bfs_route", "continue_search", "start_bfs"]
 
 
 @dataclass
@@ -63,9 +77,10 @@ class BfsResult:
     """Outcome of (a loop's share of) the search.
 
     ``status`` is ``"found"`` (``routes``: the routes V_r,i(k) to every nearest unvisited vertex,
-    one with ``ties="first"``; each non-empty), ``"incomplete"`` (budget used up: |V_r| = 0 by
-    Def. 2.4, ``progress`` to resume) or ``"none"`` (no unvisited vertex is reachable through the
-    free sensing neighbours and the explored map).
+    one with ``ties="first"``; each non-empty; ``progress``: the finished search, to re-check
+    next loop when it was finished during a movement phase), ``"incomplete"`` (budget used up:
+    |V_r| = 0 by Def. 2.4, ``progress`` to resume) or ``"none"`` (no unvisited vertex is
+    reachable through the free sensing neighbours and the explored map).
     """
 
     status: str
@@ -101,40 +116,75 @@ def _route(father: Mapping[Vertex, Vertex | None], end: Vertex) -> tuple[Vertex,
     return tuple(reversed(out))
 
 
+def _recheck(state: BfsProgress, visited: Container[Vertex],
+             adjacency: Mapping[Vertex, Sequence[Vertex]]) -> list[Vertex]:
+    """The found vertices still unvisited; the others are expanded as visited ones (§3.2)."""
+    kept = []
+    for w in state.found:
+        if w in visited:
+            _expand(state, w, adjacency)
+        else:
+            kept.append(w)
+    return kept
+
+
+def _expand(state: BfsProgress, w: Vertex, adjacency: Mapping[Vertex, Sequence[Vertex]]) -> None:
+    """Discover w's accessible neighbours (w is visited): father w, breadth one more."""
+    father, depth, queue = state.father, state.depth, state.queue
+    for x in adjacency[w]:
+        if x not in father:
+            father[x] = w
+            depth[x] = depth[w] + 1
+            queue.append(x)
+
+
 def bfs_route(origin: Vertex, first_steps: Sequence[Vertex], visited: Container[Vertex],
               adjacency: Mapping[Vertex, Sequence[Vertex]], *, budget: int | None = None,
-              progress: BfsProgress | None = None, ties: str = "random") -> BfsResult:
+              progress: BfsProgress | None = None, ties: str = "random",
+              count_first: bool = False) -> BfsResult:
     """§3.2 bfs_route  # V_r,i(k): shortest routes to the nearest unvisited vertices (Def. 2.4).
 
-    One *check* = one vertex taken from the queue and its visitation state tested; at most
-    ``budget`` checks in this call.  Pure: ``progress`` (from an earlier incomplete call) is
-    copied, never changed.
+    One *check* = one vertex of breadth >= 2 taken from the queue and its visitation state
+    tested (``count_first``: breadth 1 too, variant ``s3-choose-budget``); at most ``budget``
+    checks in this call.  A resumed ``progress`` first drops the
+    found vertices that became visited.  Pure: ``progress`` (from an earlier call) is copied,
+    never changed.
     """
     state = start_bfs(origin, first_steps) if progress is None else progress.copy()
     father, queue, depth = state.father, state.queue, state.depth
-    found = list(state.found)
+    found = _recheck(state, visited, adjacency) if state.found else []
     used = 0
     while queue:
-        if found and depth[queue[0]] > depth[found[0]]:
-            break  # the nearest breadth is complete
-        if budget is not None and used >= budget:
+        if found and (ties == "first" or depth[queue[0]] > depth[found[0]]):
+            break  # the nearest breadth is complete (or, first ties, a target is known)
+        w = queue[0]
+        free = depth[w] == 0 or (depth[w] == 1 and not count_first)  # known visited
+        if not free and budget is not None and used >= budget:
             state.checks += used
             state.found = tuple(found)
             return BfsResult("incomplete", (), state, used)
-        w = queue.popleft()
-        used += 1
-        if w not in visited:
-            found.append(w)
-            if ties == "first":
-                break
+        queue.popleft()
+        used += 0 if free else 1
+        if free or w in visited:
+            _expand(state, w, adjacency)
             continue
-        if found:
-            continue  # deeper vertices are never needed once the nearest breadth is known
-        for x in adjacency[w]:
-            if x not in father:
-                father[x] = w
-                depth[x] = depth[w] + 1
-                queue.append(x)
+        found.append(w)
+    state.checks += used
+    state.found = tuple(found)
     if found:
-        return BfsResult("found", tuple(_route(father, w) for w in found), None, used)
+        return BfsResult("found", tuple(_route(father, w) for w in found), state, used)
     return BfsResult("none", (), None, used)
+
+
+def continue_search(progress: BfsProgress, visited: Container[Vertex],
+                    adjacency: Mapping[Vertex, Sequence[Vertex]], *, budget: int,
+                    ties: str = "random", count_first: bool = False
+                    ) -> tuple[BfsProgress | None, int]:
+    """§3.2 "in the movement step it will continue its calculation until the next loop k+1":
+    ``budget`` more checks of an unfinished search over the same explored map.  Returns the
+    search to resume next loop (finished or not; its found vertices are re-checked then), or
+    None when no unvisited vertex is reachable (next loop searches afresh on the new map), and
+    the checks used."""
+    res = bfs_route(progress.origin, progress.first, visited, adjacency, budget=budget,
+                    progress=progress, ties=ties, count_first=count_first)
+    return res.progress, res.checks

@@ -38,7 +38,7 @@ from collections.abc import Container, Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 
-from trisearch.algorithm.bfs import BfsProgress, bfs_route
+from trisearch.algorithm.bfs import BfsProgress, bfs_route, start_bfs
 from trisearch.algorithm.repulsion import repulsion_maximisers
 from trisearch.algorithm.variants import Variant
 from trisearch.grid import Vertex
@@ -124,10 +124,12 @@ def _plan(view: ChoiceView, variant: Variant, v_v: tuple[Vertex, ...]) -> Choice
     used = 0
     for _attempt in range(2):
         left = None if budget is None else budget - used
-        if left is not None and left <= 0:
+        if left is not None and left <= 0:  # the search goes on in the movement phase
+            progress = progress or start_bfs(view.position, view.free)
             return _stay(view, "route_incomplete", flag=True, progress=progress, checks=used)
         res = bfs_route(view.position, view.free, view.visited, view.adjacency, budget=left,
-                        progress=progress, ties=variant.ties)
+                        progress=progress, ties=variant.ties,
+                        count_first=variant.breadth_one_checks)
         used += res.checks
         if res.status == "incomplete":
             return _stay(view, "route_incomplete", flag=True, progress=res.progress,
@@ -144,7 +146,8 @@ def _plan(view: ChoiceView, variant: Variant, v_v: tuple[Vertex, ...]) -> Choice
 
 
 def _resumable(view: ChoiceView) -> BfsProgress | None:
-    """The unfinished search to resume, or None when it is stale (another place, flag down,
+    """The search to resume (unfinished, or finished in the last movement phase: its found
+    vertices are re-checked by bfs_route), or None when it is stale (another place, flag down,
     or other free first steps: the resumed route would not be a shortest one)."""
     progress = view.progress
     if progress is not None and (progress.origin != view.position or not view.flag

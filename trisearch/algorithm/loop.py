@@ -14,7 +14,9 @@ One loop k (Figures 2 and 3):
    higher-priority communication neighbours, giving N_s,i(k);
 5. it chooses p_i(k+1) by eq. (1) (choose.py) and
 6. sends the choice to its communication neighbours.
-7. all robots move at once (motion.py); the loop lasts t_c + the slowest move.
+7. all robots move at once (motion.py); the loop lasts t_c + the slowest move.  A robot whose
+   search ran over the choose phase's budget stays and goes on searching during the movement
+   phase (§3.2, ``Params.move_checks``; not in variant ``s3-choose-budget``).
 
 Collision rule (it relies on Ass. 2.5 and 2.7; ``trisearch run`` warns when they fail): a robot
 never enters a vertex occupied at the start of the loop (by step 4),
@@ -37,7 +39,7 @@ from typing import Any
 
 import numpy as np
 
-from trisearch.algorithm.bfs import BfsProgress
+from trisearch.algorithm.bfs import BfsProgress, continue_search
 from trisearch.algorithm.checks import discrete_collisions
 from trisearch.algorithm.choose import Choice, ChoiceView, choose, sensing_neighbours
 from trisearch.algorithm.clearance import Clearance, clearance
@@ -49,14 +51,21 @@ from trisearch.algorithm.communication import (
 )
 from trisearch.algorithm.faults import NO_FAULTS, Faults
 from trisearch.algorithm.knowledge import Knowledge
-from trisearch.algorithm.motion import Move, loop_duration, plan_move
+from trisearch.algorithm.motion import loop_duration, plan_move
 from trisearch.algorithm.priority import choosing_order
+from trisearch.algorithm.result import (
+    STOP_REASONS,
+    LoopRecord,
+    RunResult,
+    default_max_loops,
+    run_summary,
+)
 from trisearch.algorithm.stop import stop_rule_2, stop_rule_3
 from trisearch.algorithm.variants import Variant, get_variant
 from trisearch.algorithm.world import World, resolve_starts
 from trisearch.draws import check_seed, draw_index
 from trisearch.errors import InputError
-from trisearch.grid import TriGrid, Vertex
+from trisearch.grid import Vertex
 from trisearch.maps.model import SearchMap
 from trisearch.params import Params
 
@@ -64,20 +73,6 @@ __all__ = ["Engine", "LoopRecord", "RobotState", "RunResult", "default_max_loops
            "simulate"]
 
 Chooser = Callable[[int, int, Choice], int]  # (loop, robot, choice) -> option index
-
-STOP_REASONS = {
-    "targets": "all targets found (eq. (2))",
-    "explored": "explored map complete, stop signal broadcast (eq. (3))",
-    "undetectable": "every accessible vertex visited but some targets never detected",
-    "max_loops": "loop cap reached",
-    "failed": "every robot has failed",
-    "deadlock": "no working robot can ever move again (a fixed point of the loop, with faults)",
-}
-
-
-def default_max_loops(world: World, robots: int) -> int:
-    """The safety cap: 100 |V_a| loops (at least 1000)."""
-    return max(1000, 100 * len(world.V_a))
 
 
 @dataclass
@@ -93,132 +88,6 @@ class RobotState:
     progress: BfsProgress | None = None
     path: list[Vertex] = field(default_factory=list)
     distance: float = 0.0
-
-
-@dataclass(frozen=True)
-class LoopRecord:
-    """Everything that happened in loop k (one line of a trace)."""
-
-    loop: int
-    positions: tuple[Vertex, ...]  # p_i(k)
-    flags: tuple[bool, ...]  # f_i(k)
-    order: tuple[int, ...]  # choosing order
-    comm: tuple[tuple[int, ...], ...]  # N_c,i(k)
-    learnt: tuple[int, ...]  # vertices learnt from shared maps (step 3)
-    detections: tuple[tuple[int, int], ...]  # (robot, target) first detected this loop
-    stop: str | None = None  # a key of STOP_REASONS when the search stops in this loop
-    choices: tuple[Vertex, ...] = ()  # p_i(k+1), empty when stopped
-    supports: tuple[tuple[Vertex, ...], ...] = ()
-    branches: tuple[str, ...] = ()
-    routes: tuple[tuple[Vertex, ...], ...] = ()  # V_r after the step
-    checks: tuple[int, ...] = ()
-    moves: tuple[Move, ...] = ()
-    duration: float = 0.0
-    failed: tuple[tuple[int, str], ...] = ()  # (robot, mode) of every failed robot (faults.py)
-    lost: int = 0  # ad-hoc messages lost in this loop (faults.py)
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form (vertices as [i, j] lists)."""
-        d: dict[str, Any] = {
-            "type": "loop", "loop": self.loop,
-            "positions": [list(p) for p in self.positions],
-            "flags": [int(f) for f in self.flags],
-            "order": list(self.order),
-            "comm": [list(c) for c in self.comm],
-            "learnt": list(self.learnt),
-            "detections": [list(d) for d in self.detections],
-            "stop": self.stop,
-        }
-        if self.failed:
-            d["failed"] = [[i, mode] for i, mode in self.failed]
-        if self.lost:
-            d["lost"] = self.lost
-        if self.stop is None:
-            d.update({
-                "choices": [list(p) for p in self.choices],
-                "supports": [[list(v) for v in s] for s in self.supports],
-                "branches": list(self.branches),
-                "routes": [[list(v) for v in r] for r in self.routes],
-                "checks": list(self.checks),
-                "moves": [[round(m.t_rot, 9), round(m.t_trans, 9)] for m in self.moves],
-                "duration": round(self.duration, 9),
-            })
-        return d
-
-
-@dataclass
-class RunResult:
-    """Outcome of one run (``summary()`` is the JSON of ``trisearch run --json``)."""
-
-    algorithm: str
-    situation: int
-    robots: int
-    seed: int | None
-    map_name: str
-    loops: int
-    search_time: float
-    terminated: bool
-    reason: str
-    targets_total: int
-    targets_found: list[dict[str, Any]]
-    visited: int
-    V_a: int
-    collisions: dict[str, int]
-    distances: list[float]
-    starts: list[Vertex]
-    starts_generated: bool
-    paths: list[list[Vertex]]
-    records: list[LoopRecord]
-    grid: TriGrid
-    params: Params
-    variant: Variant
-    max_loops: int
-    map_source: str = ""
-    clearance: Clearance | None = None
-    faults: Faults = NO_FAULTS
-    fault_report: dict[str, Any] | None = None  # failures and lost messages, when faults are on
-
-    @property
-    def visited_fraction(self) -> float:
-        """Fraction of V_a stood on by some robot."""
-        return self.visited / self.V_a if self.V_a else 0.0
-
-    def summary(self) -> dict[str, Any]:
-        """A JSON-ready summary (no per-loop data): :func:`run_summary`."""
-        return run_summary(self)
-
-    def position_at(self, robot: int, loop: int, t: float) -> tuple[float, float, float]:
-        """(x, y, heading) of ``robot`` at ``t`` seconds into ``loop`` (§3.3 timeline)."""
-        if not 0 <= loop < self.loops:
-            raise ValueError(f"loop must be in [0, {self.loops}), got {loop}")
-        rec = self.records[loop]
-        move = rec.moves[robot]
-        if t <= self.params.t_c:
-            return (move.start[0], move.start[1], move.heading0)
-        return move.pose(t - self.params.t_c)
-
-
-def run_summary(r: Any) -> dict[str, Any]:
-    """The JSON of ``trisearch run --json`` for a run of either engine (a :class:`RunResult`
-    or a ``trisearch.kernel.KernelResult``, which has the same attribute names)."""
-    out = {
-        "map": r.map_name, "algorithm": r.algorithm, "situation": r.situation,
-        "robots": r.robots, "seed": r.seed,
-        "terminated": r.terminated, "reason": r.reason,
-        "loops": r.loops, "search_time_s": round(r.search_time, 6),
-        "targets_total": r.targets_total, "targets_found": r.targets_found,
-        "visited_vertices": r.visited, "accessible_vertices": r.V_a,
-        "visited_fraction": round(r.visited_fraction, 6),
-        "collisions": r.collisions,
-        "clearance": r.clearance.to_dict() if r.clearance else None,
-        "distance_per_robot_m": [round(d, 6) for d in r.distances],
-        "starts": [list(s) for s in r.starts],
-        "starts_generated": r.starts_generated,
-    }
-    report = getattr(r, "fault_report", None)
-    if report is not None:
-        out["faults"] = report
-    return out
 
 
 class Engine:
@@ -450,6 +319,7 @@ class Engine:
         moves = [plan_move(xy[i], world.xy[chosen[i]], rob[i].heading, params)
                  for i in range(m)]
         duration = loop_duration(moves, params.t_c)
+        move_checks = self._search_on(choices, max((mv.duration for mv in moves), default=0.0))
         for i in range(m):
             r = rob[i]
             r.heading = moves[i].heading1
@@ -466,10 +336,30 @@ class Engine:
             branches=tuple(c.branch if c is not None else "failed" for c in choices),
             routes=tuple(r.route for r in rob),
             checks=tuple(c.checks if c is not None else 0 for c in choices),
-            moves=tuple(moves), duration=duration, lost=self._lost_now(), **base)
+            moves=tuple(moves), duration=duration, lost=self._lost_now(),
+            move_checks=move_checks, **base)
         self.records.append(rec)
         self._check_fixed_point(rec)
         return rec
+
+    def _search_on(self, choices: list[Choice | None], move_time: float) -> tuple[int, ...]:
+        """§3.2 "in the movement step it will continue its calculation until the next loop
+        k+1": every robot whose search was unfinished at t_c - t_p (branch
+        ``route_incomplete``; it stays) checks ``Params.move_checks(move_time)`` more vertices
+        over the map it has now; the checks each robot did."""
+        extra = self.world.params.move_checks(move_time) if self.variant.move_search else 0
+        done = [0] * len(self.robots)
+        if extra <= 0:
+            return tuple(done)
+        for i, c in enumerate(choices):
+            r = self.robots[i]
+            if c is None or c.branch != "route_incomplete" or r.progress is None:
+                continue
+            r.progress, done[i] = continue_search(r.progress, r.knowledge.visited,
+                                                  self.world.adjacency, budget=extra,
+                                                  ties=self.variant.ties,
+                                                  count_first=self.variant.breadth_one_checks)
+        return tuple(done)
 
     def _check_fixed_point(self, rec: LoopRecord) -> None:
         """With faults only: the loop is a *fixed point* when the whole state (positions,

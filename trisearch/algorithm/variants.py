@@ -13,6 +13,9 @@ name                repulsion  BFS    ordered  head_on   ties    notes
 ``s3-replan``       Def. 2.3   §3.2   yes      replan    random  OUR fix of the head-on wait
 ``s3-first-tie``    Def. 2.3   §3.2   yes      wait      first   BFS ties in lattice order
 ``s3-v1``           Def. 2.3   §3.2   yes      replan    first   the first version's default
+``s3-choose-budget`` Def. 2.3  §3.2   yes      wait      random  our first versions' budget rule:
+                                                                 checks only in t_c - t_p, breadth
+                                                                 1 counted
 ``s3-unordered``    Def. 2.3   §3.2   NO       wait      random  broken on purpose: robots
                                                                  choose without seeing earlier
                                                                  choices (suites must catch it)
@@ -37,6 +40,12 @@ name                repulsion  BFS    ordered  head_on   ties    notes
 ``"first"`` (the first one checked, lattice order).
 
 The BFS time budget (Def. 2.4, t_c - t_p) is a parameter, not a variant: ``Params.bfs_budget``.
+``move_search`` says whether a robot whose search is unfinished at t_c - t_p goes on checking
+during the loop's movement phase at the same rate (§3.2: "in the movement step it will continue
+its calculation until the next loop k+1"; ``Params.move_checks``): yes in the paper's ``s3``; no in
+``s3-choose-budget``, the budget rule of our first versions: t_c - t_p checks per loop, and the
+breadth-1 neighbours counted as checks (``breadth_one_checks``; the paper: "As the sensing
+neighbors are visited, the breadth is increased to 2", so they cost nothing in ``s3``).
 """
 
 from __future__ import annotations
@@ -61,6 +70,8 @@ class Variant:
     ordered: bool = True  # §3.1 step 4: wait for higher-priority choices (False = broken)
     head_on: str = "wait"
     ties: str = "random"
+    move_search: bool = True  # §3.2: the BFS goes on through the movement phase
+    breadth_one_checks: bool = False  # ours, first versions: breadth 1 counted as checks
 
     def __post_init__(self) -> None:
         if self.head_on not in HEAD_ON_MODES:
@@ -77,11 +88,12 @@ VARIANTS: dict[str, Variant] = {
     "s3-replan": Variant("s3-replan", head_on="replan"),
     "s3-first-tie": Variant("s3-first-tie", ties="first"),
     "s3-v1": Variant("s3-v1", head_on="replan", ties="first"),
+    "s3-choose-budget": Variant("s3-choose-budget", move_search=False, breadth_one_checks=True),
     "s3-unordered": Variant("s3-unordered", repulsion=True, bfs=True, ordered=False),
 }
 
 #: The variants that are not deliberately broken (for sweeps and the deviation table).
-S3_DEVIATIONS = ("s3-replan", "s3-first-tie", "s3-v1")
+S3_DEVIATIONS = ("s3-replan", "s3-first-tie", "s3-v1", "s3-choose-budget")
 
 
 def get_variant(algorithm: str | Variant) -> Variant:
