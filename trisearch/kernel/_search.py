@@ -28,6 +28,7 @@ import numpy as np
 from numba import njit
 
 from trisearch.kernel._draws import nb_draw_index
+from trisearch.kernel._motion import _direction
 
 __all__ = ["STOP_CODES", "run_search"]
 
@@ -152,10 +153,144 @@ def _is_free(v, free, nfree):
 
 
 @njit(cache=True)
-def _plan(r, p, free, nfree, nvv, budget, head_wait, ties_first, seed, k, visited,
-          indptr, indices, flag, route, rs, bfs, found_buf, vv):
+def _bfs_start(r, p, free, nfree, rs, bfs):
+    """bfs.start_bfs: a fresh search from p whose breadth 1 is the free sensing neighbours."""
+    father = bfs[r, _FATHER]
+    depth = bfs[r, _DEPTH]
+    mark = bfs[r, _MARK]
+    queue = bfs[r, _QUEUE]
+    rs[r, _SID] += 1
+    sid = rs[r, _SID]
+    mark[p] = sid
+    father[p] = -1
+    depth[p] = 0
+    tail = 0
+    for a in range(nfree):
+        w = free[a]
+        if mark[w] != sid:
+            mark[w] = sid
+            father[w] = p
+            depth[w] = 1
+            queue[tail] = w
+            tail += 1
+    rs[r, _QHEAD] = 0
+    rs[r, _QTAIL] = tail
+    rs[r, _QFOUND] = -1
+    rs[r, _DFOUND] = -1
+    rs[r, _ORIGIN] = p
+    rs[r, _NFIRST] = nfree
+    for a in range(nfree):
+        rs[r, _FIRST + a] = free[a]
+    rs[r, _ACTIVE] = 1
+
+
+@njit(cache=True, inline="always")
+def _expand(w, sid, father, depth, mark, queue, tail, indptr, indices):
+    """bfs._expand: discover w's accessible neighbours; returns the new queue tail."""
+    dw = depth[w] & (_FOUND - 1)
+    for e in range(indptr[w], indptr[w + 1]):
+        x = indices[e]
+        if mark[x] != sid:
+            mark[x] = sid
+            father[x] = w
+            depth[x] = dw + 1
+            queue[tail] = x
+            tail += 1
+    return tail
+
+
+@njit(cache=True)
+def _bfs_run(r, left, count_first, ties_first, visited, indptr, indices, rs, bfs):
+    """bfs.bfs_route on the open search of robot r, at most ``left`` checks (< 0: no limit):
+    re-check the found vertices (bfs._recheck), then check FIFO until the nearest breadth is
+    complete.  Returns (status, checks): status 0 none, 1 found, 2 incomplete."""
+    father = bfs[r, _FATHER]
+    depth = bfs[r, _DEPTH]
+    mark = bfs[r, _MARK]
+    queue = bfs[r, _QUEUE]
+    sid = rs[r, _SID]
+    head = rs[r, _QHEAD]
+    tail = rs[r, _QTAIL]
+    qfound = rs[r, _QFOUND]
+    dfound = rs[r, _DFOUND]
+    if qfound >= 0:  # a resumed search drops found vertices that became visited
+        first = -1
+        for q in range(qfound, head):
+            w = queue[q]
+            if depth[w] & _FOUND:
+                if visited[r, w]:
+                    depth[w] &= _FOUND - 1
+                    tail = _expand(w, sid, father, depth, mark, queue, tail, indptr, indices)
+                elif first < 0:
+                    first = q
+        qfound = first
+        dfound = -1 if first < 0 else depth[queue[first]] & (_FOUND - 1)
+    status = 0
+    u = 0
+    while head < tail:
+        w = queue[head]
+        dw = depth[w] & (_FOUND - 1)
+        if qfound >= 0 and (ties_first or dw > dfound):
+            break
+        free_check = dw == 0 or (dw == 1 and not count_first)
+        if not free_check and left >= 0 and u >= left:
+            status = 2
+            break
+        head += 1
+        if not free_check:
+            u += 1
+        if free_check or visited[r, w]:
+            tail = _expand(w, sid, father, depth, mark, queue, tail, indptr, indices)
+            continue
+        depth[w] |= _FOUND
+        if qfound < 0:
+            qfound = head - 1
+            dfound = dw
+    rs[r, _QHEAD] = head
+    rs[r, _QTAIL] = tail
+    rs[r, _QFOUND] = qfound
+    rs[r, _DFOUND] = dfound
+    if status == 0 and qfound >= 0:
+        status = 1
+    return status, u
+
+
+@njit(cache=True)
+def _take_route(r, seed, k, flag, route, rs, bfs, found_buf):
+    """choose._new_route: draw one of the nearest unvisited vertices found, store its route
+    (the father chain, reversed, without the origin) and return its first step."""
+    father = bfs[r, _FATHER]
+    depth = bfs[r, _DEPTH]
+    queue = bfs[r, _QUEUE]
+    c = 0
+    for q in range(rs[r, _QFOUND], rs[r, _QHEAD]):
+        w = queue[q]
+        if depth[w] & _FOUND:
+            found_buf[c] = w
+            c += 1
+    target = found_buf[nb_draw_index(seed, k, r, c, 0)]
+    n = 0
+    v = target
+    while father[v] >= 0:
+        n += 1
+        v = father[v]
+    v = target
+    for q in range(n - 1, -1, -1):
+        route[r, q] = v
+        v = father[v]
+    rs[r, _RHEAD] = 1
+    rs[r, _RLEN] = n
+    rs[r, _ACTIVE] = 0
+    flag[r] = True
+    return route[r, 0]
+
+
+@njit(cache=True)
+def _plan(r, p, free, nfree, nvv, budget, head_wait, ties_first, count_first, seed, k,
+          visited, indptr, indices, flag, route, rs, bfs, found_buf, vv, incomplete):
     """choose._plan with bfs.start_bfs / bfs.bfs_route written out: follow, resume or
-    generate the BFS route; returns p_i(k+1) and sets flag, route and the search state."""
+    generate the BFS route; returns p_i(k+1) and sets flag, route and the search state
+    (``incomplete[r]``: the search ran over the choose phase's budget)."""
     rlen = rs[r, _RLEN]
     rhead = rs[r, _RHEAD]
     # follow the route while its end is unvisited (branch "route")
@@ -176,114 +311,31 @@ def _plan(r, p, free, nfree, nvv, budget, head_wait, ties_first, seed, k, visite
             if rs[r, _FIRST + a] != free[a]:
                 resume = False
                 break
-    father = bfs[r, _FATHER]
-    depth = bfs[r, _DEPTH]
-    mark = bfs[r, _MARK]
-    queue = bfs[r, _QUEUE]
     used = 0
     for _attempt in range(2):
         left = -1 if budget < 0 else budget - used
-        if budget >= 0 and left <= 0:  # "route_incomplete" with the (dropped) search
+        if budget >= 0 and left <= 0:  # "route_incomplete": the search goes on in the move
+            if not resume:
+                _bfs_start(r, p, free, nfree, rs, bfs)
             flag[r] = True
             rs[r, _RLEN] = 0
             rs[r, _RHEAD] = 0
-            if not resume:
-                rs[r, _ACTIVE] = 0
+            incomplete[r] = True
             return p
-        if not resume:  # bfs.start_bfs: breadth 1 = the free sensing neighbours
-            rs[r, _SID] += 1
-            sid = rs[r, _SID]
-            mark[p] = sid
-            father[p] = -1
-            depth[p] = 0
-            tail = 0
-            for a in range(nfree):
-                w = free[a]
-                if mark[w] != sid:
-                    mark[w] = sid
-                    father[w] = p
-                    depth[w] = 1
-                    queue[tail] = w
-                    tail += 1
-            rs[r, _QHEAD] = 0
-            rs[r, _QTAIL] = tail
-            rs[r, _QFOUND] = -1
-            rs[r, _DFOUND] = -1
-            rs[r, _ORIGIN] = p
-            rs[r, _NFIRST] = nfree
-            for a in range(nfree):
-                rs[r, _FIRST + a] = free[a]
-        # bfs.bfs_route: check vertices FIFO until the nearest breadth is complete
-        sid = rs[r, _SID]
-        head = rs[r, _QHEAD]
-        tail = rs[r, _QTAIL]
-        qfound = rs[r, _QFOUND]
-        dfound = rs[r, _DFOUND]
-        status = 0
-        u = 0
-        while head < tail:
-            if qfound >= 0 and (depth[queue[head]] & (_FOUND - 1)) > dfound:
-                break
-            if left >= 0 and u >= left:
-                status = 2
-                break
-            w = queue[head]
-            head += 1
-            u += 1
-            if not visited[r, w]:
-                depth[w] |= _FOUND
-                if qfound < 0:
-                    qfound = head - 1
-                    dfound = depth[w] & (_FOUND - 1)
-                if ties_first:
-                    break
-                continue
-            if qfound >= 0:
-                continue
-            dw = depth[w]
-            for e in range(indptr[w], indptr[w + 1]):
-                x = indices[e]
-                if mark[x] != sid:
-                    mark[x] = sid
-                    father[x] = w
-                    depth[x] = dw + 1
-                    queue[tail] = x
-                    tail += 1
-        rs[r, _QHEAD] = head
-        rs[r, _QTAIL] = tail
-        rs[r, _QFOUND] = qfound
-        rs[r, _DFOUND] = dfound
-        if status == 0 and qfound >= 0:
-            status = 1
+        if not resume:
+            _bfs_start(r, p, free, nfree, rs, bfs)
+        status, u = _bfs_run(r, left, count_first, ties_first, visited, indptr, indices, rs,
+                             bfs)
         used += u
         if status == 2:  # incomplete (Def. 2.4): stay, f = 1, keep the search
             rs[r, _ACTIVE] = 1
             flag[r] = True
             rs[r, _RLEN] = 0
             rs[r, _RHEAD] = 0
+            incomplete[r] = True
             return p
         if status == 1:  # found: draw one of the nearest unvisited vertices
-            c = 0
-            for q in range(qfound, head):
-                w = queue[q]
-                if depth[w] & _FOUND:
-                    found_buf[c] = w
-                    c += 1
-            target = found_buf[nb_draw_index(seed, k, r, c, 0)]
-            n = 0  # the father chain, reversed, without the origin
-            v = target
-            while father[v] >= 0:
-                n += 1
-                v = father[v]
-            v = target
-            for q in range(n - 1, -1, -1):
-                route[r, q] = v
-                v = father[v]
-            rs[r, _RHEAD] = 1
-            rs[r, _RLEN] = n
-            rs[r, _ACTIVE] = 0
-            flag[r] = True
-            return route[r, 0]
+            return _take_route(r, seed, k, flag, route, rs, bfs, found_buf)
         if resume:  # a resumed search found nothing: restart once, afresh
             resume = False
             continue
@@ -295,6 +347,40 @@ def _plan(r, p, free, nfree, nvv, budget, head_wait, ties_first, seed, k, visite
     if head_wait or nvv == 0:
         return p  # "no_route"
     return vv[nb_draw_index(seed, k, r, nvv, 0)]  # "v_no_route" (s3-replan)
+
+
+@njit(cache=True)
+def _move_phase(pos, chosen, lattice, heading, table, t_edge, m):
+    """§3.3, as kernel/_motion.nb_move_times: the movement phase of the loop (the slowest
+    robot's rotation + translation); updates the robots' headings."""
+    longest = 0.0
+    for i in range(m):
+        u = pos[i]
+        v = chosen[i]
+        if u == v:
+            continue
+        d = _direction(lattice[v, 0] - lattice[u, 0], lattice[v, 1] - lattice[u, 1])
+        t_rot = table[heading[i], d]
+        if t_rot > 0 or heading[i] == 0:
+            heading[i] = 1 + d
+        t = t_rot + t_edge
+        if t > longest:
+            longest = t
+    return longest
+
+
+@njit(cache=True)
+def _search_on(m, extra, incomplete, count_first, ties_first, visited, indptr, indices, rs,
+               bfs):
+    """loop.Engine._search_on: the robots whose search ran over the choose phase go on
+    checking during the movement phase (§3.2); a search that finds nothing is dropped."""
+    for i in range(m):
+        if not incomplete[i] or rs[i, _ACTIVE] != 1:
+            continue
+        status, _u = _bfs_run(i, extra, count_first, ties_first, visited, indptr, indices, rs,
+                              bfs)
+        if status == 0:
+            rs[i, _ACTIVE] = 0
 
 
 @njit(cache=True)
@@ -361,10 +447,13 @@ def _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount, indp
 
 @njit(cache=True)
 def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx, n_targets,
-               starts, situation, variant, budget, r_c, r_so, seed, max_loops):
+               starts, situation, variant, budget, r_c, r_so, seed, max_loops, table, t_edge,
+               move_rate):
     """Run one search; returns (positions per loop [loops+1, m], stop code, found_loop,
     found_robot, found_vertex).  ``variant`` = (repulsion, bfs, ordered, head_wait,
-    ties_first) as uint8; ``budget`` < 0 = unbounded."""
+    ties_first, breadth_one_checks) as uint8; ``budget`` < 0 = unbounded; ``move_rate``:
+    checks per second in the movement phase (0: none; Params.move_checks), whose length comes
+    from the rotation ``table`` and the edge time ``t_edge`` (kernel/_motion.py)."""
     n = xs.shape[0]
     m = starts.shape[0]
     visited = np.zeros((m, n), np.uint8)
@@ -401,7 +490,9 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     for r in range(m):
         _visit(r, pos[r], visited, bits, log, loglen, fcount, indptr, indices)
     repulsion, use_bfs, ordered = variant[0], variant[1], variant[2]
-    head_wait, ties_first = variant[3], variant[4]
+    head_wait, ties_first, count_first = variant[3], variant[4], variant[5]
+    heading = np.zeros(m, np.int64)  # 0: the initial heading; 1 + d: lattice direction d
+    incomplete = np.zeros(m, np.bool_)
     vmax = np.empty(6, np.int64)
     k = 0
     stop = 0
@@ -441,6 +532,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
         # steps 4-6: choose in priority order
         for i in range(m):
             chosen[i] = -1
+            incomplete[i] = False
         for a in range(m):
             i = order[a]
             p = pos[i]
@@ -515,10 +607,17 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     rs[i, _RHEAD] += 1
                     rs[i, _ACTIVE] = 0
                 else:
-                    c = _plan(i, p, free, nfree, nvv, budget, head_wait, ties_first, seed, k,
-                              visited, indptr, indices, flag, route, rs, bfs, found_buf, vv)
+                    c = _plan(i, p, free, nfree, nvv, budget, head_wait, ties_first,
+                              count_first, seed, k, visited, indptr, indices, flag, route, rs,
+                              bfs, found_buf, vv, incomplete)
             chosen[i] = c
-        # step 7: move, all at once
+        # step 7: move, all at once; unfinished searches go on meanwhile (§3.2)
+        longest = _move_phase(pos, chosen, lattice, heading, table, t_edge, m)
+        if move_rate > 0 and longest > 0:
+            extra = np.int64(np.floor(longest * move_rate + 1e-9))
+            if extra > 0:
+                _search_on(m, extra, incomplete, count_first, ties_first, visited, indptr,
+                           indices, rs, bfs)
         for i in range(m):
             pos[i] = chosen[i]
             _visit(i, pos[i], visited, bits, log, loglen, fcount, indptr, indices)

@@ -27,6 +27,7 @@ from trisearch.algorithm.world import World, resolve_starts
 from trisearch.draws import check_seed
 from trisearch.errors import InputError
 from trisearch.grid import Vertex
+from trisearch.kernel._motion import edge_translation_time, turn_table
 from trisearch.kernel._search import STOP_CODES, run_search
 from trisearch.kernel.world import KernelWorld
 from trisearch.maps.model import SearchMap
@@ -194,8 +195,14 @@ class KernelResult:
 
 
 def _variant_code(v: Variant) -> np.ndarray:
-    return np.array([v.repulsion, v.bfs, v.ordered, v.head_on == "wait", v.ties == "first"],
-                    dtype=np.uint8)
+    return np.array([v.repulsion, v.bfs, v.ordered, v.head_on == "wait", v.ties == "first",
+                     v.breadth_one_checks], dtype=np.uint8)
+
+
+def _move_rate(p: Params, v: Variant) -> float:
+    """Checks per second of an unfinished search in the movement phase (Params.move_checks):
+    the check rate with the ``auto`` budget and a variant that searches on, else 0."""
+    return float(p.check_rate) if v.move_search and p.max_bfs_checks == "auto" else 0.0
 
 
 def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, *,
@@ -240,7 +247,8 @@ def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, 
         kworld.xy[:, 0].copy(), kworld.xy[:, 1].copy(), kworld.lattice, kworld.indptr,
         kworld.indices, kworld.key_x, kworld.key_y, kworld.det_ptr, kworld.det_idx,
         kworld.n_targets, np.asarray(start_ids, np.int64), situation, _variant_code(variant),
-        -1 if budget is None else int(budget), float(p.r_c), float(p.r_so), seed, cap)
+        -1 if budget is None else int(budget), float(p.r_c), float(p.r_so), seed, cap,
+        turn_table(kworld.grid, p), edge_translation_time(p), _move_rate(p, variant))
     found = np.stack([f_loop, f_robot, f_vertex], axis=1) if kworld.n_targets else \
         np.zeros((0, 3), np.int64)
     return KernelResult(algorithm=variant.name, situation=situation, robots=robots, seed=seed,
