@@ -51,7 +51,7 @@ from trisearch.algorithm.communication import (
 )
 from trisearch.algorithm.faults import NO_FAULTS, Faults
 from trisearch.algorithm.knowledge import Knowledge
-from trisearch.algorithm.motion import loop_duration, plan_move
+from trisearch.algorithm.motion import edge_vectors, loop_duration, plan_edge_move
 from trisearch.algorithm.priority import choosing_order
 from trisearch.algorithm.result import (
     STOP_REASONS,
@@ -65,7 +65,7 @@ from trisearch.algorithm.variants import Variant, get_variant
 from trisearch.algorithm.world import World, resolve_starts
 from trisearch.draws import check_seed, draw_index
 from trisearch.errors import InputError
-from trisearch.grid import Vertex
+from trisearch.grid import NEIGHBOUR_OFFSETS, Vertex
 from trisearch.maps.model import SearchMap
 from trisearch.params import Params
 
@@ -129,6 +129,7 @@ class Engine:
         self.seed = check_seed(seed)
         self.max_loops = default_max_loops(world, robots) if max_loops is None else max_loops
         adj = world.adjacency
+        self._edges = edge_vectors(world.grid)
         self.robots = [RobotState(i, s, Knowledge.at(s, adj), path=[s])
                        for i, s in enumerate(starts)]
         self.loop = 0
@@ -316,8 +317,9 @@ class Engine:
         world, params, adj = self.world, self.world.params, self.world.adjacency
         rob = self.robots
         m = len(rob)
-        moves = [plan_move(xy[i], world.xy[chosen[i]], rob[i].heading, params)
-                 for i in range(m)]
+        moves = [plan_edge_move(xy[i], world.xy[chosen[i]], self._step(P, chosen[i]),
+                                rob[i].heading, params)
+                 for i, P in enumerate(r.position for r in rob)]
         duration = loop_duration(moves, params.t_c)
         move_checks = self._search_on(choices, max((mv.duration for mv in moves), default=0.0))
         for i in range(m):
@@ -341,6 +343,12 @@ class Engine:
         self.records.append(rec)
         self._check_fixed_point(rec)
         return rec
+
+    def _step(self, u: Vertex, v: Vertex) -> tuple[float, float] | None:
+        """The world vector of the grid edge u -> v (motion.edge_vectors), None when u = v."""
+        if u == v:
+            return None
+        return self._edges[NEIGHBOUR_OFFSETS.index((v[0] - u[0], v[1] - u[1]))]
 
     def _search_on(self, choices: list[Choice | None], move_time: float) -> tuple[int, ...]:
         """§3.2 "in the movement step it will continue its calculation until the next loop

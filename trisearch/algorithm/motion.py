@@ -23,13 +23,14 @@ Example
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
+from trisearch.grid import NEIGHBOUR_OFFSETS, TriGrid
 from trisearch.maps.model import Point2
 from trisearch.params import Params
 
-__all__ = ["Move", "loop_duration", "plan_move", "profile_kind", "profile_position",
-           "profile_time", "turn_angle"]
+__all__ = ["Move", "edge_vectors", "loop_duration", "plan_edge_move", "plan_move", "profile_kind",
+           "profile_position", "profile_time", "turn_angle"]
 
 
 def profile_kind(distance: float, v_max: float, acc: float) -> str:
@@ -130,6 +131,26 @@ def plan_move(start: Point2, end: Point2, heading: float, params: Params) -> Mov
     t_trans = profile_time(length, params.v_max, params.acc_max)
     return Move(start, end, heading, direction if t_rot > 0 else heading, t_rot, t_trans,
                 params.omega_max, params.alpha_max, params.v_max, params.acc_max)
+
+
+def edge_vectors(grid: TriGrid) -> tuple[Point2, ...]:
+    """The world vectors of the six lattice steps (``NEIGHBOUR_OFFSETS`` order)."""
+    o = grid.point((0, 0))
+    return tuple((p[0] - o[0], p[1] - o[1]) for p in (grid.point(off) for off in NEIGHBOUR_OFFSETS))
+
+
+def plan_edge_move(start: Point2, end: Point2, step: Point2 | None, heading: float,
+                   params: Params) -> Move:
+    """§3.3 move along one grid edge whose world vector is ``step`` (None: the robot stays).
+
+    The rotation and translation times, and the new heading, are those of the edge's lattice
+    vector (:func:`edge_vectors`), the same floats for every edge of one direction: the
+    positions of two vertices differ from that vector by rounding only, and both engines
+    (kernel/_motion.py) then compute bit-identical loop times.  ``start``/``end`` are the real
+    positions (poses, distances, clearance)."""
+    if step is None:
+        return plan_move(start, start, heading, params)
+    return replace(plan_move((0.0, 0.0), step, heading, params), start=start, end=end)
 
 
 def loop_duration(moves: list[Move], t_c: float) -> float:

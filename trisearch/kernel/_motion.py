@@ -2,10 +2,12 @@
 
 Every move runs along one grid edge, so a robot's heading is one of six lattice directions
 (or its initial heading 0): :func:`turn_table` computes, with the reference's own
-:func:`~trisearch.algorithm.motion.plan_move`, the rotation time from each heading to each
-direction once, and :func:`nb_move_times` looks every move up.  The results equal the
-reference's per-move times to rounding (the vectors of one direction differ by ulps from
-vertex to vertex); search times agree to 1e-9 s (properties/test_differential.py).
+:func:`~trisearch.algorithm.motion.plan_move` on the lattice vectors of
+:func:`~trisearch.algorithm.motion.edge_vectors`, the rotation time from each heading to each
+direction once, :func:`edge_translation_times` the translation time of each direction, and
+:func:`nb_move_times` looks every move up.  The reference computes each move the same way
+(``plan_edge_move``), so the times, and the search times summed from them in loop order, are
+bit-identical (properties/test_differential.py).
 """
 
 from __future__ import annotations
@@ -15,18 +17,16 @@ import math
 import numpy as np
 from numba import njit
 
-from trisearch.algorithm.motion import plan_move, profile_time
-from trisearch.grid import NEIGHBOUR_OFFSETS, TriGrid
+from trisearch.algorithm.motion import edge_vectors, plan_move
+from trisearch.grid import TriGrid
 from trisearch.params import Params
 
-__all__ = ["edge_translation_time", "nb_move_times", "nb_move_lengths", "turn_table"]
+__all__ = ["edge_translation_times", "nb_move_times", "nb_move_lengths", "turn_table"]
 
 
 def turn_table(grid: TriGrid, params: Params) -> np.ndarray:
     """(7, 6) rotation times: row 0 from the initial heading 0, row 1 + d from direction d."""
-    vectors = [grid.point(o) for o in NEIGHBOUR_OFFSETS]
-    origin = grid.point((0, 0))
-    vectors = [(x - origin[0], y - origin[1]) for x, y in vectors]
+    vectors = edge_vectors(grid)
     headings = [0.0] + [math.atan2(y, x) for x, y in vectors]
     table = np.zeros((7, 6))
     for h, heading in enumerate(headings):
@@ -35,9 +35,11 @@ def turn_table(grid: TriGrid, params: Params) -> np.ndarray:
     return table
 
 
-def edge_translation_time(params: Params) -> float:
-    """Translation time of one edge of length a (§3.3 profile)."""
-    return profile_time(params.a, params.v_max, params.acc_max)
+def edge_translation_times(grid: TriGrid, params: Params) -> np.ndarray:
+    """(6,) translation times of one edge in each lattice direction (§3.3 profile), as
+    :func:`~trisearch.algorithm.motion.plan_edge_move` computes them."""
+    return np.array([plan_move((0.0, 0.0), v, 0.0, params).t_trans
+                     for v in edge_vectors(grid)])
 
 
 @njit(cache=True)
@@ -51,7 +53,7 @@ def _direction(di, dj):
 
 
 @njit(cache=True)
-def nb_move_times(positions, lattice, table, t_edge):
+def nb_move_times(positions, lattice, table, trans):
     """(t_rot, t_trans), shape (loops, robots), of every move of positions[k, i]."""
     loops = positions.shape[0] - 1
     m = positions.shape[1]
@@ -66,7 +68,7 @@ def nb_move_times(positions, lattice, table, t_edge):
                 continue
             d = _direction(lattice[v, 0] - lattice[u, 0], lattice[v, 1] - lattice[u, 1])
             t_rot[k, i] = table[state[i], d]
-            t_trans[k, i] = t_edge
+            t_trans[k, i] = trans[d]
             if t_rot[k, i] > 0 or state[i] == 0:
                 state[i] = 1 + d
     return t_rot, t_trans

@@ -350,7 +350,7 @@ def _plan(r, p, free, nfree, nvv, budget, head_wait, ties_first, count_first, se
 
 
 @njit(cache=True)
-def _move_phase(pos, chosen, lattice, heading, table, t_edge, m):
+def _move_phase(pos, chosen, lattice, heading, table, trans, m):
     """§3.3, as kernel/_motion.nb_move_times: the movement phase of the loop (the slowest
     robot's rotation + translation); updates the robots' headings."""
     longest = 0.0
@@ -363,7 +363,7 @@ def _move_phase(pos, chosen, lattice, heading, table, t_edge, m):
         t_rot = table[heading[i], d]
         if t_rot > 0 or heading[i] == 0:
             heading[i] = 1 + d
-        t = t_rot + t_edge
+        t = t_rot + trans[d]
         if t > longest:
             longest = t
     return longest
@@ -447,13 +447,13 @@ def _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount, indp
 
 @njit(cache=True)
 def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx, n_targets,
-               starts, situation, variant, budget, r_c, r_so, seed, max_loops, table, t_edge,
+               starts, situation, variant, budget, r_c, r_so, seed, max_loops, table, trans,
                move_rate):
     """Run one search; returns (positions per loop [loops+1, m], stop code, found_loop,
     found_robot, found_vertex).  ``variant`` = (repulsion, bfs, ordered, head_wait,
     ties_first, breadth_one_checks) as uint8; ``budget`` < 0 = unbounded; ``move_rate``:
     checks per second in the movement phase (0: none; Params.move_checks), whose length comes
-    from the rotation ``table`` and the edge time ``t_edge`` (kernel/_motion.py)."""
+    from the rotation ``table`` and the edge times ``trans`` (kernel/_motion.py)."""
     n = xs.shape[0]
     m = starts.shape[0]
     visited = np.zeros((m, n), np.uint8)
@@ -612,7 +612,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                               bfs, found_buf, vv, incomplete)
             chosen[i] = c
         # step 7: move, all at once; unfinished searches go on meanwhile (§3.2)
-        longest = _move_phase(pos, chosen, lattice, heading, table, t_edge, m)
+        longest = _move_phase(pos, chosen, lattice, heading, table, trans, m)
         if move_rate > 0 and longest > 0:
             extra = np.int64(np.floor(longest * move_rate + 1e-9))
             if extra > 0:

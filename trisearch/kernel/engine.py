@@ -27,7 +27,7 @@ from trisearch.algorithm.world import World, resolve_starts
 from trisearch.draws import check_seed
 from trisearch.errors import InputError
 from trisearch.grid import Vertex
-from trisearch.kernel._motion import edge_translation_time, turn_table
+from trisearch.kernel._motion import edge_translation_times, turn_table
 from trisearch.kernel._search import STOP_CODES, run_search
 from trisearch.kernel.world import KernelWorld
 from trisearch.maps.model import SearchMap
@@ -109,11 +109,12 @@ class KernelResult:
     def _motion(self) -> tuple[np.ndarray, np.ndarray]:
         """(t_rot, t_trans) of every move (kernel/_motion.py)."""
         if "motion" not in self._cache:
-            from trisearch.kernel._motion import edge_translation_time, nb_move_times, turn_table
+            from trisearch.kernel._motion import edge_translation_times, nb_move_times, turn_table
 
             table = turn_table(self.kworld.grid, self.params)
+            trans = edge_translation_times(self.kworld.grid, self.params)
             self._cache["motion"] = nb_move_times(self.positions, self.kworld.lattice, table,
-                                                  edge_translation_time(self.params))
+                                                  trans)
         return self._cache["motion"]
 
     @property
@@ -248,7 +249,7 @@ def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, 
         kworld.indices, kworld.key_x, kworld.key_y, kworld.det_ptr, kworld.det_idx,
         kworld.n_targets, np.asarray(start_ids, np.int64), situation, _variant_code(variant),
         -1 if budget is None else int(budget), float(p.r_c), float(p.r_so), seed, cap,
-        turn_table(kworld.grid, p), edge_translation_time(p), _move_rate(p, variant))
+        turn_table(kworld.grid, p), edge_translation_times(kworld.grid, p), _move_rate(p, variant))
     found = np.stack([f_loop, f_robot, f_vertex], axis=1) if kworld.n_targets else \
         np.zeros((0, 3), np.int64)
     return KernelResult(algorithm=variant.name, situation=situation, robots=robots, seed=seed,
