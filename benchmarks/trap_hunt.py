@@ -1,6 +1,7 @@
 """Theorem 3.1 under attack (issue 10): an exhaustive hunt for a reachable trap of the paper's s3.
 
-    python benchmarks/trap_hunt.py [--quick] [--robots 2 3 4] [--budgets 10 none 2]
+    python benchmarks/trap_hunt.py [--quick] [--robots 2 3 4] [--budgets auto none 2]
+                                   [--algorithms s3 s3-replan ...]
                                    [--size 19] [--polyhex 6] [--time-limit SECONDS]
                                    [--out FILE.json]
 
@@ -8,8 +9,9 @@ For every map of the families of :mod:`trisearch.markov.hunt` (one-lane paths an
 two-lane ladders, hexagonal rooms with one-lane corridors, every polyhex up to 6 vertices),
 every robot count, every start set (all of them on maps of <= 7 vertices, else every set
 allowed by our reading of Ass. 2.2's "near a corner"), both situations and each BFS budget
-(10 = the default, none, and 2 to stress Def. 2.4's unfinished searches),
-the exact chain of ``s3`` is built from the engine's own loop and searched for trap states
+(auto = the default: t_c - t_p, then the movement phase; none; and 2 to stress Def. 2.4's
+unfinished searches) and each algorithm asked for (``s3`` by default), the exact chain is built
+from the engine's own loop and searched for trap states
 (a reachable state from which no absorbing state is reachable: a non-absorbing closed class,
 absorption probability < 1).  A trap found is cross-checked with Storm and listed first.
 
@@ -37,8 +39,10 @@ ROOT = Path(__file__).resolve().parent.parent
 GENERATOR = "benchmarks/trap_hunt.py"
 
 
-def _budget(text: str) -> int | None:
-    return None if text.lower() == "none" else int(text)
+def _budget(text: str) -> int | str | None:
+    if text.lower() in ("none", "auto"):
+        return None if text.lower() == "none" else "auto"
+    return int(text)
 
 
 def parse(argv: list[str] | None = None) -> argparse.Namespace:
@@ -50,9 +54,12 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     ap.add_argument("--polyhex", type=int, default=6, help="every polyhex up to N vertices (6)")
     ap.add_argument("--robots", type=int, nargs="+", default=[2, 3, 4])
     ap.add_argument("--situations", type=int, nargs="+", default=[1, 2], choices=(1, 2))
-    ap.add_argument("--budgets", type=_budget, nargs="+", default=[10, None, 2],
-                    help="BFS checks per loop; none = unbounded (10 none 2: the default, "
-                    "none, and a stress budget)")
+    ap.add_argument("--budgets", type=_budget, nargs="+", default=["auto", None, 2],
+                    help="BFS budget (max_bfs_checks): auto = the paper's rule (t_c - t_p, then "
+                    "the movement phase), an integer N = N checks per loop, none = unbounded "
+                    "(auto none 2: the default, none, and a stress budget)")
+    ap.add_argument("--algorithms", nargs="+", default=["s3"],
+                    help="s3 (default) and/or variants (s3-replan, s3-first-tie, ...)")
     ap.add_argument("--all-starts-up-to", type=int, default=7,
                     help="every start set on maps of at most N vertices (7)")
     ap.add_argument("--max-states", type=int, default=100_000,
@@ -77,12 +84,13 @@ def coverage(records: list[HuntRecord]) -> list[dict[str, object]]:
     groups: dict[tuple, list[HuntRecord]] = defaultdict(list)
     for r in records:
         c = r.case
-        groups[(c.family, c.robots, c.situation, "none" if c.budget is None else c.budget)
-               ].append(r)
+        groups[(c.algorithm, c.family, c.robots, c.situation,
+                "none" if c.budget is None else c.budget)].append(r)
     rows = []
-    for (fam, m, sit, b), rs in sorted(groups.items(), key=lambda kv: tuple(map(str, kv[0]))):
+    for (alg, fam, m, sit, b), rs in sorted(groups.items(),
+                                            key=lambda kv: tuple(map(str, kv[0]))):
         rows.append({
-            "family": fam, "robots": m, "situation": sit, "budget": b,
+            "algorithm": alg, "family": fam, "robots": m, "situation": sit, "budget": b,
             "maps": len({r.case.map_name for r in rs}),
             "start_sets": len({(r.case.map_name, r.case.starts) for r in rs}),
             "corner_start_sets": len({(r.case.map_name, r.case.starts) for r in rs
@@ -115,12 +123,14 @@ def trap_details(rec: HuntRecord) -> dict[str, object]:
 
 
 def table(rows: list[dict[str, object]]) -> str:
-    head = (f"{'family':<8} {'robots':>6} {'sit':>3} {'budget':>6} {'maps':>5} {'starts':>7} "
+    head = (f"{'algorithm':<16} {'family':<8} {'robots':>6} {'sit':>3} {'budget':>6} "
+            f"{'maps':>5} {'starts':>7} "
             f"{'corner':>7} {'chains':>7} {'refused':>7} {'states':>10} {'max st':>7} "
             f"{'cpu s':>8} {'traps':>5}")
     lines = [head]
     for r in rows:
-        lines.append(f"{r['family']:<8} {r['robots']:>6} {r['situation']:>3} "
+        lines.append(f"{r['algorithm']:<16} {r['family']:<8} {r['robots']:>6} "
+                     f"{r['situation']:>3} "
                      f"{r['budget']!s:>6} {r['maps']:>5} {r['start_sets']:>7} "
                      f"{r['corner_start_sets']:>7} {r['chains']:>7} {r['refused']:>7} "
                      f"{r['states']:>10} {r['max_states']:>7} {r['cpu_seconds']:>8.1f} "
@@ -156,7 +166,7 @@ def main(argv: list[str] | None = None) -> int:
                    situations=args.situations, budgets=args.budgets,
                    max_states=args.max_states, deadline=deadline,
                    all_starts_up_to=args.all_starts_up_to, polyhex_up_to=args.polyhex,
-                   on_record=on_record)
+                   on_record=on_record, algorithms=args.algorithms)
     rows = coverage(records)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     totals = {"maps": len({r.case.map_name for r in records}),
@@ -177,7 +187,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.out is not None:
         payload = {"generator": GENERATOR, "command": "python " + " ".join(
             ["benchmarks/trap_hunt.py", *(argv if argv is not None else sys.argv[1:])]),
-                   "algorithm": "s3", "families": args.families, "size": args.size,
+                   "algorithms": args.algorithms, "families": args.families, "size": args.size,
                    "polyhex_up_to": args.polyhex, "robots": args.robots,
                    "situations": args.situations,
                    "budgets": ["none" if b is None else b for b in args.budgets],

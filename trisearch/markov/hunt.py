@@ -221,8 +221,9 @@ class HuntCase:
     robots: int
     starts: VertexSet
     situation: int
-    budget: int | None
+    budget: int | str | None  # max_bfs_checks: "auto", an integer or None (unbounded)
     corner: bool
+    algorithm: str = "s3"
 
 
 @dataclass
@@ -267,7 +268,7 @@ def hunt_case(case: HuntCase, params: Params, *, max_states: int = 200_000,
     t0 = time.process_time()
     rec = HuntRecord(case)
     try:
-        chain = build_chain(world, robots=case.robots, algorithm="s3",
+        chain = build_chain(world, robots=case.robots, algorithm=case.algorithm,
                             situation=case.situation, starts=case.starts,
                             max_states=max_states)
     except StateSpaceTooLarge as exc:
@@ -284,8 +285,9 @@ def hunt_case(case: HuntCase, params: Params, *, max_states: int = 200_000,
 
 
 def cases(families: Sequence[str], size: int, robots: Sequence[int],
-          situations: Sequence[int], budgets: Sequence[int | None], params: Params, *,
-          all_starts_up_to: int = 7, polyhex_up_to: int = 5) -> Iterator[HuntCase]:
+          situations: Sequence[int], budgets: Sequence[int | str | None], params: Params, *,
+          all_starts_up_to: int = 7, polyhex_up_to: int = 5,
+          algorithms: Sequence[str] = ("s3",)) -> Iterator[HuntCase]:
     """Every case of the hunt, family by family (module docstring)."""
     builders = dict(FAMILIES)
     for fam in families:
@@ -304,19 +306,23 @@ def cases(families: Sequence[str], size: int, robots: Sequence[int],
                         continue
                     for sit in situations:
                         for b in budgets:
-                            yield HuntCase(fam, name, vs, m, starts, sit, b, corner)
+                            for alg in algorithms:
+                                yield HuntCase(fam, name, vs, m, starts, sit, b, corner, alg)
 
 
 def hunt(families: Sequence[str], *, size: int, robots: Sequence[int] = (2, 3, 4),
-         situations: Sequence[int] = (1, 2), budgets: Sequence[int | None] = (10, None),
+         situations: Sequence[int] = (1, 2),
+         budgets: Sequence[int | str | None] = ("auto", None),
          params: Params | None = None, max_states: int = 200_000, deadline: float | None = None,
          all_starts_up_to: int = 7, polyhex_up_to: int = 5,
-         on_record: Callable[[HuntRecord], None] | None = None) -> list[HuntRecord]:
+         on_record: Callable[[HuntRecord], None] | None = None,
+         algorithms: Sequence[str] = ("s3",)) -> list[HuntRecord]:
     """Run every case (until ``deadline`` on ``time.monotonic()``, if given)."""
     params = params or Params()
     out = []
     for case in cases(families, size, robots, situations, budgets, params,
-                      all_starts_up_to=all_starts_up_to, polyhex_up_to=polyhex_up_to):
+                      all_starts_up_to=all_starts_up_to, polyhex_up_to=polyhex_up_to,
+                      algorithms=algorithms):
         if deadline is not None and time.monotonic() > deadline:
             break
         rec = hunt_case(case, params, max_states=max_states)
