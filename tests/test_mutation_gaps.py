@@ -247,9 +247,11 @@ def test_budget_is_shared_by_a_stale_search_and_its_restart(budget: int) -> None
     from trisearch.algorithm.variants import get_variant
 
     visited = frozenset((i, 0) for i in range(11))
-    father = {(0, 0): None, (1, 0): (0, 0), (2, 0): (1, 0)}
-    stale = BfsProgress((0, 0), ((1, 0),), father, deque([(1, 0)]), 0,
-                        {(0, 0): 0, (1, 0): 1, (2, 0): 2})
+    # a stale search whose tree already holds the whole line: one check ((2, 0), breadth 2;
+    # breadth 1 costs none), then nothing is left to discover
+    father = {(i, 0): (i - 1, 0) if i else None for i in range(11)}
+    stale = BfsProgress((0, 0), ((1, 0),), father, deque([(2, 0)]), 0,
+                        {(i, 0): i for i in range(11)})
     view = ChoiceView(position=(0, 0), free=((1, 0),), visited=visited, adjacency=LINE,
                       flag=True, progress=stale, budget=budget)
     c = choose(view, get_variant("s3"))

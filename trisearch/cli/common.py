@@ -38,9 +38,11 @@ def add_param_arguments(parser: argparse.ArgumentParser) -> None:
         group.add_argument(f"--{name.replace('_', '-')}", dest=f"param_{name}", type=float,
                            metavar="X", help=PARAM_DOCS[name])
     group.add_argument("--bfs-budget", dest="param_max_bfs_checks", metavar="N|auto|none",
-                       help="BFS checks per loop (Def. 2.4, the t_c - t_p limit of §3.2): auto "
-                       "(default) = floor((t_c - t_p) * check_rate) = 10 with the defaults; "
-                       "an integer >= 1; or none = unbounded")
+                       help="BFS budget (Def. 2.4, §3.2): auto (default, the paper's rule) = "
+                       "floor((t_c - t_p) * check_rate) = 10 checks in the choose phase, then "
+                       "floor(T * check_rate) more in a movement phase of T s for an unfinished "
+                       "search (trisearch params shows it); an integer N >= 1 = N checks per "
+                       "loop in all; or none = unbounded")
 
 
 def _bfs_budget(text: str) -> int | str:

@@ -11,9 +11,13 @@ configuration        what it isolates
 ``s3``               the paper's algorithm: eq. (1) waits, random BFS ties, finite budget
 ``s3-replan``        wait vs replan on a blocked route (our fix of the head-on wait)
 ``s3-first-tie``     random vs first (lattice order) BFS ties
-``s3 budget none``   the BFS budget (Def. 2.4, t_c - t_p) vs an unbounded search
+``s3 budget none``   the BFS budget (Def. 2.4, t_c - t_p + movement phase) vs an unbounded search
+``s3-choose-budget`` our first versions' budget rule: t_c - t_p only, breadth 1 counted
 ``s3-v1``            the first version: replan + first ties + unbounded search
 ===================  =====================================================================
+
+Runs on the compiled kernel by default (``--engine reference`` gives the same runs, bit for
+bit: properties/test_differential.py).
 
 Writes ``OUT.md`` and ``OUT.json`` (default ``reports/paper/deviations``); a file there that
 this command did not write is never replaced.
@@ -41,6 +45,7 @@ from trisearch.cli.common import (
 from trisearch.cli.progress import Progress, add_quiet_argument, show_progress
 from trisearch.errors import InputError
 from trisearch.io import atomic_write, check_output_file
+from trisearch.kernel import simulate_kernel
 from trisearch.maps import load_builtin
 from trisearch.params import Params
 from trisearch.sweep.analysis import t_critical
@@ -66,6 +71,8 @@ CONFIGS: tuple[Config, ...] = (
     Config("s3-replan", "s3-replan", "map", "wait vs replan (blocked route)"),
     Config("s3-first-tie", "s3-first-tie", "map", "random vs first BFS ties"),
     Config("s3 budget none", "s3", "none", "BFS budget vs none"),
+    Config("s3-choose-budget", "s3-choose-budget", "map",
+           "budget in t_c - t_p only, breadth 1 counted (ours, first versions)"),
     Config("s3-v1", "s3-v1", "none", "the first version (replan, first ties, no budget)"),
 )
 
@@ -75,8 +82,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "deviations", help="measure each of our deviations from the paper's S3",
         description="Measure each of our deviations from the paper's S3 against it on one "
         "map (default paper-fig1): s3-replan (replan instead of eq. (1)'s wait), s3-first-tie "
-        "(first instead of random BFS ties), s3 with no BFS budget, and s3-v1 (the first "
-        "version).  Mean loops and seconds with 95 % CIs and the relative difference to s3; "
+        "(first instead of random BFS ties), s3 with no BFS budget, s3-choose-budget (our "
+        "first versions' budget rule) and s3-v1 (the first version).  Mean loops and seconds "
+        "with 95 % CIs and the relative difference to s3; "
         "writes OUT.md and OUT.json.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog="example:\n  trisearch deviations --runs 100 --jobs 2")
@@ -89,6 +97,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "is measured under both stop rules)")
     p.add_argument("--runs", type=int, default=100, metavar="N", help="runs per cell (100)")
     p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (1)")
+    p.add_argument("--engine", choices=("kernel", "reference"), default="kernel",
+                   help="kernel (default: compiled, the same runs bit for bit) or reference")
     p.add_argument("--out", type=Path, default=Path("reports/paper/deviations"),
                    metavar="PREFIX", help="write PREFIX.md and PREFIX.json "
                    "(reports/paper/deviations)")
@@ -114,8 +124,8 @@ _WORLDS: dict[tuple[int, str], World] = {}
 _SETUP: dict[str, Any] = {}
 
 
-def _init(search_map: Any, params: Params) -> None:
-    _SETUP.update(map=search_map, params=params)
+def _init(search_map: Any, params: Params, engine: str = "kernel") -> None:
+    _SETUP.update(map=search_map, params=params, engine=engine)
     _WORLDS.clear()
 
 
@@ -128,22 +138,25 @@ def _one(task: tuple[str, str, str, int, int, int]
     key = (robots, budget)
     if key not in _WORLDS:
         _WORLDS[key] = World.build(_SETUP["map"], params, robots=robots)
-    r = simulate(None, world=_WORLDS[key], algorithm=algorithm, robots=robots,
-                 situation=situation, seed=seed)
+    run = simulate_kernel if _SETUP.get("engine", "kernel") == "kernel" else simulate
+    r = run(None, world=_WORLDS[key], algorithm=algorithm, robots=robots, situation=situation,
+            seed=seed)
     return label, robots, situation, r.loops, r.search_time, r.terminated
 
 
 def run_deviations(search_map: Any, params: Params, *, robots: list[int],
                    situations: list[int], runs: int, jobs: int = 1,
-                   configs: tuple[Config, ...] = CONFIGS, progress: bool = False) -> list[tuple]:
+                   configs: tuple[Config, ...] = CONFIGS, progress: bool = False,
+                   engine: str = "kernel") -> list[tuple]:
     """Every run of every configuration: (label, robots, situation, loops, seconds, ok)."""
     tasks = [(c.label, c.algorithm, c.budget, m, s, seed) for c in configs for m in robots
              for s in situations for seed in range(runs)]
     with Progress(progress, desc="deviations", total=len(tasks), unit="run") as bar:
         if jobs <= 1:
-            _init(search_map, params)
+            _init(search_map, params, engine)
             return [_counted(_one(t), bar) for t in tasks]
-        with ProcessPoolExecutor(jobs, initializer=_init, initargs=(search_map, params)) as ex:
+        with ProcessPoolExecutor(jobs, initializer=_init,
+                                 initargs=(search_map, params, engine)) as ex:
             return [_counted(r, bar) for r in
                     ex.map(_one, tasks, chunksize=max(1, len(tasks) // (8 * jobs)))]
 
@@ -204,7 +217,8 @@ def markdown(summary: list[dict[str, Any]], meta: dict[str, Any]) -> str:
     lines = [MARK, "# The deviations from the paper's S3, measured", "",
              f"Map `{meta['map']}`, {meta['runs']} runs per cell (seeds 0..{meta['runs'] - 1}, "
              f"the same for every configuration), {meta['seconds']:.0f} s with "
-             f"{meta['jobs']} job(s). Command: `{meta['command']}`.", "",
+             f"{meta['jobs']} job(s) on the {meta.get('engine', 'reference')} engine. "
+             f"Command: `{meta['command']}`.", "",
              "Mean loops and mean search time (seconds, §3.3 motion model) with 95 % "
              "confidence intervals (Student t); relative difference to `s3` in the same row "
              "group with its 95 % interval (delta method); `*` = the interval excludes 0.", ""]
@@ -265,9 +279,10 @@ def run(args: argparse.Namespace) -> int:
             raise InputError(f"--out: directory {p.parent} does not exist")
     t0 = time.perf_counter()
     rows = run_deviations(search_map, params, robots=robots, situations=situations,
-                          runs=args.runs, jobs=args.jobs, progress=show_progress(args))
+                          runs=args.runs, jobs=args.jobs, progress=show_progress(args),
+                          engine=args.engine)
     summary = summarise(rows)
-    meta = {"map": search_map.name, "runs": args.runs, "jobs": args.jobs,
+    meta = {"map": search_map.name, "runs": args.runs, "jobs": args.jobs, "engine": args.engine,
             "robots": robots, "situations": situations,
             "seconds": time.perf_counter() - t0, "command": command_line(args),
             "configs": [c.__dict__ for c in CONFIGS], "params": params.to_dict()}
