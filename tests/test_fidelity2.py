@@ -82,3 +82,29 @@ def test_kernel_summary_is_bit_identical(fig1: World, algorithm: str) -> None:
     ker = simulate_kernel(None, world=fig1, algorithm=algorithm, robots=4, situation=2, seed=5)
     assert ker.search_time == ref.search_time  # the same floats, added in the same order
     assert json.dumps(ker.summary()) == json.dumps(ref.summary())
+
+
+def test_the_chain_keeps_headings_only_when_they_can_change_a_choice() -> None:
+    """A heading sets a movement phase's length, hence the checks an unfinished search gets
+    in it: the exact chain's states hold headings when the shortest movement phase allows
+    fewer checks than |V_a| (check rate 0.5/s: 1 check), and leave them out otherwise."""
+    import math
+
+    from trisearch.algorithm.loop import Engine
+    from trisearch.markov.hunt import graph_map
+    from trisearch.markov.states import StateCodec, headings_matter, template
+
+    m = graph_map(tuple((i, 0) for i in range(16)), "path-16")
+    for rate, matters in ((200.0, False), (0.5, True)):
+        w = World.build(m, Params(check_rate=rate), robots=2)
+        eng = Engine(w, robots=2, situation=2, starts=[(7, 0), (8, 0)])
+        assert headings_matter(eng) is matters
+        codec = StateCodec(template(eng))
+        before = codec.key(eng)
+        eng.robots[1].heading = math.pi
+        after = codec.key(eng)
+        assert (before != after) is matters
+        assert codec.restore(after).robots[1].heading == (math.pi if matters else 0.0)
+    choose_only = Engine(w, robots=2, situation=2, variant="s3-choose-budget",
+                         starts=[(7, 0), (8, 0)])
+    assert not headings_matter(choose_only)  # no movement-phase checks: headings never matter

@@ -481,7 +481,7 @@ def test_progress_depth_is_the_breadth() -> None:
     visited = {(i, 0) for i in range(11)}
     res = bfs_route((0, 0), [(1, 0)], visited, LINE, budget=4)
     assert res.status == "incomplete"
-    assert res.progress.depth == {(i, 0): i for i in range(6)}
+    assert res.progress.depth == {(i, 0): i for i in range(7)}  # breadth 1 is free
     verts = {(i, j) for i in range(-4, 5) for j in range(-4, 5) if abs(i + j) <= 4}
     adj = {v: tuple(w for w in TriGrid.neighbours(v) if w in verts) for v in verts}
     res = bfs_route((0, 0), adj[(0, 0)], verts - {(4, 0)}, adj, budget=40)

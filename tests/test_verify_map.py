@@ -181,8 +181,8 @@ def test_kernel_and_reference_verify_the_same_examples(tmp_path) -> None:
 
 def test_worst_cases_are_the_extremes_of_the_examples(tmp_path) -> None:
     """The longest search is the largest loop count of all examples (read from the progress
-    lines), the longest stall is shorter than it, and the closest approach is at most the
-    sqrt(3)/2 a of two robots on parallel sides of a rhombus."""
+    lines), the longest stall is shorter than it, and the closest approach keeps the discs
+    apart (>= 2 r_rob) while two robots came within one edge of each other."""
     import re
 
     from trisearch.verify.onmap import verify_map
@@ -196,7 +196,7 @@ def test_worst_cases_are_the_extremes_of_the_examples(tmp_path) -> None:
     assert found.worst["longest search"].value == max(loops)
     assert found.worst["longest stall"].value < max(loops)
     if "closest approach" in found.worst:
-        assert found.worst["closest approach"].value <= 3 ** 0.5 / 2 + 1e-9
+        assert 2 * 0.25 <= found.worst["closest approach"].value <= 1.0 + 1e-9
     assert all(w.directory is None for w in found.worst.values())
     assert found.passed and not any("FAILS" in s for s in lines)
 

@@ -33,7 +33,6 @@ import numpy as np
 
 from trisearch.algorithm.choose import Choice
 from trisearch.algorithm.loop import Engine
-from trisearch.algorithm.motion import profile_time
 from trisearch.algorithm.variants import Variant, get_variant
 from trisearch.algorithm.world import World
 from trisearch.errors import InputError
@@ -199,7 +198,6 @@ def chain_from_engine(engine: Engine, *, max_states: int | None = 200_000,
     if getattr(engine, "faults", None) is not None and engine.faults.active:
         raise InputError("the exact chain has no fault model (failures and losses are drawn "
                          "per loop, which its states do not hold): use an engine without faults")
-    _check_headings_irrelevant(engine)
     was_enabled = gc.isenabled()
     gc.disable()
     try:
@@ -208,25 +206,6 @@ def chain_from_engine(engine: Engine, *, max_states: int | None = 200_000,
     finally:
         if was_enabled:
             gc.enable()
-
-
-def _check_headings_irrelevant(engine: Engine) -> None:
-    """The states leave the headings out (states.py).  With the movement-phase BFS budget
-    (§3.2, ``Params.move_checks``) a heading changes how long a movement phase lasts, hence how
-    many checks an unfinished search gets; that never changes a choice when even the shortest
-    movement phase (one edge's translation, no rotation) allows a check of every accessible
-    vertex.  Otherwise the chain would be wrong, so it is refused."""
-    params = engine.world.params
-    if not engine.variant.move_search or params.max_bfs_checks != "auto":
-        return
-    shortest = profile_time(params.a, params.v_max, params.acc_max)
-    n = len(engine.world.V_a)
-    if params.move_checks(shortest) < n:
-        raise InputError(
-            f"exact chain: with the movement-phase BFS budget an unfinished search may stop "
-            f"mid-way in a movement phase ({params.move_checks(shortest)} checks in the "
-            f"shortest one, {n} accessible vertices), so the robots' headings would matter and "
-            f"the states do not hold them; use --bfs-budget N or none, or a smaller map")
 
 
 def _explore(engine: Engine, max_states: int | None, max_seconds: float | None,

@@ -16,8 +16,14 @@ explored map         the visited set; the frontier is a function of it (knowledg
 known targets T_ki   eq. (2); also which targets were found (``Engine.found`` keys)
 ===================  =======================================================================
 
-Left out, because no later choice or stop test reads them: the headings (they change the
-*seconds* of a loop, §3.3, never its choices), the loop counter ``k`` (only the loop cap reads
+Headings are kept only when they can change a choice (:func:`headings_matter`): a heading
+changes how long a loop's movement phase lasts (§3.3), hence how many checks an unfinished
+search gets in it (``Params.move_checks``, §3.2); that never changes a choice when even the
+shortest movement phase (one edge's translation, no turn) allows a check of every accessible
+vertex, as on every map small enough for an exact chain at the default parameters.  Otherwise
+every robot's heading is part of its key.  Left out, because no later choice or stop test reads
+them: the headings when they do not matter (they change the *seconds* of a loop, never its
+choices), the loop counter ``k`` (only the loop cap reads
 it; the chain runs without a cap, see :func:`template`), distances, paths, records, the
 ``BfsProgress.checks`` tally, and who found a target when.  A state is absorbing when the
 next :meth:`~trisearch.algorithm.loop.Engine.step` stops; absorbing states are found by
@@ -44,17 +50,31 @@ from dataclasses import dataclass, field
 from trisearch.algorithm.bfs import BfsProgress
 from trisearch.algorithm.knowledge import Knowledge
 from trisearch.algorithm.loop import Engine, RobotState
+from trisearch.algorithm.motion import profile_time
 from trisearch.grid import Vertex
 
-__all__ = ["ProgressKey", "RobotKey", "StateCodec", "StateKey", "describe_state", "template"]
+__all__ = ["ProgressKey", "RobotKey", "StateCodec", "StateKey", "describe_state",
+           "headings_matter", "template"]
 
 #: (origin, breadth 1, sorted father items, queue) of an unfinished search, or None.
 ProgressKey = tuple[Vertex, tuple[Vertex, ...], tuple[tuple[Vertex, Vertex | None], ...],
                     tuple[Vertex, ...], tuple[tuple[Vertex, int], ...], tuple[Vertex, ...]] | None
-#: (position, flag, route, progress, visited set, known targets) of one robot.
-RobotKey = tuple[Vertex, bool, tuple[Vertex, ...], ProgressKey, frozenset, frozenset]
+#: (position, flag, route, progress, visited set, known targets, heading) of one robot; the
+#: heading is 0.0 when it cannot change a choice (:func:`headings_matter`).
+RobotKey = tuple[Vertex, bool, tuple[Vertex, ...], ProgressKey, frozenset, frozenset, float]
 #: (robot keys, found targets).
 StateKey = tuple[tuple[RobotKey, ...], frozenset]
+
+
+def headings_matter(engine: Engine) -> bool:
+    """Whether a robot's heading can change a later choice (module docstring): only with the
+    movement-phase BFS budget, when the shortest movement phase allows fewer checks than there
+    are accessible vertices."""
+    params = engine.world.params
+    if not engine.variant.move_search or params.max_bfs_checks != "auto":
+        return False
+    shortest = profile_time(params.a, params.v_max, params.acc_max)
+    return params.move_checks(shortest) < len(engine.world.V_a)
 
 
 def template(engine: Engine) -> Engine:
@@ -87,6 +107,10 @@ class StateCodec:
     targets: bool | None = None  # keep known targets in keys; None: only in situation I
     _sets: dict[frozenset, frozenset] = field(default_factory=dict, repr=False)
     _knowledge: dict[frozenset, Knowledge] = field(default_factory=dict, repr=False)
+    headings: bool = field(init=False, default=False)
+
+    def __post_init__(self) -> None:
+        self.headings = headings_matter(self.prototype)
 
     def intern(self, s: frozenset) -> frozenset:
         """The canonical object equal to ``s``."""
@@ -107,7 +131,8 @@ class StateCodec:
                       tuple(sorted((p.depth or {}).items())), p.found)
             kn = r.knowledge
             robots.append((r.position, r.flag, r.route, pk, intern(frozenset(kn.visited)),
-                           intern(frozenset(kn.targets)) if keep else none))
+                           intern(frozenset(kn.targets)) if keep else none,
+                           r.heading if self.headings else 0.0))
         if self.symmetry and len({rk[0] for rk in robots}) == len(robots):
             robots.sort(key=lambda rk: rk[0])
         return (tuple(robots), intern(frozenset(engine.found)) if keep else none)
@@ -135,15 +160,15 @@ class StateCodec:
         eng.__dict__.update(self.prototype.__dict__)
         robots_key, found = key
         robots = []
-        for i, (pos, flag, route, pk, visited, targets) in enumerate(robots_key):
+        for i, (pos, flag, route, pk, visited, targets, heading) in enumerate(robots_key):
             progress = None
             if pk is not None:
                 origin, first, father, queue, depth, found_ = pk
                 progress = BfsProgress(origin, first, dict(father), deque(queue), 0,
                                        dict(depth), found_)
             kn = self.knowledge(visited, targets)
-            robots.append(RobotState(i, pos, kn, flag=flag, route=route, progress=progress,
-                                     path=[pos]))
+            robots.append(RobotState(i, pos, kn, heading=heading, flag=flag, route=route,
+                                     progress=progress, path=[pos]))
         eng.robots = robots
         eng.found = {t: (0, -1, robots[0].position) for t in found}  # who/when: not state
         eng.records = []
@@ -158,7 +183,7 @@ def describe_state(key: Hashable) -> dict[str, object]:
     """A JSON-ready description of a :data:`StateKey` (for reports and counterexamples)."""
     robots_key, found = key  # type: ignore[misc]
     robots = []
-    for pos, flag, route, pk, visited, targets in robots_key:
+    for pos, flag, route, pk, visited, targets, _heading in robots_key:
         robots.append({
             "position": list(pos), "flag": int(flag), "route": [list(v) for v in route],
             "searching": pk is not None, "visited": sorted(list(v) for v in visited),
