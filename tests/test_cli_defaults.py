@@ -29,7 +29,8 @@ EXCEPTIONS: dict[str, tuple[dict[str, object], str]] = {
     "situation": ({"run": 1, "markov": 1, "compare": "1", "report": 2, "verify": "1,2",
                    "deviations": "1,2"},
                   "report covers maps without targets; verify and deviations judge both rules"),
-    "engine": ({"run": "reference", "verify": None, "compare": None, "paper": "kernel"},
+    "engine": ({"run": "reference", "verify": None, "compare": None, "paper": "kernel",
+                "deviations": "kernel"},
                "run's trace records every choice only with the reference engine; sweeps need "
                "the compiled one; verify follows $TRISEARCH_ENGINE; compare's None is kernel, "
                "or reference when faults are given (the only engine that simulates them)"),
