@@ -3,23 +3,23 @@
 ``s3`` is the paper's algorithm as written (eq. (1), Figure 4, §3.2); every deviation of ours is
 a named variant, so that its effect can be measured (``trisearch deviations``):
 
-==================  =========  =====  =======  ========  ======  ================================
-name                repulsion  BFS    ordered  head_on   ties    notes
-==================  =========  =====  =======  ========  ======  ================================
-``s1``              no         no     yes      --        --      [Yang, 2016]: unvisited first,
-                                                                 else c_v
-``s2``              Def. 2.3   no     yes      --        --      [Yang, 2017d]: S1 + repulsion
-``s3``              Def. 2.3   §3.2   yes      wait      random  **the paper's algorithm**
-``s3-replan``       Def. 2.3   §3.2   yes      replan    random  OUR fix of the head-on wait
-``s3-first-tie``    Def. 2.3   §3.2   yes      wait      first   BFS ties in lattice order
-``s3-v1``           Def. 2.3   §3.2   yes      replan    first   the first version's default
-``s3-choose-budget`` Def. 2.3  §3.2   yes      wait      random  our first versions' budget rule:
-                                                                 checks only in t_c - t_p, breadth
-                                                                 1 counted
-``s3-unordered``    Def. 2.3   §3.2   NO       wait      random  broken on purpose: robots
-                                                                 choose without seeing earlier
-                                                                 choices (suites must catch it)
-==================  =========  =====  =======  ========  ======  ================================
+====================  =========  =====  =======  ========  ======  ================================
+name                  repulsion  BFS    ordered  head_on   ties    notes
+====================  =========  =====  =======  ========  ======  ================================
+``s1``                no         no     yes      --        --      [Yang, 2016]: unvisited first,
+                                                                   else c_v
+``s2``                Def. 2.3   no     yes      --        --      [Yang, 2017d]: S1 + repulsion
+``s3``                Def. 2.3   §3.2   yes      wait      random  **the paper's algorithm**
+``s3-replan``         Def. 2.3   §3.2   yes      replan    random  OUR fix of the head-on wait
+``s3-first-tie``      Def. 2.3   §3.2   yes      wait      first   BFS ties in lattice order
+``s3-v1``             Def. 2.3   §3.2   yes      replan    first   the first version's default
+``s3-choose-budget``  Def. 2.3   §3.2   yes      wait      random  our first versions' budget rule:
+                                                                   checks only in t_c - t_p, breadth
+                                                                   1 counted
+``s3-unordered``      Def. 2.3   §3.2   NO       wait      random  broken on purpose: robots
+                                                                   choose without seeing earlier
+                                                                   choices (suites must catch it)
+====================  =========  =====  =======  ========  ======  ================================
 
 ``head_on`` says what a robot on a BFS route does when the next route vertex is not free
 (occupied by a robot it senses, or chosen by a higher-priority neighbour):
