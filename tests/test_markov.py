@@ -446,7 +446,7 @@ def test_the_s3_replan_livelock_does_not_survive_the_papers_breadth_counting() -
     steps, so their budgeted searches restarted for ever.  With the paper's counting (breadth 1
     is known visited, §3.2) a search here fits the budget: s3-replan, s3 and the old budget
     rule s3-choose-budget all absorb with probability 1, for every budget down to one check;
-    Storm agrees."""
+    Storm agrees.  The old rule, rebuilt as a variant, still has the three closed classes."""
     import shapely.wkt
 
     from trisearch.maps.model import SearchMap
@@ -455,6 +455,15 @@ def test_the_s3_replan_livelock_does_not_survive_the_papers_breadth_counting() -
                     / "markov-s3-replan-livelock" / "chain.json").read_text())
     m = SearchMap(area=shapely.wkt.loads(d["area"]), starts=tuple(map(tuple, d["starts"])),
                   grid_origin=tuple(d["grid_origin"]))
+    from trisearch.algorithm.variants import Variant
+
+    old_rule = Variant("s3-replan+choose-budget", head_on="replan", move_search=False,
+                       breadth_one_checks=True)
+    trap = build_chain(m, Params.from_mapping(d["params"]), robots=2, algorithm=old_rule,
+                       situation=2)
+    a = analyse(trap, distribution=False)
+    assert len(a.trap_classes) == 3 and 0.98 < a.absorption_probability < 1 - 1e-6
+    assert abs(storm_check(trap).absorption_probability - a.absorption_probability) < 1e-9
     for alg, budget in (("s3-replan", "auto"), ("s3-replan", 1), ("s3", "auto"),
                         ("s3-choose-budget", "auto"), ("s3-replan", "none")):
         q = Params.from_mapping({**d["params"], "max_bfs_checks": budget})
