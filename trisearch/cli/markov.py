@@ -44,7 +44,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "matrix, and Storm's values for the same chain side by side.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog="examples:\n  trisearch markov --example path-4 --robots 1 --algorithm s1 "
-        "--situation 2\n  trisearch markov --example hexagon --robots 2 --json\n\n"
+        "--situation 2\n  trisearch markov --example hexagon --robots 2 --json\n"
+        "  trisearch markov --builtin corridor --robots 2 --property 'P=? [F<=60 \"done\"]'\n"
+        "  trisearch markov --example path-4 --export chain --export-format prism\n\n"
         "examples (--example): " + ", ".join(EXAMPLES))
     add_map_arguments(p)
     p.add_argument("--example", metavar="NAME", choices=sorted(EXAMPLES),
@@ -65,6 +67,18 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="keep robots labelled (do not lump relabelled states)")
     p.add_argument("--no-storm", action="store_true", help="skip the Storm cross-check")
     p.add_argument("--drn", metavar="FILE.drn", help="also write the chain in Storm's DRN format")
+    p.add_argument("--property", action="append", default=[], metavar="PCTL",
+                   help="a PCTL property checked by Storm's own parser and engine (repeatable), "
+                   "e.g. 'P=? [F<=40 \"done\"]', 'P>=0.95 [F<=40 \"done\"]', "
+                   "'R{\"loops\"}=? [F \"absorbed\"]', 'P=? [F \"collision\"]'; labels: "
+                   "init, absorbed, done, trap, collision, found_T (situation I); reward: "
+                   "loops. A property that is false (P>=p, P<p, ...) makes the exit status 1")
+    p.add_argument("--export", metavar="PREFIX",
+                   help="write the chain, its labels and the loops reward in an explicit format: "
+                   "PREFIX.tra, .lab, .rew (Storm) or PREFIX.tra, .sta, .lab, .srew (PRISM)")
+    p.add_argument("--export-format", choices=("storm", "prism"), default="storm",
+                   help="the format of --export (storm: stormpy.build_model_from_explicit reads "
+                   "it; prism: prism -importmodel)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     add_quiet_argument(p)
     add_param_arguments(p)
@@ -84,6 +98,25 @@ def _fmt(x: float) -> str:
     if not math.isfinite(x):
         return "inf"
     return f"{x:.12g}"
+
+
+def _pctl(args: argparse.Namespace, chain) -> tuple[list, bool]:  # type: ignore[no-untyped-def]
+    """--property values (Storm) and --export files; (values, every qualitative one true)."""
+    from trisearch.markov.pctl import check_properties, write_explicit
+
+    if args.export:
+        write_explicit(chain, args.export, dialect=args.export_format)
+    if not args.property:
+        return [], True
+    values = check_properties(chain, args.property)
+    return values, all(v.value for v in values if isinstance(v.value, bool))
+
+
+def _shown_value(v) -> str:  # type: ignore[no-untyped-def]
+    if isinstance(v.value, bool):
+        return "true" if v.value else "FALSE"
+    bounds = f" (sound bounds [{_fmt(v.bounds[0])}, {_fmt(v.bounds[1])}])" if v.bounds else ""
+    return _fmt(v.value) + bounds
 
 
 def run_markov(args: argparse.Namespace) -> int:
@@ -127,6 +160,7 @@ def run_markov(args: argparse.Namespace) -> int:
             symmetry=not args.no_symmetry,
             on_progress=lambda done, found: bar(done, text=f"{found} found"))
     analysis = analyse(chain)
+    props, props_hold = _pctl(args, chain)
     storm = None
     if not args.no_storm:
         e = analysis.expected_loops
@@ -151,7 +185,7 @@ def run_markov(args: argparse.Namespace) -> int:
             diffs[f"P(T<={k})"] = abs(ours - v)
     agree = all(d < _TOL for d in diffs.values())
     traps = trap_report(chain, analysis) if analysis.traps.size else []
-    ok = analysis.absorbing_with_probability_1 and agree
+    ok = analysis.absorbing_with_probability_1 and agree and props_hold
     if args.json:
         out = {
             "map": chain.map_name, "algorithm": chain.algorithm, "situation": chain.situation,
@@ -159,7 +193,7 @@ def run_markov(args: argparse.Namespace) -> int:
             "ours": analysis.to_dict(), "storm": storm.to_dict() if storm else None,
             "relative_difference": {k: (v if math.isfinite(v) else "inf")
                                     for k, v in diffs.items()},
-            "agree": agree, "traps": traps,
+            "agree": agree, "traps": traps, "properties": [v.to_dict() for v in props],
             "seconds": {"exploration": round(chain.seconds, 6),
                         "analysis": round(analysis.seconds, 6),
                         "storm": round(storm.seconds, 6) if storm else None,
@@ -198,6 +232,7 @@ def run_markov(args: argparse.Namespace) -> int:
         if sv.expected_bounds:
             lo, hi = sv.expected_bounds
             lines.append(f"Storm's sound bounds on E[loops]: [{_fmt(lo)}, {_fmt(hi)}]")
+    lines += [f"Storm: {v.formula} = {_shown_value(v)}" for v in props]
     for t in traps:
         d = t["description"]
         pos = ", ".join(str(tuple(r["position"])) for r in d["robots"])  # type: ignore[index]

@@ -273,7 +273,7 @@ def _explore(engine: Engine, max_states: int | None, max_seconds: float | None,
         denom=np.asarray(denom, dtype=np.int64), stop=stop, algorithm=eng.variant.name,
         situation=eng.situation, robots=len(eng.robots),
         map_name=map_name or eng.world.map_name, symmetry=symmetry,
-        seconds=clock() - t0, leaves=leaves_run)
+        seconds=clock() - t0, leaves=leaves_run, info={"targets": len(eng.world.targets)})
 
 
 def build_chain(search_map: SearchMap | World, params: Params | None = None, *, robots: int = 1,

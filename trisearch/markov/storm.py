@@ -29,7 +29,8 @@ import numpy as np
 from trisearch.errors import InputError
 from trisearch.markov.chain import SUCCESS, MarkovChain
 
-__all__ = ["StormResult", "StormUnavailable", "import_stormpy", "storm_check", "to_drn"]
+__all__ = ["StormResult", "StormUnavailable", "build_drn_model", "import_stormpy", "storm_check",
+           "to_drn"]
 
 
 class StormUnavailable(InputError):
@@ -74,6 +75,15 @@ def to_drn(chain: MarkovChain) -> str:
     return "\n".join(lines) + "\n"
 
 
+def build_drn_model(text: str, drn_path: str | Path | None = None):  # type: ignore[no-untyped-def]
+    """Storm's model of DRN ``text`` (written to ``drn_path`` too, when given)."""
+    stormpy = import_stormpy()
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(drn_path) if drn_path is not None else Path(tmp) / "chain.drn"
+        path.write_text(text, encoding="ascii")
+        return stormpy.build_model_from_drn(str(path))
+
+
 @dataclass
 class StormResult:
     """Storm's values for the initial state."""
@@ -110,11 +120,7 @@ def storm_check(chain: MarkovChain, *, ks: Sequence[int] = (), precision: float 
     import stormpy.environments as envs
 
     t0 = time.perf_counter()
-    text = to_drn(chain)
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(drn_path) if drn_path is not None else Path(tmp) / "chain.drn"
-        path.write_text(text, encoding="ascii")
-        model = stormpy.build_model_from_drn(str(path))
+    model = build_drn_model(to_drn(chain), drn_path)
     env = envs.sound()
     env.solver().native().precision = stormpy.Rational(f"{precision!r}")
     init = int(next(iter(model.initial_states)))

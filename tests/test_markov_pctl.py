@@ -1,0 +1,125 @@
+"""PCTL properties of the exact chain through Storm, and its explicit-format exports (issue 22).
+
+spec: Theorem 3.1
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from trisearch.algorithm import Engine, World
+from trisearch.cli.main import main
+from trisearch.errors import InputError
+from trisearch.markov import analyse, build_chain, chain_from_engine
+from trisearch.markov.examples import example, path_map
+from trisearch.markov.pctl import check_properties, state_labels, write_explicit
+from trisearch.params import Params
+
+pytestmark = pytest.mark.spec("Theorem 3.1")
+
+
+@pytest.fixture(scope="module")
+def path4():  # type: ignore[no-untyped-def]
+    """Path 0-1-2-3, one robot, situation II: T = 4 or 5 with probability 1/2 each
+    (tests/test_markov.py::test_s3_path4_known_answer_with_default_and_tiny_budget)."""
+    m, p = example("path-4")
+    return build_chain(m, p, robots=1, algorithm="s3", situation=2)
+
+
+def test_storm_answers_time_bounded_and_reward_properties(path4) -> None:  # type: ignore[no-untyped-def]
+    a = analyse(path4)
+    ks = (3, 4, 5, 9)
+    values = check_properties(path4, [f'P=? [F<={k} "done"]' for k in ks]
+                              + ['R{"loops"}=? [F "absorbed"]', 'P=? [F "collision"]',
+                                 'P=? [F "trap"]', 'P>=0.5 [F<=4 "done"]',
+                                 'P>=0.6 [F<=4 "done"]'])
+    for k, v in zip(ks, values, strict=False):
+        assert v.value == pytest.approx(float(a.cdf[min(k, a.cdf.size - 1)]), abs=1e-9)
+    assert [v.value for v in values[:4]] == pytest.approx([0.0, 0.5, 1.0, 1.0], abs=1e-9)
+    assert values[4].value == pytest.approx(4.5, rel=1e-9)
+    assert values[5].value == 0.0 and values[6].value == 0.0  # no collision, no trap
+    assert values[7].value is True and values[8].value is False
+
+
+def test_a_trap_is_labelled_and_storm_sees_it() -> None:
+    """The hand-made head-on meeting of s3 (tests/test_markov.py): one closed class."""
+    world = World.build(path_map(9, starts=(3.0, 4.0)), Params())
+    eng = Engine(world, robots=2, situation=2, variant="s3")
+    for r in eng.robots:
+        for i in range(1, 8):
+            r.knowledge.visit((i, 0), world.adjacency)
+        r.flag = True
+    eng.robots[0].route = ((4, 0), (5, 0), (6, 0), (7, 0), (8, 0))
+    eng.robots[1].route = ((3, 0), (2, 0), (1, 0), (0, 0))
+    chain = chain_from_engine(eng)
+    assert state_labels(chain)["trap"].tolist() == [True]
+    [trap, done] = check_properties(chain, ['P=? [F "trap"]', 'P=? [F "done"]'])
+    assert trap.value == 1.0 and done.value == 0.0
+
+
+def test_found_labels_in_situation_one() -> None:
+    m, p = example("hexagon")
+    chain = build_chain(m, p, robots=2, algorithm="s3", situation=1)
+    labels = state_labels(chain)
+    assert "found_0" in labels and labels["found_0"][chain.absorbing].all()
+    [v] = check_properties(chain, ['P=? [F "found_0"]'])
+    assert v.value == pytest.approx(1.0)
+
+
+def test_bad_properties_are_clear_errors(path4) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(InputError, match="unknown label 'nolabel'; labels: init, absorbed"):
+        check_properties(path4, ['P=? [F "nolabel"]'])
+    with pytest.raises(InputError, match="unknown reward 'time'"):
+        check_properties(path4, ['R{"time"}=? [F "done"]'])
+    with pytest.raises(InputError, match="Storm cannot parse it"):
+        check_properties(path4, ['P=? [F <= "done"'])
+    with pytest.raises(InputError, match="expected a PCTL formula"):
+        check_properties(path4, ["  "])
+
+
+def test_storm_export_reads_back_with_the_same_values(path4, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    import stormpy
+
+    paths = write_explicit(path4, tmp_path / "chain")
+    assert [p.name for p in paths] == ["chain.tra", "chain.lab", "chain.rew"]
+    model = stormpy.build_model_from_explicit(paths[0], paths[1], state_rewards=paths[2])
+    assert model.nr_states == path4.n_states and model.nr_transitions == path4.n_transitions
+    init = int(next(iter(model.initial_states)))
+    for formula, expected in (('P=? [F<=4 "done"]', 0.5), ('R=? [F "absorbed"]', 4.5)):
+        res = stormpy.model_checking(model, stormpy.parse_properties(formula)[0])
+        assert res.get_value(init) == pytest.approx(expected, rel=1e-9)
+
+
+def test_prism_export_is_well_formed(path4, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    paths = write_explicit(path4, tmp_path / "p", dialect="prism")
+    tra, sta, lab, srew = (p.read_text().splitlines() for p in paths)
+    n, t = map(int, tra[0].split())
+    assert (n, t) == (path4.n_states, path4.n_transitions) and len(tra) == t + 1
+    rows: dict[int, float] = {}
+    for line in tra[1:]:
+        i, _j, prob = line.split()
+        rows[int(i)] = rows.get(int(i), 0.0) + float(prob)
+    assert sorted(rows) == list(range(n)) and all(abs(v - 1) < 1e-12 for v in rows.values())
+    assert sta[0] == "(s)" and len(sta) == n + 1
+    names = dict(x.split("=") for x in lab[0].split())
+    assert names["0"] == '"init"' and lab[1] == "0: 0"
+    steps = int(srew[0].split()[1])
+    assert steps == int((~path4.absorbing).sum()) == len(srew) - 1
+    with pytest.raises(InputError, match="storm or prism"):
+        write_explicit(path4, tmp_path / "x", dialect="mrmc")
+
+
+def test_markov_command_prints_properties_and_exits_by_them(capsys, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    import json
+
+    base = ["markov", "--example", "path-4", "--situation", "2", "--quiet"]
+    assert main([*base, "--property", 'P=? [F<=4 "done"]', "--json",
+                 "--export", str(tmp_path / "c")]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["properties"][0]["value"] == pytest.approx(0.5)
+    assert (tmp_path / "c.tra").read_text().startswith("dtmc\n")
+    assert main([*base, "--property", 'P>=0.9 [F<=4 "done"]']) == 1
+    assert "FALSE" in capsys.readouterr().out
+    assert main([*base, "--property", 'P=? [F "nope"]']) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "unknown label 'nope'" in err
