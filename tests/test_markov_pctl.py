@@ -123,3 +123,29 @@ def test_markov_command_prints_properties_and_exits_by_them(capsys, tmp_path) ->
     assert main([*base, "--property", 'P=? [F "nope"]']) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "unknown label 'nope'" in err
+
+
+def test_dkw_band_catches_a_wrong_distribution() -> None:
+    import numpy as np
+
+    from trisearch.plotting.cdf import dkw_epsilon, ecdf, outside_band
+
+    assert dkw_epsilon(200) == pytest.approx(0.09603, abs=1e-5)
+    samples = [4] * 50 + [5] * 50  # T = 4 or 5, each half the time (path-4)
+    right = np.array([0, 0, 0, 0, 0.5, 1.0])
+    assert ecdf(samples, np.arange(6)).tolist() == right.tolist()
+    assert outside_band(right, samples) == 0
+    assert outside_band(np.array([0, 0, 0, 0, 0.0, 1.0]), samples) == 1  # all mass at 5
+
+
+def test_markov_plot_draws_the_exact_cdf_beside_the_simulator(capsys, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    import json
+
+    png = tmp_path / "cdf.png"
+    assert main(["markov", "--example", "path-4", "--situation", "2", "--quiet", "--json",
+                 "--plot", str(png), "--mc-runs", "60"]) == 0
+    mc = json.loads(capsys.readouterr().out)["monte_carlo"]
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert mc["runs"] == 60 and mc["outside_band"] == 0 and 4.0 < mc["mean_loops"] < 5.0
+    assert main(["markov", "--example", "path-4", "--quiet", "--plot", str(png),
+                 "--mc-runs", "0"]) == 2

@@ -13,6 +13,8 @@ import math
 import sys
 import time
 
+import numpy as np
+
 from trisearch.algorithm import VARIANTS, World
 from trisearch.cli.common import (
     add_map_arguments,
@@ -76,6 +78,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--export", metavar="PREFIX",
                    help="write the chain, its labels and the loops reward in an explicit format: "
                    "PREFIX.tra, .lab, .rew (Storm) or PREFIX.tra, .sta, .lab, .srew (PRISM)")
+    p.add_argument("--plot", metavar="FILE.png",
+                   help="draw the exact search-time distribution P[T <= k] beside the ECDF of "
+                   "--mc-runs seeded runs of the same configuration, with its 95 %% DKW band")
+    p.add_argument("--mc-runs", type=int, default=200, metavar="N",
+                   help="seeded runs (seeds 0..N-1) for --plot's ECDF (200)")
     p.add_argument("--export-format", choices=("storm", "prism"), default="storm",
                    help="the format of --export (storm: stormpy.build_model_from_explicit reads "
                    "it; prism: prism -importmodel)")
@@ -110,6 +117,30 @@ def _pctl(args: argparse.Namespace, chain) -> tuple[list, bool]:  # type: ignore
         return [], True
     values = check_properties(chain, args.property)
     return values, all(v.value for v in values if isinstance(v.value, bool))
+
+
+def _plot(args: argparse.Namespace, world, chain, analysis) -> dict | None:  # type: ignore[no-untyped-def]
+    """--plot: the exact CDF beside the ECDF of --mc-runs seeded runs (plotting/cdf.py)."""
+    if not args.plot:
+        return None
+    if args.mc_runs < 1 or args.mc_runs > 100_000:
+        raise InputError(f"--mc-runs must be in [1, 100000], got {args.mc_runs}")
+    check_output_file(args.plot, "--plot")
+    if not analysis.absorbing_with_probability_1:
+        raise InputError("--plot: the chain has a trap (P(absorbed) < 1): the search time has "
+                         "no distribution to draw")
+    from trisearch.algorithm.loop import simulate
+    from trisearch.plotting.cdf import dkw_epsilon, outside_band, plot_cdf
+
+    loops = [simulate(None, world=world, algorithm=args.algorithm, robots=args.robots,
+                      situation=args.situation, seed=seed).loops
+             for seed in range(args.mc_runs)]
+    title = (f"{chain.map_name}: {chain.algorithm}, {chain.robots} robot(s), situation "
+             f"{chain.situation}")
+    plot_cdf(analysis.cdf, loops, args.plot, title=title)
+    return {"runs": len(loops), "mean_loops": float(np.mean(loops)),
+            "dkw_epsilon": dkw_epsilon(len(loops)),
+            "outside_band": outside_band(analysis.cdf, loops)}
 
 
 def _shown_value(v) -> str:  # type: ignore[no-untyped-def]
@@ -161,6 +192,7 @@ def run_markov(args: argparse.Namespace) -> int:
             on_progress=lambda done, found: bar(done, text=f"{found} found"))
     analysis = analyse(chain)
     props, props_hold = _pctl(args, chain)
+    mc = _plot(args, world, chain, analysis)
     storm = None
     if not args.no_storm:
         e = analysis.expected_loops
@@ -185,7 +217,8 @@ def run_markov(args: argparse.Namespace) -> int:
             diffs[f"P(T<={k})"] = abs(ours - v)
     agree = all(d < _TOL for d in diffs.values())
     traps = trap_report(chain, analysis) if analysis.traps.size else []
-    ok = analysis.absorbing_with_probability_1 and agree and props_hold
+    ok = analysis.absorbing_with_probability_1 and agree and props_hold and \
+        not (mc and mc["outside_band"])
     if args.json:
         out = {
             "map": chain.map_name, "algorithm": chain.algorithm, "situation": chain.situation,
@@ -194,6 +227,7 @@ def run_markov(args: argparse.Namespace) -> int:
             "relative_difference": {k: (v if math.isfinite(v) else "inf")
                                     for k, v in diffs.items()},
             "agree": agree, "traps": traps, "properties": [v.to_dict() for v in props],
+            "monte_carlo": mc,
             "seconds": {"exploration": round(chain.seconds, 6),
                         "analysis": round(analysis.seconds, 6),
                         "storm": round(storm.seconds, 6) if storm else None,
@@ -233,6 +267,10 @@ def run_markov(args: argparse.Namespace) -> int:
             lo, hi = sv.expected_bounds
             lines.append(f"Storm's sound bounds on E[loops]: [{_fmt(lo)}, {_fmt(hi)}]")
     lines += [f"Storm: {v.formula} = {_shown_value(v)}" for v in props]
+    if mc:
+        lines.append(f"Monte Carlo: {mc['runs']} seeded runs, mean {mc['mean_loops']:.4g} loops; "
+                     f"the exact CDF leaves their 95 % DKW band (eps {mc['dkw_epsilon']:.3f}) "
+                     f"at {mc['outside_band']} k; drawn in {args.plot}")
     for t in traps:
         d = t["description"]
         pos = ", ".join(str(tuple(r["position"])) for r in d["robots"])  # type: ignore[index]
