@@ -45,8 +45,8 @@ def _builtin(name: str, robots: int) -> Environment:
 #: many robots (on small generated maps a search rarely outlives a map exchange)
 ENVS = st.one_of(environments(max_cells=8, robots=(1, 6)),
                  corridor_environments(rooms=(2, 4), robots=(2, 4)),
-                 st.builds(_builtin, st.sampled_from(["paper-fig1", "corridor"]),
-                           st.integers(2, 8)))
+                 st.builds(_builtin, st.just("paper-fig1"), st.integers(2, 8)),
+                 st.builds(_builtin, st.just("corridor"), st.integers(2, 3)))  # 3 starts
 ALGORITHMS = st.sampled_from(["s3", "s3-replan", "s3-first-tie", "s3-choose-budget"])
 #: check rates giving choose-phase budgets of 1, 2 and 10 checks (t_c - t_p = 0.05 s), so that
 #: searches are cut short, resumed, and go on through movement phases
