@@ -89,5 +89,5 @@ def run(args: argparse.Namespace) -> int:
         print(f"{'parameter':15} {'value':>22}  {'meaning':52}  source")
         for k, v in params.to_dict().items():
             print(f"{k:15} {v!s:>22}  {PARAM_DOCS[k]:52}  {where[k]}")
-        print(f"\nBFS budget: {budget['rule']}.\n  source: {budget['source']}")
+        print(f"BFS budget: {budget['rule']}.\n  source: {budget['source']}")
     return 0
