@@ -16,31 +16,32 @@ from __future__ import annotations
 from hypothesis import given, settings, target
 
 from trisearch.strategies import runs_on
+from trisearch.verdict import Verdict
 from trisearch.verify.cases import case_metrics, run_case
-from trisearch.verify.checks import check_completeness
-from trisearch.verify.onmap import check_case
 
 RUNS = settings(max_examples=8, database=None, deadline=None)
 
 
-def test_s3_finds_every_target_without_collision(trisearch_space) -> None:
+def test_s3_finds_every_target_without_collision(trisearch_space, trisearch_judge) -> None:
     """Situation I, S3, 1-5 robots from random admissible starts, random detectable targets:
-    every property holds (completeness, collision-freedom, absorption)."""
+    no property fails (completeness, collision-freedom, absorption).  A property the map does
+    not promise (it breaks an assumption) or a run cut by the loop cap is a warning, not a
+    failure (``--trisearch-strict``: not promised fails)."""
 
     @RUNS
     @given(runs_on(trisearch_space, robots=(1, 5), algorithms="s3", situations=1,
                    starts="random", targets="random"))
     def inner(case) -> None:
-        failed = {name: f for name, f in check_case(case).items() if f}
-        assert not failed, f"{case.describe()}: {failed}"
+        trisearch_judge(case)
 
     inner()
 
 
-def test_s3_visits_every_accessible_vertex(trisearch_space) -> None:
+def test_s3_visits_every_accessible_vertex(trisearch_space, trisearch_judge) -> None:
     """Situation II: the robots stop only when every vertex of V_a has been visited; steered
-    towards the longest stall.  (Whether visiting V_a also detects every point of A_d is a
-    property of the map: `trisearch check MAP` reports its coverage certificate.)"""
+    towards the longest stall.  Whether visiting V_a also detects every point of A_d is a
+    property of the map (its coverage certificate): where it fails, completeness is *not
+    promised*, and the judge says so instead of failing."""
 
     @RUNS
     @given(runs_on(trisearch_space, robots=(2, 5), algorithms=("s2", "s3"), situations=2,
@@ -48,10 +49,9 @@ def test_s3_visits_every_accessible_vertex(trisearch_space) -> None:
     def inner(case) -> None:
         result = run_case(case)
         target(case_metrics(result)["stall"], label="longest stall")
-        assert result.terminated, result.reason
-        assert result.visited == result.V_a
+        outcomes = trisearch_judge(case, result)
+        assert result.terminated and result.visited == result.V_a, result.reason
         assert result.collisions["total"] == 0
-        assert not [f for f in check_completeness(case.search_map, result)
-                    if not f.startswith("coverage certificate")]
+        assert outcomes["completeness"].verdict in (Verdict.HOLDS, Verdict.NOT_PROMISED)
 
     inner()

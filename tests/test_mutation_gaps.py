@@ -612,7 +612,8 @@ def test_an_empty_verification_has_no_bound_no_cap_and_passes() -> None:
 
     v = MapVerification("nothing", 0, {}, {})
     assert v.passed and (v.bound, v.max_loops_cap, v.faults) == (0, 0, "")
-    assert v.to_dict() == {"map": "nothing", "examples": 0, "passed": True, "properties": [],
+    assert v.to_dict() == {"map": "nothing", "examples": 0, "verdict": "holds",
+                           "exit_status": 0, "passed": True, "properties": [],
                            "worst": [], "absorption_bound": 0, "loop_cap": 0, "faults": None}
 
 

@@ -82,15 +82,16 @@ def test_verify_builtin_map_prints_one_line_per_property(tmp_path, capsys) -> No
 
 
 def test_verify_failure_writes_a_counterexample_that_replays(tmp_path, capsys) -> None:
-    """two_rooms breaks Ass. 2.8 (square corners): after visiting all of V_a some of A_d is
-    still undetected, so completeness fails in situation II; the shrunk case replays."""
-    code = main(["verify", str(TWO_ROOMS), "--robots", "1-2", "--examples", "5",
-                 "--situation", "2", "--algorithms", "s3", "--quiet", "--json",
+    """s3-unordered is broken on purpose (robots choose without seeing earlier choices): on
+    paper-fig1, which meets 2.7 and M.1, two robots end on one vertex; that *fails*, and the
+    shrunk case is written as a counterexample that replays and still fails."""
+    code = main(["verify", "--builtin", "paper-fig1", "--robots", "2-4", "--examples", "20",
+                 "--situation", "1", "--algorithms", "s3-unordered", "--quiet", "--json",
                  "--out", str(tmp_path)])
     doc = json.loads(capsys.readouterr().out)
-    assert code == 1 and not doc["passed"]
-    failing = [p for p in doc["properties"] if not p["holds"]]
-    assert [p["property"] for p in failing] == ["completeness"]
+    assert code == 1 and not doc["passed"] and doc["verdict"] == "fails"
+    failing = [p for p in doc["properties"] if p["verdict"] == "fails"]
+    assert "collision-free-discrete" in [p["property"] for p in failing]
     ce = Path(failing[0]["counterexample"])
     assert ce.parent == tmp_path / "counterexamples"
     assert {"README.md", "map.geojson", "params.toml", "picture.png", "run.json",
@@ -156,6 +157,8 @@ def test_plugin_runs_the_example_on_another_map(tmp_path) -> None:
                         cwd=ROOT,
                         capture_output=True, text=True, timeout=600)
     assert ok.returncode == 0 and "2 passed" in ok.stdout, ok.stdout + ok.stderr
+    # two_rooms breaks its coverage certificate: completeness is not promised, said, not failed
+    assert "VerdictWarning: completeness not promised" in ok.stdout, ok.stdout
     bad = subprocess.run(base + ["--trisearch-map", str(tmp_path / "nope.geojson"),
                                  "-o", "trisearch_map="], cwd=ROOT, capture_output=True,
                          text=True, timeout=600)

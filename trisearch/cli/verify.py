@@ -12,9 +12,10 @@ from typing import TYPE_CHECKING
 from trisearch.cli.common import add_map_arguments, add_param_arguments, params_from_args
 from trisearch.cli.fault_args import add_fault_arguments, faults_from_args
 from trisearch.errors import InputError
+from trisearch.verdict import Verdict, clip
 
 if TYPE_CHECKING:
-    from trisearch.verify.onmap import MapVerification
+    from trisearch.verify.onmap import MapVerification, PropertyResult
 
 __all__ = ["format_verification", "parse_robots", "register", "run"]
 
@@ -37,7 +38,15 @@ write a JSON record of every test (spec ids, outcome, examples, counterexamples)
 goes to --record FILE (default verify-out/verification.json, so the committed
 reports/verification.json changes only when asked: --record reports/verification.json).
 
-exit status: 0 every property holds, 1 a property fails, 2 bad input or usage
+Every property ends in one verdict: holds; fails (a run broke it on a map that meets its
+assumptions: a counterexample directory, replayable); not promised (the map breaks an
+assumption Theorem 3.1 needs for it, named with measured and required values; no
+counterexample); inconclusive (a run was cut by the loop cap, --max-loops, below the theorem's
+bound: the cap, the bound, how far it got and the cap to try next are printed).
+
+exit status (with a map): 0 every property holds or is not promised, 1 a property fails (with
+--strict also: not promised), 2 bad input or usage, 3 inconclusive (raise --max-loops)
+exit status (suites): 0 every test passes, 1 a test fails, 2 bad input or usage
 """
 
 EPILOG = """\
@@ -85,7 +94,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "loop in MODE (stay or vanish): the search looks for the failure that "
                    "breaks a property")
     g.add_argument("--max-loops", type=int, default=None, metavar="N",
-                   help="loop cap of every example (default 100 |V_a|, at least 1000)")
+                   help="loop cap of every example (default 100 |V_a|, at least 1000); a run "
+                   "cut by it below the theorem's bound is inconclusive, never a failure")
+    g.add_argument("--strict", action="store_true",
+                   help="a property that is not promised on this map (it breaks an "
+                   "assumption) counts as a failure: exit 1")
     add_param_arguments(p)
     add_fault_arguments(p)
     s = p.add_argument_group("the repository's suites (no map)")
@@ -152,9 +165,9 @@ def _on_map(args: argparse.Namespace) -> int:
         if args.quiet:
             return
         if tty:
-            print("\r\033[K" + line[:150], end="", file=sys.stderr, flush=True)
+            print("\r\033[K" + clip(line, 150), end="", file=sys.stderr, flush=True)
         else:
-            print(line[:300], file=sys.stderr, flush=True)
+            print(clip(line, 300), file=sys.stderr, flush=True)
 
     try:
         found = verify_map(space, robots=robots, algorithms=algorithms, situations=situations,
@@ -169,29 +182,66 @@ def _on_map(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(found.to_dict(), indent=2))
     else:
-        print(format_verification(found))
-    return 0 if found.passed else 1
+        print(format_verification(found, strict=args.strict))
+    return found.exit_status(strict=args.strict)
 
 
-def format_verification(found: MapVerification) -> str:
-    """The human report: one line per property, then the worst cases with replay commands."""
+#: Width of the wrapped lines of the human report.
+WIDTH = 100
+
+
+def _wrapped(text: str, indent: int) -> list[str]:
+    """``text`` wrapped at spaces (never inside a number) to :data:`WIDTH`."""
+    import textwrap
+
+    return textwrap.wrap(text, WIDTH, initial_indent=" " * indent,
+                         subsequent_indent=" " * (indent + 2), break_long_words=False,
+                         break_on_hyphens=False)
+
+
+def _property_lines(p: PropertyResult) -> list[str]:
+    """One property: its verdict and, unless it holds, why (wrapped, never cut)."""
+    v = p.verdict
+    if v is Verdict.HOLDS:
+        return [f"  {v.label:<13} {p.name:<26} {p.examples} example(s)"]
+    lines = [f"  {v.label:<13} {p.name:<26} in {p.count} of {p.examples} example(s)"]
+    shown = p.shown
+    if v is Verdict.FAILS:
+        more = len(shown.messages) - 1
+        lines += _wrapped(shown.messages[0] + (f" (and {more} more: --json has all)" if more
+                                               else ""), 16)
+        lines.append(f"                counterexample: {p.counterexample}  (trisearch replay "
+                     f"{p.counterexample})" if p.counterexample else
+                     "                (no counterexample kept: another property's was)")
+    elif v is Verdict.NOT_PROMISED:
+        lines += _wrapped("not promised: " + shown.reason() + "; no counterexample (Theorem "
+                          "3.1 promises nothing here)", 16)
+        lines += _wrapped("what the run shows: " + "; ".join(shown.messages), 16)
+    else:
+        lines += _wrapped(shown.reason(), 16)
+    return lines
+
+
+def format_verification(found: MapVerification, *, strict: bool = False) -> str:
+    """The human report: one verdict per property (:mod:`trisearch.verdict`) with its reason,
+    the worst cases with replay commands, and the overall verdict with its exit status."""
     lines = [f"map {found.map_name}: {found.examples} example(s)"]
     if found.faults:
         lines.append(f"faults in every example: {found.faults} (completeness is claimed while "
                      f"at least one robot works)")
     for p in found.properties.values():
-        if p.holds:
-            lines.append(f"  holds  {p.name:<27} {p.examples} example(s)")
-        else:
-            lines.append(f"  FAILS  {p.name:<27} {p.failures[0][:160]}")
-            lines.append(f"         counterexample: {p.counterexample}  (trisearch replay "
-                         f"{p.counterexample})")
-    lines.append(f"loop bound: {found.bound} (absorption); loop cap {found.max_loops_cap}")
+        lines += _property_lines(p)
+    lines.append(f"loop cap {found.max_loops_cap} (--max-loops); the theorem's bound on loops "
+                 f"to absorption {found.bound}")
     for w in found.worst.values():
         unit = " m" if w.metric == "separation" else " loops"
         lines.append(f"  worst {w.label}: {w.value:g}{unit} ({w.case.describe()})")
         if w.directory:
             lines.append(f"         trisearch replay {w.directory}")
+    code = found.exit_status(strict=strict)
+    lines.append(f"verdict: {found.verdict.value} (exit {code}"
+                 + ("; --strict counts not promised as a failure" if strict and
+                    found.verdict is Verdict.NOT_PROMISED else "") + ")")
     return "\n".join(lines)
 
 

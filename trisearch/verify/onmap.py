@@ -22,11 +22,13 @@ from typing import Any
 
 from trisearch.algorithm.faults import Faults
 from trisearch.algorithm.loop import RunResult
+from trisearch.verdict import Outcome, Tally, Verdict, exit_code, worst
 from trisearch.verify.cases import Case, case_metrics, run_case
 from trisearch.verify.checks import CHECKS, absorption_bound
+from trisearch.verify.judge import Promises, judge_run
 
-__all__ = ["PROPERTIES", "MapVerification", "PropertyResult", "WorstCase", "check_case",
-           "verify_map"]
+__all__ = ["PROPERTIES", "CaseJudge", "MapVerification", "PropertyResult", "WorstCase",
+           "check_case", "judge_case", "verify_map"]
 
 #: The properties checked on every example (keys of :data:`trisearch.verify.checks.CHECKS`).
 PROPERTIES = ("completeness", "collision-free-discrete", "collision-free-continuous",
@@ -40,17 +42,50 @@ WORST = {"closest approach": ("separation", "min", "collision-free-continuous"),
 
 @dataclass
 class PropertyResult:
-    """How one property fared: examples checked, failures, the counterexample directory."""
+    """How one property fared: examples checked, the verdicts of the examples
+    (:mod:`trisearch.verdict`), the failures of the shrunk failing case and its
+    counterexample directory."""
 
     name: str
     examples: int = 0
     failures: list[str] = field(default_factory=list)
     counterexample: str | None = None
+    tally: Tally = field(default_factory=Tally)
+
+    @property
+    def verdict(self) -> Verdict:
+        """*fails* when a counterexample was found, else the worst verdict of the examples."""
+        if self.failures:
+            return Verdict.FAILS
+        return self.tally.verdict
 
     @property
     def holds(self) -> bool:
-        """No example failed."""
-        return not self.failures
+        """It held on every example."""
+        return self.verdict is Verdict.HOLDS
+
+    @property
+    def shown(self) -> Outcome:
+        """The evidence behind the verdict (the shrunk failure, or the first example that
+        was inconclusive / not promised)."""
+        if self.failures:
+            return Outcome(Verdict.FAILS, tuple(self.failures))
+        return self.tally.first.get(self.verdict, Outcome(Verdict.HOLDS))
+
+    @property
+    def count(self) -> int:
+        """How many examples had the verdict shown."""
+        return self.tally.counts.get(self.verdict, 0) if not self.failures else 1
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        shown = self.shown.to_dict()
+        return {"property": self.name, "verdict": self.verdict.value, "holds": self.holds,
+                "examples": self.examples,
+                "verdict_counts": {v.value: n for v, n in self.tally.counts.items()},
+                "reason": shown["reason"], "failures": self.failures,
+                "messages": shown["messages"], "not_promised_by": shown["not_promised_by"],
+                "cut": shown["cut"], "counterexample": self.counterexample}
 
 
 @dataclass
@@ -77,17 +112,25 @@ class MapVerification:
     faults: str = ""  # the fault model of every example (Faults.describe), "" without faults
 
     @property
+    def verdict(self) -> Verdict:
+        """The worst verdict of the properties (:func:`trisearch.verdict.worst`)."""
+        return worst(p.verdict for p in self.properties.values())
+
+    def exit_status(self, *, strict: bool = False) -> int:
+        """The exit status of ``verify`` (:func:`trisearch.verdict.exit_code`)."""
+        return exit_code((p.verdict for p in self.properties.values()), strict=strict)
+
+    @property
     def passed(self) -> bool:
-        """Every property held on every example."""
-        return all(p.holds for p in self.properties.values())
+        """No property fails or is inconclusive (each holds, or is not promised on this map)."""
+        return self.exit_status() == 0
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
         return {
-            "map": self.map_name, "examples": self.examples, "passed": self.passed,
-            "properties": [{"property": p.name, "holds": p.holds, "examples": p.examples,
-                            "failures": p.failures, "counterexample": p.counterexample}
-                           for p in self.properties.values()],
+            "map": self.map_name, "examples": self.examples, "verdict": self.verdict.value,
+            "exit_status": self.exit_status(), "passed": self.passed,
+            "properties": [p.to_dict() for p in self.properties.values()],
             "worst": [{"label": w.label, "metric": w.metric, "value": _finite(w.value),
                        "case": w.case.describe(), "directory": w.directory,
                        "replay": f"trisearch replay {w.directory}" if w.directory else None}
@@ -109,11 +152,59 @@ def check_case(case: Case, result: RunResult | None = None, *,
     return {name: CHECKS[name](case.search_map, result) for name in PROPERTIES}
 
 
+def judge_case(case: Case, promises: Promises, result: RunResult | None = None, *,
+               engine: str | None = None) -> dict[str, Outcome]:
+    """Run ``case`` (unless its ``result`` is given), check every property and judge it:
+    property name -> :class:`~trisearch.verdict.Outcome` (holds, fails, not promised on this
+    map, or inconclusive: cut by the loop cap).  ``promises`` holds the map's assumption
+    checks (:class:`~trisearch.verify.judge.Promises`, computed once when first needed)."""
+    result = result if result is not None else run_case(case, engine=engine)
+    return judge_run(case.search_map, result, check_case(case, result), promises)
+
+
+class CaseJudge:
+    """Judge cases on one map in your own tests (the pytest plugin's ``trisearch_judge``).
+
+    Calling it with a case runs the case, judges every property and returns the outcomes;
+    a property that *fails* raises :class:`AssertionError` naming it, one that is *not
+    promised* on this map or *inconclusive* (cut by the loop cap) issues a
+    :class:`~trisearch.verdict.VerdictWarning` saying why (with ``strict``, *not promised*
+    raises too).  The map's assumption checks are computed once, when first needed.
+    """
+
+    def __init__(self, space: Any, *, strict: bool = False, engine: str | None = None) -> None:
+        self.space = space
+        self.strict = strict
+        self.engine = engine
+        self.promises = Promises(space.search_map, space.params, space.acc)
+
+    def __call__(self, case: Case, result: RunResult | None = None) -> dict[str, Outcome]:
+        import warnings
+
+        from trisearch.verdict import VerdictWarning
+
+        if result is None:
+            result = run_case(case, engine=self.engine, world=self.space.world(case.search_map))
+        outcomes = judge_case(case, self.promises, result)
+        bad = {n: o for n, o in outcomes.items() if o.verdict is Verdict.FAILS or (
+            self.strict and o.verdict is Verdict.NOT_PROMISED)}
+        if bad:
+            raise AssertionError(f"{case.describe()}: " + "; ".join(
+                f"{n} {o.verdict.value}: {o.reason()}" for n, o in bad.items()))
+        for n, o in outcomes.items():
+            if o.verdict in (Verdict.NOT_PROMISED, Verdict.INCONCLUSIVE):
+                warnings.warn(f"{n} {o.verdict.value}: {o.reason()}", VerdictWarning,
+                              stacklevel=2)
+        return outcomes
+
+
 class _Search:
     """State of one verification: counts, worst cases, the last counterexample written."""
 
-    def __init__(self, out: Path, engine: str | None, progress: Callable[[str], None]) -> None:
+    def __init__(self, out: Path, engine: str | None, progress: Callable[[str], None],
+                 promises: Promises) -> None:
         self.out = out
+        self.promises = promises
         self.engine = engine
         self.progress = progress
         self.props = {n: PropertyResult(n) for n in PROPERTIES}
@@ -143,11 +234,18 @@ class _Search:
             better = old is None or (value < old[0] if sense == "min" else value > old[0])
             if math.isfinite(value) and better:
                 self.worst[label] = (value, case, result)
-        failed = {n: f for n, f in check_case(case, result).items() if f}
+        outcomes = judge_case(case, self.promises, result)
         for n in PROPERTIES:
             self.props[n].examples += 1
+            self.props[n].tally.add(outcomes[n])
+        failed = {n: list(o.messages) for n, o in outcomes.items()
+                  if o.verdict is Verdict.FAILS}
+        notes = "".join(f"; {v.label} {', '.join(names)}" for v in
+                        (Verdict.FAILS, Verdict.INCONCLUSIVE, Verdict.NOT_PROMISED)
+                        for names in [[n for n, o in outcomes.items() if o.verdict is v]]
+                        if names)
         self.progress(f"example {self.examples}: {case.describe()}: {result.loops} loops"
-                      + (f"; FAILS {', '.join(failed)}" if failed else ""))
+                      + notes)
         if failed:
             name = next(iter(failed))
             self.failing = (name, case, result, failed[name])
@@ -191,7 +289,8 @@ def verify_map(space: Any, *, robots: tuple[int, int] = (1, 4),
     from trisearch.strategies import runs_on
 
     out = Path(out)
-    search = _Search(out, engine, progress or (lambda s: None))
+    promises = Promises(space.search_map, space.params, space.acc)
+    search = _Search(out, engine, progress or (lambda s: None), promises)
     strategy = runs_on(space, robots=robots, algorithms=algorithms, situations=situations,
                        starts=starts, targets=targets, faults=faults,
                        drawn_failure=drawn_failure, max_loops=max_loops)

@@ -4,10 +4,18 @@ Installed with the package, it adds
 
 * ``--trisearch-map FILE`` (.geojson/.json, .wkt, ROS .yaml, or ``builtin:NAME``) and
   ``--trisearch-config FILE.toml`` (parameters, as for ``trisearch run --config``);
+* ``--trisearch-strict``: a property that is *not promised* on the map fails the test;
 * the session fixtures ``trisearch_map`` (the :class:`~trisearch.maps.SearchMap`),
-  ``trisearch_params`` (the :class:`~trisearch.params.Params`) and ``trisearch_space`` (a
+  ``trisearch_params`` (the :class:`~trisearch.params.Params`), ``trisearch_space`` (a
   :class:`~trisearch.strategies.MapSpace`, the map's geometry computed once, for
-  :func:`trisearch.strategies.runs_on`).
+  :func:`trisearch.strategies.runs_on`) and ``trisearch_judge`` (a
+  :class:`~trisearch.verify.onmap.CaseJudge`: call it with a case).
+
+The judge speaks the verdicts of ``trisearch verify`` (:mod:`trisearch.verdict`): a property
+that *fails* fails the test; one that is *not promised* (the map breaks an assumption the
+property needs, e.g. the coverage certificate) or *inconclusive* (the run was cut by the loop
+cap below the theorem's bound) does not, and issues a ``VerdictWarning`` saying why, shown in
+pytest's warnings summary (``-W error::trisearch.verdict.VerdictWarning`` makes them errors).
 
 Defaults can be set in the ini file (``trisearch_map = floors/level2.geojson``,
 ``trisearch_config = ...``, relative to the rootdir); a test that asks for a map when none is
@@ -16,14 +24,12 @@ Example (``examples/test_my_map.py`` in the repository)::
 
     from hypothesis import given, settings
     from trisearch.strategies import runs_on
-    from trisearch.verify.onmap import check_case
 
-    def test_s3_on_my_map(trisearch_space):
+    def test_s3_on_my_map(trisearch_space, trisearch_judge):
         @settings(max_examples=20, database=None, deadline=None)
         @given(runs_on(trisearch_space, robots=(1, 5), algorithms="s3"))
         def inner(case):
-            failed = {k: v for k, v in check_case(case).items() if v}
-            assert not failed, failed
+            trisearch_judge(case)  # fails only on a property that fails
         inner()
 
 Run it with ``pytest --trisearch-map my_floor.geojson test_my_map.py``.
@@ -37,7 +43,8 @@ import pytest
 
 from trisearch.errors import InputError
 
-__all__ = ["load_map_option", "pytest_addoption"]
+__all__ = ["load_map_option", "pytest_addoption", "trisearch_judge", "trisearch_map",
+           "trisearch_params", "trisearch_space"]
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
@@ -48,6 +55,9 @@ def pytest_addoption(parser: pytest.Parser) -> None:
                     "(.geojson, .wkt, ROS .yaml, or builtin:NAME)")
     group.addoption("--trisearch-config", metavar="FILE.toml", default=None,
                     help="parameters for trisearch_params (default: the paper's)")
+    group.addoption("--trisearch-strict", action="store_true", default=False,
+                    help="a property not promised on the map (it breaks an assumption) "
+                    "fails the test (default: a warning)")
     parser.addini("trisearch_map", "default for --trisearch-map (relative to the rootdir)",
                   default="")
     parser.addini("trisearch_config", "default for --trisearch-config (relative to the "
@@ -110,3 +120,11 @@ def trisearch_space(trisearch_map, trisearch_params):  # type: ignore[no-untyped
         return MapSpace.of(trisearch_map, trisearch_params)
     except InputError as exc:
         pytest.fail(f"--trisearch-map: {exc}", pytrace=False)
+
+
+@pytest.fixture(scope="session")
+def trisearch_judge(request: pytest.FixtureRequest, trisearch_space):  # type: ignore[no-untyped-def]
+    """A :class:`~trisearch.verify.onmap.CaseJudge` of the map (``--trisearch-strict``)."""
+    from trisearch.verify.onmap import CaseJudge
+
+    return CaseJudge(trisearch_space, strict=bool(request.config.getoption("--trisearch-strict")))
