@@ -86,7 +86,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="engine that runs the examples (default $TRISEARCH_ENGINE or "
                    "reference); replays always use the reference engine")
     g.add_argument("--out", type=Path, default=Path("verify-out"), metavar="DIR",
-                   help="where counterexamples and worst cases go (default verify-out)")
+                   help="where counterexamples and worst cases go (default verify-out; "
+                   "it holds the last run's findings and a ledger of them, .trisearch-files; "
+                   "a directory holding other files is refused)")
+    g.add_argument("--force", action="store_true",
+                   help="write into an --out holding files trisearch did not write: only "
+                   "trisearch's own files are replaced; the others are never touched (a run "
+                   "that would write over one is refused)")
     g.add_argument("--json", action="store_true", help="print the findings as JSON")
     g.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     g.add_argument("--fail-drawn", choices=("stay", "vanish"), default=None, metavar="MODE",
@@ -155,8 +161,9 @@ def _on_map(args: argparse.Namespace) -> int:
     if args.max_loops is not None and args.max_loops < 1:
         raise InputError(f"--max-loops must be >= 1, got {args.max_loops}")
     faults = faults_from_args(args)
-    if args.out.exists() and not args.out.is_dir():
-        raise InputError(f"--out {args.out}: exists and is not a directory")
+    from trisearch.verify.output import prepare
+
+    prepare(args.out, force=args.force)  # before any work
     space = MapSpace.of(map_from_args(args), params_from_args(args),
                         max_vertices=args.max_vertices)
     tty = sys.stderr.isatty()
@@ -174,7 +181,7 @@ def _on_map(args: argparse.Namespace) -> int:
                            starts=args.starts, targets=args.targets, examples=args.examples,
                            seed=args.seed, out=args.out, engine=args.engine,
                            progress=progress, faults=faults, drawn_failure=args.fail_drawn,
-                           max_loops=args.max_loops)
+                           max_loops=args.max_loops, force=args.force)
     except InvalidArgument as exc:
         raise InputError(str(exc)) from None
     if tty and not args.quiet:

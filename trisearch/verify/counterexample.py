@@ -59,11 +59,14 @@ class Counterexample:
 
 def write_counterexample(root: str | Path, prop: str, search_map: SearchMap, params: Params,
                          result: RunResult, failures: list[str], *, algorithm: str,
-                         seed: int, name: str | None = None) -> Path:
+                         seed: int, name: str | None = None,
+                         shown_root: str | Path | None = None) -> Path:
     """Write the report directory (atomically: built aside, then renamed) and return it.
 
     The directory is ``<root>/<name or prop>-<short hash>``; with no ``failures`` it records a
-    case on which the property holds (e.g. the worst case a search found)."""
+    case on which the property holds (e.g. the worst case a search found).  ``shown_root`` is
+    where the directory will be read from (its README's replay command names it there), when
+    ``root`` is a build directory moved into place later (default ``root``)."""
     root = Path(root)
     root.mkdir(parents=True, exist_ok=True)
     faults = getattr(result, "faults", NO_FAULTS)
@@ -87,7 +90,8 @@ def write_counterexample(root: str | Path, prop: str, search_map: SearchMap, par
         write_trace(result, tmp / "trace.jsonl")
         _picture(search_map, result, failures, tmp / "picture.png")
         _player(search_map, result, tmp / "player.html")
-        (tmp / "README.md").write_text(_readme(prop, run, final))
+        shown = Path(shown_root) / final.name if shown_root is not None else final
+        (tmp / "README.md").write_text(_readme(prop, run, shown))
         os.chmod(tmp, 0o755)
         for f in tmp.iterdir():
             os.chmod(f, 0o644)

@@ -202,8 +202,9 @@ class _Search:
     """State of one verification: counts, worst cases, the last counterexample written."""
 
     def __init__(self, out: Path, engine: str | None, progress: Callable[[str], None],
-                 promises: Promises) -> None:
+                 promises: Promises, shown_root: Path | None = None) -> None:
         self.out = out
+        self.shown_root = shown_root if shown_root is not None else out
         self.promises = promises
         self.engine = engine
         self.progress = progress
@@ -260,7 +261,8 @@ class _Search:
         result = _with_records(case, result)
         path = write_counterexample(self.out / "counterexamples", name, case.search_map,
                                     case.params, result, failures, algorithm=case.algorithm,
-                                    seed=case.seed)
+                                    seed=case.seed,
+                                    shown_root=self.shown_root / "counterexamples")
         if self.written is not None and self.written != path and self.written.exists():
             shutil.rmtree(self.written)  # an earlier, less shrunk example of this search
         self.written = path
@@ -274,23 +276,50 @@ def verify_map(space: Any, *, robots: tuple[int, int] = (1, 4),
                progress: Callable[[str], None] | None = None,
                write_worst: bool = True, faults: Faults | None = None,
                drawn_failure: str | None = None,
-               max_loops: int | None = None) -> MapVerification:
+               max_loops: int | None = None, force: bool = False) -> MapVerification:
     """Verify the properties on ``space`` (a :class:`~trisearch.strategies.MapSpace`).
 
     Examples are drawn by :func:`~trisearch.strategies.runs_on`; the search is reproducible
     from ``seed``.  Failures and (with ``write_worst``) the worst cases are written under
-    ``out``.  ``faults`` (every case's robot failures and lost messages), ``drawn_failure``
-    (one robot per case fails at a drawn loop in this mode) and ``max_loops`` go to
+    ``out``, through its ledger (:mod:`trisearch.verify.output`: a directory holding files
+    trisearch did not write is refused unless ``force``; such files are never replaced).
+    ``faults`` (every case's robot failures and lost messages), ``drawn_failure`` (one robot
+    per case fails at a drawn loop in this mode) and ``max_loops`` go to
     :func:`~trisearch.strategies.runs_on`.  See the module docstring.
     """
+    from trisearch.io import build_dir
+    from trisearch.verify.output import prepare, publish
+
+    out = Path(out)
+    prepare(out, force=force)
+    with build_dir(out) as tmp:
+        found = _verify_into(tmp, out, space, robots=robots, algorithms=algorithms,
+                             situations=situations, starts=starts, targets=targets,
+                             examples=examples, seed=seed, engine=engine, progress=progress,
+                             write_worst=write_worst, faults=faults,
+                             drawn_failure=drawn_failure, max_loops=max_loops)
+        publish(tmp, out, force=force)
+    return found
+
+
+def _verify_into(tmp: Path, out: Path, space: Any, *, robots: tuple[int, int],
+                 algorithms: tuple[str, ...], situations: tuple[int, ...], starts: str,
+                 targets: str, examples: int, seed: int, engine: str | None,
+                 progress: Callable[[str], None] | None, write_worst: bool,
+                 faults: Faults | None, drawn_failure: str | None,
+                 max_loops: int | None) -> MapVerification:
+    """:func:`verify_map`, writing into the build directory ``tmp`` the files that will be
+    read from ``out`` (the paths it returns are under ``out``)."""
     from hypothesis import HealthCheck, Phase, given, settings
     from hypothesis import seed as hseed
 
     from trisearch.strategies import runs_on
 
-    out = Path(out)
+    def shown(path: Path) -> str:
+        return str(out / path.relative_to(tmp))
+
     promises = Promises(space.search_map, space.params, space.acc)
-    search = _Search(out, engine, progress or (lambda s: None), promises)
+    search = _Search(tmp, engine, progress or (lambda s: None), promises, shown_root=out)
     strategy = runs_on(space, robots=robots, algorithms=algorithms, situations=situations,
                        starts=starts, targets=targets, faults=faults,
                        drawn_failure=drawn_failure, max_loops=max_loops)
@@ -311,13 +340,14 @@ def verify_map(space: Any, *, robots: tuple[int, int] = (1, 4),
     if search.failing is not None:
         for name, failures in search.failed_all.items():  # the shrunk case breaks all these
             props[name].failures = failures
-            props[name].counterexample = str(search.written) if search.written else None
+            props[name].counterexample = shown(search.written) if search.written else None
     worst: dict[str, WorstCase] = {}
     for label, (value, case, result) in search.worst.items():
         metric, _, prop = WORST[label]
         directory = None
         if write_worst:
-            directory = str(_write_worst(out / "worst", label, prop, case, result))
+            directory = shown(_write_worst(tmp / "worst", label, prop, case, result,
+                                           shown_root=out / "worst"))
         worst[label] = WorstCase(label, metric, value, case, directory)
     return MapVerification(space.search_map.name, search.examples, props, worst, search.bound,
                            search.cap, _fault_text(faults, drawn_failure))
@@ -340,11 +370,13 @@ def _with_records(case: Case, result: RunResult) -> RunResult:
     return result
 
 
-def _write_worst(root: Path, label: str, prop: str, case: Case, result: RunResult) -> Path:
+def _write_worst(root: Path, label: str, prop: str, case: Case, result: RunResult, *,
+                 shown_root: Path | None = None) -> Path:
     """A replayable directory for a worst case (the property holds on it)."""
     from trisearch.verify.counterexample import write_counterexample
 
     result = _with_records(case, result)
     return write_counterexample(root, prop, case.search_map, case.params, result,
                                 CHECKS[prop](case.search_map, result), algorithm=case.algorithm,
-                                seed=case.seed, name=label.replace(" ", "-"))
+                                seed=case.seed, name=label.replace(" ", "-"),
+                                shown_root=shown_root)
