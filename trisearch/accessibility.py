@@ -14,7 +14,9 @@ Geometry stays here, at the edge: the engine receives plain vertex sets and a gr
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, replace
+from typing import Any
 
 import networkx as nx
 import numpy as np
@@ -26,7 +28,8 @@ from trisearch.grid import TriGrid, Vertex
 from trisearch.maps.model import SearchMap
 from trisearch.params import Params
 
-__all__ = ["Accessibility", "DEFAULT_MAX_VERTICES", "accessibility", "start_vertices"]
+__all__ = ["Accessibility", "Component", "DEFAULT_MAX_VERTICES", "accessibility", "components",
+           "components_text", "pick_component", "start_refusal", "start_vertices"]
 
 #: Refuse maps needing more grid vertices than this (an upper estimate over the bounding box):
 #: 2e6 admits 10^6 accessible vertices on a compact map (a square of 10^6 needs ~1.003e6);
@@ -154,22 +157,109 @@ def accessibility(
     )
 
 
+def start_refusal(where: str, k: int, point: tuple[float, float], on_vertex: bool,
+                  grid: TriGrid, va_points: np.ndarray) -> str:
+    """The one message for a start that is not a vertex of V_a (both engines use it): what,
+    where, why, and the nearest vertex of V_a with its distance."""
+    x, y = float(point[0]), float(point[1])
+    why = ("is not an accessible vertex of V_a (its r_safe disc leaves A_d, or it lies in "
+           "another component)" if on_vertex else
+           f"is not on a grid vertex (grid origin ({grid.origin[0]:.6g}, {grid.origin[1]:.6g}),"
+           f" a = {grid.a:g} m)")
+    near = ""
+    if len(va_points):
+        d = np.hypot(va_points[:, 0] - x, va_points[:, 1] - y)
+        i = int(np.argmin(d))
+        near = (f"; the nearest vertex of V_a is ({va_points[i, 0]:.6g}, "
+                f"{va_points[i, 1]:.6g}), {d[i]:.3g} m away")
+    return f"{where}: start {k} at ({x:.6g}, {y:.6g}) {why}{near}"
+
+
 def require_start_vertices(acc: Accessibility, search_map: SearchMap) -> list[Vertex]:
-    """The start vertices, or :class:`InputError` naming a start that is not in V_a."""
+    """The start vertices, or :class:`InputError` naming a start that is not in V_a (and the
+    nearest vertex of V_a: :func:`start_refusal`)."""
     out: list[Vertex] = []
     for k, (pt, v) in enumerate(zip(search_map.starts, acc.starts, strict=True)):
-        if v is None:
-            raise InputError(
-                f"{search_map.source or search_map.name}: start {k} at ({pt[0]:.6g}, {pt[1]:.6g})"
-                f" is not on a grid vertex (grid origin {acc.grid.origin}, a = {acc.grid.a})"
-            )
-        if v not in acc.V_a:
-            raise InputError(
-                f"{search_map.source or search_map.name}: start {k} at ({pt[0]:.6g}, "
-                f"{pt[1]:.6g}) is not an accessible vertex (its r_safe disc leaves A_d)"
-            )
+        if v is None or v not in acc.V_a:
+            va = (acc.grid.points(sorted(acc.V_a, key=lambda v: (v[1], v[0]))) if acc.V_a
+                  else np.zeros((0, 2)))
+            raise InputError(start_refusal(search_map.source or search_map.name, k, pt,
+                                           v is not None, acc.grid, va))
         out.append(v)
     if len(set(out)) != len(out):
         raise InputError(f"{search_map.source or search_map.name}: two robots share a start vertex "
                          f"(Ass. 2.2: different vertices)")
     return out
+
+
+@dataclass(frozen=True)
+class Component:
+    """One connected component of the accessible graph, as a user sees it.
+
+    ``number`` ranks it by size (1 = the most vertices; ties by lattice order); ``area`` is
+    its vertices' share of the plane, ``vertices * sqrt(3)/2 a^2`` (each T-grid vertex owns a
+    hexagonal cell of that area); ``centre`` the mean of its vertices' points; ``searched``
+    whether it is (part of) V_a.
+    """
+
+    number: int
+    vertices: int
+    area: float
+    centre: tuple[float, float]
+    searched: bool
+    members: frozenset[Vertex]
+
+    def text(self) -> str:
+        """``"component 2 (120 vertices, about 104 m^2, centre (3.2, -1.5))"``."""
+        return (f"component {self.number} ({self.vertices} vertices, about {self.area:.3g} m^2, "
+                f"centre ({self.centre[0]:.4g}, {self.centre[1]:.4g}))")
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON-ready form (without the members)."""
+        return {"number": self.number, "vertices": self.vertices, "area_m2": self.area,
+                "centre": [self.centre[0], self.centre[1]], "searched": self.searched}
+
+
+def components(acc: Accessibility) -> list[Component]:
+    """The accessible graph's connected components, largest first (see :class:`Component`)."""
+    cell = math.sqrt(3.0) / 2.0 * acc.grid.a ** 2
+    comps = sorted((frozenset(c) for c in nx.connected_components(acc.graph)),
+                   key=lambda c: (-len(c), min((v[1], v[0]) for v in c)))
+    out = []
+    for k, comp in enumerate(comps, start=1):
+        pts = acc.grid.points(sorted(comp))
+        out.append(Component(k, len(comp), len(comp) * cell,
+                             (float(pts[:, 0].mean()), float(pts[:, 1].mean())),
+                             bool(comp & acc.V_a), comp))
+    return out
+
+
+def components_text(acc: Accessibility, *, has_starts: bool, option: str = "--component"
+                    ) -> str:
+    """Which component is searched, why, and what is dropped ("" when there is only one)."""
+    comps = components(acc)
+    if len(comps) <= 1:
+        return ""
+    searched = [c for c in comps if c.searched]
+    dropped = [c for c in comps if not c.searched]
+    why = "the component of the starts" if has_starts else (
+        "the map has no starts: the largest" if searched and searched[0].number == 1 else
+        "the one picked")
+    shown = ", ".join(c.text() for c in dropped[:5])
+    more = f" and {len(dropped) - 5} more" if len(dropped) > 5 else ""
+    dropped_area = sum(c.area for c in dropped)
+    return (f"V_a is {' + '.join(c.text() for c in searched)} of {len(comps)} accessible "
+            f"components ({why}); not searched: {len(dropped)} component(s), about "
+            f"{dropped_area:.3g} m^2: {shown}{more}"
+            + ("" if has_starts else f"; {option} N searches component N instead"))
+
+
+def pick_component(acc: Accessibility, number: int, *, option: str = "--component"
+                   ) -> Accessibility:
+    """``acc`` with V_a = component ``number`` (1 = the largest) of :func:`components`;
+    :class:`InputError` naming the valid range."""
+    comps = components(acc)
+    if isinstance(number, bool) or not 1 <= number <= len(comps):
+        raise InputError(f"{option} {number}: the map has {len(comps)} accessible "
+                         f"component(s); choose 1 to {len(comps)} (1 = the largest)")
+    return replace(acc, V_a=comps[number - 1].members)

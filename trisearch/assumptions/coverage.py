@@ -31,7 +31,7 @@ import shapely
 from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 
-from trisearch.accessibility import Accessibility, accessibility
+from trisearch.accessibility import Accessibility, accessibility, components
 from trisearch.assumptions.geometry import free_space, polygons_of
 from trisearch.assumptions.result import AssumptionResult, fmt_xy
 from trisearch.grid import SQRT3
@@ -148,7 +148,8 @@ def check_coverage(
     tol_r = params.r_st * (1.0 / math.cos(math.pi / DISC_EDGES) - 1.0)
     return AssumptionResult.make(
         "coverage", "every point of A_d within r_st of V_a", ok, area, 0, parts, detail, "m^2",
-        tolerance=0.0, extra={"V_a": len(acc.V_a), "disc_radius_tolerance": tol_r},
+        tolerance=0.0, extra={"V_a": len(acc.V_a), "disc_radius_tolerance": tol_r,
+                              "components": [c.to_json() for c in components(acc)]},
         places=[{"area": p.area, "at": [c.x, c.y], "text": f"{p.area:.3g} m^2 at "
                  f"{fmt_xy(c.x, c.y)}"} for p in parts for c in [p.representative_point()]],
         to_change="" if ok else _to_change(parts, params, acc),

@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from trisearch.accessibility import accessibility
+from trisearch.accessibility import accessibility, components_text, pick_component
 from trisearch.cli.common import (
     PLOT_SUFFIXES,
     add_map_arguments,
@@ -70,6 +70,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help=f"print at most N places per check (default {MAX_WITNESSES}); all are "
                    "counted and all are in --json")
     add_quiet_argument(p)
+    p.add_argument("--component", type=int, default=None, metavar="N",
+                   help="on a map without starts, check V_a = accessible component N (1 = the "
+                   "largest, the default; the header lists them)")
     p.add_argument("--suggest", action="store_true",
                    help="print the largest grid size a, and the matching ranges of r_st, r_so "
                    "and r_c, for which every check holds on this map (or why none exists)")
@@ -130,6 +133,11 @@ def run(args: argparse.Namespace) -> int:
                   unit="stage") as bar:
         bar.stage("accessibility")
         acc = accessibility(search_map, params, max_vertices=args.max_vertices)
+        if args.component is not None:
+            if search_map.starts:
+                raise InputError(f"--component {args.component}: the map has starts, and V_a is "
+                                 f"their component; --component is for maps without starts")
+            acc = pick_component(acc, args.component)
         results = check_all(search_map, params, acc=acc, on_check=bar.stage)
     if args.suggest:
         from trisearch.assumptions.suggest import suggest
@@ -158,6 +166,9 @@ def run(args: argparse.Namespace) -> int:
         print(f"  grid a = {params.a} m; {len(acc.candidate_vertices)} vertices in A_d, "
               f"{len(acc.accessible_vertices)} accessible, |V_a| = {len(acc.V_a)}; "
               f"{len(search_map.starts)} starts, {len(search_map.targets)} targets")
+        comps = components_text(acc, has_starts=bool(search_map.starts))
+        if comps:
+            print(f"  {comps}")
         print(f"  {'check':9} {'holds':5} {'measured':>10} {'required':>10} {'tolerance':>9}"
               "  detail")
         for r in results:

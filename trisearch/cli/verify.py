@@ -102,6 +102,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     g.add_argument("--max-loops", type=int, default=None, metavar="N",
                    help="loop cap of every example (default 100 |V_a|, at least 1000); a run "
                    "cut by it below the theorem's bound is inconclusive, never a failure")
+    g.add_argument("--component", type=int, default=None, metavar="N",
+                   help="on a map without starts, search accessible component N (1 = the "
+                   "largest, the default; the report lists them)")
     g.add_argument("--strict", action="store_true",
                    help="a property that is not promised on this map (it breaks an "
                    "assumption) counts as a failure: exit 1")
@@ -166,6 +169,14 @@ def _on_map(args: argparse.Namespace) -> int:
     prepare(args.out, force=args.force)  # before any work
     space = MapSpace.of(map_from_args(args), params_from_args(args),
                         max_vertices=args.max_vertices)
+    if args.component is not None:
+        from trisearch.accessibility import pick_component
+
+        if space.search_map.starts:
+            raise InputError(f"--component {args.component}: the map has starts, and V_a is "
+                             f"their component; --component is for maps without starts")
+        space = MapSpace(space.search_map, space.params, pick_component(space.acc,
+                                                                        args.component))
     tty = sys.stderr.isatty()
 
     def progress(line: str) -> None:
@@ -233,6 +244,8 @@ def format_verification(found: MapVerification, *, strict: bool = False) -> str:
     """The human report: one verdict per property (:mod:`trisearch.verdict`) with its reason,
     the worst cases with replay commands, and the overall verdict with its exit status."""
     lines = [f"map {found.map_name}: {found.examples} example(s)"]
+    if found.components_note:
+        lines += _wrapped(found.components_note, 2)
     if found.faults:
         lines.append(f"faults in every example: {found.faults} (completeness is claimed while "
                      f"at least one robot works)")

@@ -31,7 +31,7 @@ import shapely
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-from trisearch.accessibility import DEFAULT_MAX_VERTICES
+from trisearch.accessibility import DEFAULT_MAX_VERTICES, start_refusal
 from trisearch.algorithm.world import World
 from trisearch.errors import InputError, TooLargeError
 from trisearch.grid import NEIGHBOUR_OFFSETS, TriGrid, Vertex
@@ -240,7 +240,7 @@ def _assemble(search_map: SearchMap, params: Params, grid: object, ij: np.ndarra
     targets = tuple((float(x), float(y)) for x, y in search_map.targets)
     det_ptr, det_idx = _detections(xy, targets, params)
     if search_map.starts:
-        starts = _map_starts(search_map, grid, table, i0, j0, n)
+        starts = _map_starts(search_map, grid, table, i0, j0, n, xy)
         generated = False
     else:
         starts = _default_starts(search_map, lattice, xy, robots)
@@ -275,7 +275,7 @@ def _detections(xy: np.ndarray, targets: tuple[tuple[float, float], ...], params
 
 
 def _map_starts(search_map: SearchMap, grid: object, table: np.ndarray, i0: int, j0: int,
-                n: int) -> np.ndarray:
+                n: int, xy: np.ndarray) -> np.ndarray:
     """The map's start points as vertex ids of V_a; InputError naming a start that is not."""
     out = []
     name = search_map.source or search_map.name
@@ -286,8 +286,8 @@ def _map_starts(search_map: SearchMap, grid: object, table: np.ndarray, i0: int,
             r, c = v[1] - j0, v[0] - i0
         if v is None or not (0 <= r < table.shape[0] and 0 <= c < table.shape[1]) \
                 or table[r, c] < 0:
-            raise InputError(f"{name}: start {k} at ({x:.6g}, {y:.6g}) is not an accessible "
-                             f"vertex of V_a")
+            raise InputError(start_refusal(name, k, (x, y), v is not None,
+                                           grid, xy))  # type: ignore[arg-type]
         out.append(int(table[r, c]))
     return np.array(out, dtype=np.int64)
 

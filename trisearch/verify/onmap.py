@@ -110,6 +110,8 @@ class MapVerification:
     bound: int = 0  # the absorption bound at the largest robot count seen
     max_loops_cap: int = 0
     faults: str = ""  # the fault model of every example (Faults.describe), "" without faults
+    components: list[dict[str, Any]] = field(default_factory=list)  # accessible components
+    components_note: str = ""  # which component is searched and what is dropped ("" if one)
 
     @property
     def verdict(self) -> Verdict:
@@ -137,6 +139,8 @@ class MapVerification:
                       for w in self.worst.values()],
             "absorption_bound": self.bound, "loop_cap": self.max_loops_cap,
             "faults": self.faults or None,
+            **({"components": self.components, "components_note": self.components_note}
+               if self.components else {}),
         }
 
 
@@ -349,8 +353,13 @@ def _verify_into(tmp: Path, out: Path, space: Any, *, robots: tuple[int, int],
             directory = shown(_write_worst(tmp / "worst", label, prop, case, result,
                                            shown_root=out / "worst"))
         worst[label] = WorstCase(label, metric, value, case, directory)
+    from trisearch.accessibility import components, components_text
+
+    comps = components(space.acc)
     return MapVerification(space.search_map.name, search.examples, props, worst, search.bound,
-                           search.cap, _fault_text(faults, drawn_failure))
+                           search.cap, _fault_text(faults, drawn_failure),
+                           [c.to_json() for c in comps] if len(comps) > 1 else [],
+                           components_text(space.acc, has_starts=bool(space.search_map.starts)))
 
 
 def _fault_text(faults: Faults | None, drawn: str | None) -> str:

@@ -1,0 +1,112 @@
+"""Nothing silent (issue 20): which accessible component is searched without starts, what is
+dropped, an option to pick another; one message for a start off V_a in both engines, naming
+the nearest vertex of V_a."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from trisearch.accessibility import accessibility, components, pick_component
+from trisearch.algorithm import World
+from trisearch.cli.main import main
+from trisearch.errors import InputError
+from trisearch.maps import load_map
+from trisearch.params import Params
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.fixture
+def two_parts(tmp_path: Path) -> Path:
+    """A 12 x 5 m room cut in two by a wall at x = 4: 18 accessible vertices west, 38 east."""
+    doc = {"type": "FeatureCollection", "trisearch": {"name": "two-parts", "units": "m"},
+           "features": [
+               {"type": "Feature", "properties": {"role": "area"}, "geometry": {
+                   "type": "Polygon", "coordinates": [[[0, 0], [12, 0], [12, 5], [0, 5],
+                                                       [0, 0]]]}},
+               {"type": "Feature", "properties": {"role": "obstacle", "name": "wall"},
+                "geometry": {"type": "Polygon", "coordinates": [
+                    [[4, -0.1], [4.2, -0.1], [4.2, 5.1], [4, 5.1], [4, -0.1]]]}}]}
+    path = tmp_path / "two_parts.geojson"
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def test_components_are_ranked_measured_and_the_searched_one_marked(two_parts) -> None:
+    acc = accessibility(load_map(two_parts), Params())
+    comps = components(acc)
+    assert [c.vertices for c in comps] == [38, 18]
+    assert [c.searched for c in comps] == [True, False]
+    assert comps[0].area == pytest.approx(38 * 3 ** 0.5 / 2)
+    assert comps[0].centre[0] > 4.2 > 4.0 > comps[1].centre[0]
+    picked = pick_component(acc, 2)
+    assert picked.V_a == comps[1].members and len(picked.V_a) == 18
+    with pytest.raises(InputError, match="--component 3: the map has 2 accessible"):
+        pick_component(acc, 3)
+
+
+def test_check_says_which_component_is_searched_and_what_is_dropped(two_parts, capsys) -> None:
+    main(["check", str(two_parts)])
+    out = capsys.readouterr().out
+    assert "|V_a| = 38" in out
+    assert "V_a is component 1 (38 vertices" in out and "the map has no starts: the largest" \
+        in out
+    assert "not searched: 1 component(s), about 15.6 m^2: component 2 (18 vertices" in out
+    assert "--component N" in out
+    main(["check", str(two_parts), "--json"])
+    cov = next(r for r in json.loads(capsys.readouterr().out) if r["id"] == "coverage")
+    assert [(c["number"], c["vertices"], c["searched"]) for c in cov["components"]] == [
+        (1, 38, True), (2, 18, False)]
+    main(["check", str(two_parts), "--component", "2"])
+    assert "|V_a| = 18" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--component", "3"], "--component 3: the map has 2 accessible component(s)"),
+    (["--component", "0"], "choose 1 to 2"),
+])
+def test_a_component_that_does_not_exist_is_bad_input(two_parts, args, message, capsys
+                                                      ) -> None:
+    for cmd in (["check", str(two_parts)], ["verify", str(two_parts), "--examples", "1",
+                                            "--quiet"]):
+        assert main([*cmd, *args]) == 2
+        err = capsys.readouterr().err.strip()
+        assert message in err and len(err.splitlines()) == 1, err
+
+
+def test_component_on_a_map_with_starts_is_bad_input(capsys) -> None:
+    assert main(["check", str(ROOT / "examples" / "two_rooms.geojson"), "--component", "1"]) == 2
+    assert "the map has starts" in capsys.readouterr().err
+
+
+def test_verify_searches_the_component_picked_and_lists_them_in_json(two_parts, tmp_path,
+                                                                      capsys) -> None:
+    code = main(["verify", str(two_parts), "--component", "2", "--robots", "1", "--examples",
+                 "2", "--algorithms", "s3", "--situation", "2", "--quiet", "--json", "--out",
+                 str(tmp_path / "v")])
+    doc = json.loads(capsys.readouterr().out)
+    assert code == doc["exit_status"]
+    assert [(c["number"], c["searched"]) for c in doc["components"]] == [(1, False), (2, True)]
+    assert "V_a is component 2 (18 vertices" in doc["components_note"]
+    assert doc["absorption_bound"] == 80 * 18 * 54 + 10 * 18 * 2  # |V_a| = 18, one robot
+
+
+@pytest.mark.parametrize("start,why", [
+    ((1.3, 1.0), "is not on a grid vertex (grid origin (1, 1), a = 1 m)"),
+    ((0.0, 1.0), "is not an accessible vertex of V_a"),
+])
+def test_a_start_off_v_a_gets_one_message_in_both_engines(start, why) -> None:
+    from trisearch.kernel.world import KernelWorld
+
+    m = load_map(ROOT / "examples" / "two_rooms.geojson").with_(starts=(start,))
+    messages = []
+    for build in (World.build, KernelWorld.build):
+        with pytest.raises(InputError) as exc:
+            build(m, Params())
+        messages.append(str(exc.value))
+    assert messages[0] == messages[1], messages
+    assert why in messages[0]
+    assert "the nearest vertex of V_a is (1, 1)" in messages[0]
