@@ -110,3 +110,15 @@ def test_a_start_off_v_a_gets_one_message_in_both_engines(start, why) -> None:
     assert messages[0] == messages[1], messages
     assert why in messages[0]
     assert "the nearest vertex of V_a is (1, 1)" in messages[0]
+
+
+def test_check_says_where_the_grid_origin_comes_from(two_parts, capsys) -> None:
+    """Starts move the grid of a map that sets no origin: check says so (for the starts the
+    run will use), with and without --suggest."""
+    main(["check", str(two_parts)])
+    assert "grid origin (0, 0), the lower-left corner of A" in capsys.readouterr().out
+    main(["check", str(two_parts), "--start", "1,1"])
+    out = capsys.readouterr().out
+    assert "grid origin (1, 1), the first start's" in out and "other starts move" in out
+    main(["check", str(ROOT / "examples" / "two_rooms.geojson"), "--suggest"])
+    assert "grid origin (1, 1), set by the map" in capsys.readouterr().out

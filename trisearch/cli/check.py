@@ -112,6 +112,21 @@ def _print_result(r: AssumptionResult, limit: int) -> None:
         print(f"{pad}to change: {r.to_change}")
 
 
+def _origin_text(search_map: object, acc: object) -> str:
+    """Where the grid's origin comes from: the map, the first start (so other starts move the
+    grid: check with the starts the run will use), or the lower-left corner of A."""
+    x, y = acc.grid.origin  # type: ignore[attr-defined]
+    if search_map.grid_origin is not None:  # type: ignore[attr-defined]
+        why = "set by the map"
+    elif search_map.starts:  # type: ignore[attr-defined]
+        why = ("the first start's (the map sets none): these results hold for these starts; "
+               "other starts move the grid, check with the starts the run will use")
+    else:
+        why = ("the lower-left corner of A (the map sets none and has no starts): starts given "
+               "later move the grid, check with them")
+    return f"({x:.6g}, {y:.6g}), {why}"
+
+
 def run(args: argparse.Namespace) -> int:
     search_map = map_from_args(args)
     params = params_from_args(args)
@@ -147,6 +162,7 @@ def run(args: argparse.Namespace) -> int:
             json.dump(advice.to_json(), sys.stdout, indent=1, allow_nan=False)
             print()
         else:
+            print(f"grid origin {_origin_text(search_map, acc)}")
             print(advice.text())
         return 0 if advice.all_hold else 1
     if args.plot is not None:
@@ -163,6 +179,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"map {search_map.name} ({search_map.source or 'in memory'})")
         if search_map.description:
             print(f"  {search_map.description}")
+        print(f"  grid origin {_origin_text(search_map, acc)}")
         print(f"  grid a = {params.a} m; {len(acc.candidate_vertices)} vertices in A_d, "
               f"{len(acc.accessible_vertices)} accessible, |V_a| = {len(acc.V_a)}; "
               f"{len(search_map.starts)} starts, {len(search_map.targets)} targets")
