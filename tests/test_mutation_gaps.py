@@ -429,7 +429,8 @@ def test_2_4_to_change_counts_a_gap_of_exactly_2_r_safe_as_passable() -> None:
     res = passage.check_2_4(m, Params())
     assert sorted(round(pl["width"], 9) for pl in res.places) == [0.3, 0.6, 1.0]
     assert "1 gap(s) are narrower than 2 r_safe" in res.to_change
-    assert res.to_change.endswith("among the passable ones 2.4 needs a < 0 m")
+    assert res.to_change.endswith("among the passable ones no grid size fits (it would need "
+                                  "a < 0 m or less)")  # advice stays inside a > 0 (issue 20)
 
 
 # -- survivors of `mutation.py --sample 12 --seed 2026` (benchmarks/README.md) ---------------
@@ -723,7 +724,11 @@ def test_2_4_to_change_names_the_r_safe_that_would_open_the_gaps() -> None:
     m = SearchMap(area=box(0, 0, 20, 10), obstacles=(box(0.6, 2, 8, 8), box(8.3, 2, 19, 8)),
                   name="gaps")
     res = passage.check_2_4(m, Params())
-    assert "or r_safe < 0.15 m)" in res.to_change
+    # r_safe < 0.15 m would open them, but Def. 2.2 needs r_safe >= r_rob + e (issue 20)
+    assert "it would need r_safe < 0.15 m, but Def. 2.2 needs r_safe >= r_rob + e = 0.3 m" \
+        in res.to_change
+    thin = passage.check_2_4(m, Params(r_rob=0.05, e=0.05, r_safe=0.3))
+    assert "or r_safe < 0.15 m)" in thin.to_change
     exact = SearchMap(area=box(0, 0, 20, 10), obstacles=(box(0.6, 2, 19, 8),), name="exact")
     res = passage.check_2_4(exact, Params())
     assert not res.holds and sorted(round(pl["width"], 9) for pl in res.places) == [0.6, 1.0]

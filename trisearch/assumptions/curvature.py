@@ -328,5 +328,13 @@ def _to_change_2_8(fs: object, params: Params, res: float | None) -> str:
         return (f"no r_st down to {fmt_len(low)} m helps: the boundary has sharp "
                 "convex corners, which read as corners at every scale; round them (radius >= "
                 "r_st) or rely on the coverage certificate, which says whether they matter")
-    return (f"2.8 needs r_st <= {fmt_len(best)} m (bisection; then 2.6 needs a <= r_st - r_safe "
-            f"= {fmt_len(best - params.r_safe)} m)")
+    from trisearch.assumptions.domain import advise
+
+    then = best - params.r_safe
+    if then <= 0:
+        return (f"2.8 needs r_st <= {fmt_len(best)} m (bisection), but 2.6 needs r_st >= a + "
+                f"r_safe > r_safe = {fmt_len(params.r_safe)} m: no a meets both (short by "
+                f"more than {fmt_len(-then)} m); round the corners, or judge by the coverage "
+                f"certificate")
+    return (f"2.8 needs r_st <= {fmt_len(best)} m (bisection; then 2.6 needs "
+            f"{advise('a', '<=', then, params)}, as a <= r_st - r_safe)")

@@ -553,19 +553,28 @@ def check_2_4(
 def _to_change_2_4(fs: BaseGeometry, params: Params, res: float | None,
                    places: list[dict]) -> str:
     """The range of a (and r_safe) under which 2.4 would hold on this map, computed."""
+    from trisearch.assumptions.domain import advise
+
     two_r = 2.0 * params.r_safe
     widths = [pl["width"] for pl in places if pl.get("width") is not None]
     shut = [wd for wd in widths if wd < two_r]
     if shut:
         open_w = [wd for wd in widths if wd >= two_r]
-        rest = (f"; among the passable ones 2.4 needs a < {fmt_len(min(open_w) - two_r)} m"
-                if open_w else "")
+        rest = ""
+        if open_w:
+            adv = advise('a', '<', min(open_w) - two_r, params)
+            rest = (f"; among the passable ones {adv.replace('no a helps', 'no grid size fits')}"
+                    if adv.startswith("no ") else f"; among the passable ones 2.4 needs {adv}")
+        opener = advise('r_safe', '<', max(shut) / 2, params)
+        opener = f": {opener}" if opener.startswith("no ") else f", or {opener}"
         return (f"no grid size helps: {len(shut)} gap(s) are narrower than 2 r_safe = "
-                f"{fmt_len(two_r)} m (no robot passes them; close them in the map, or "
-                f"r_safe < {fmt_len(max(shut) / 2)} m){rest}")
+                f"{fmt_len(two_r)} m (no robot passes them; close them in the map{opener})"
+                f"{rest}")
     bound = grid_bound_2_4(fs, params, res)
     if bound is None:
         return (f"no grid size helps: a passage is narrower than 2 r_safe = {fmt_len(two_r)} m")
-    return (f"2.4 holds for a < {fmt_len(bound)} m with r_safe = {fmt_len(params.r_safe)} m "
-            f"(or r_safe < {fmt_len((bound + two_r - params.a) / 2)} m with "
-            f"a = {fmt_len(params.a)} m)")
+    other = advise('r_safe', '<', (bound + two_r - params.a) / 2, params)
+    other = (f"; with a = {fmt_len(params.a)} m {other}" if other.startswith("no ") else
+             f" (or {other} with a = {fmt_len(params.a)} m)")
+    return (f"2.4 holds for {advise('a', '<', bound, params)} with r_safe = "
+            f"{fmt_len(params.r_safe)} m{other}")

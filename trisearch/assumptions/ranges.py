@@ -38,6 +38,13 @@ def check_2_3(
     )
 
 
+def _a_upper(top: float, params: Params) -> str:
+    """``a <= top`` as advice inside the domain (:func:`~trisearch.assumptions.domain.advise`)."""
+    from trisearch.assumptions.domain import advise
+
+    return advise("a", "<=", top, params)
+
+
 def _inequality(ident: str, name: str, value: float, bound: float, lhs: str, rhs: str,
                 why: str, change: str = "") -> AssumptionResult:
     ok = _at_least(value, bound)
@@ -57,8 +64,8 @@ def check_2_5(
     p = params
     return _inequality("2.5", "obstacle sensing range", p.r_so, p.a + p.r_safe, "r_so",
                        "a + r_safe", "a robot senses any obstacle within r_safe of a neighbour",
-                       f"2.5 holds for r_so >= {fmt_len(p.a + p.r_safe)} m, or for a <= "
-                       f"r_so - r_safe = {fmt_len(p.r_so - p.r_safe)} m")
+                       f"2.5 holds for r_so >= {fmt_len(p.a + p.r_safe)} m, or for "
+                       f"{_a_upper(p.r_so - p.r_safe, p)}")
 
 
 def check_2_6(
@@ -68,8 +75,8 @@ def check_2_6(
     p = params
     return _inequality("2.6", "target sensing range", p.r_st, p.a + p.r_safe, "r_st",
                        "a + r_safe", "targets near an inaccessible neighbour are still seen",
-                       f"2.6 holds for r_st >= {fmt_len(p.a + p.r_safe)} m, or for a <= "
-                       f"r_st - r_safe = {fmt_len(p.r_st - p.r_safe)} m")
+                       f"2.6 holds for r_st >= {fmt_len(p.a + p.r_safe)} m, or for "
+                       f"{_a_upper(p.r_st - p.r_safe, p)}")
 
 
 def check_2_7(
@@ -79,8 +86,8 @@ def check_2_7(
     p = params
     return _inequality("2.7", "communication range", p.r_c, 2 * p.a + p.e, "r_c", "2a + e",
                        "two robots that may choose the same vertex can communicate",
-                       f"2.7 holds for r_c >= {fmt_len(2 * p.a + p.e)} m, or for a <= "
-                       f"(r_c - e)/2 = {fmt_len((p.r_c - p.e) / 2)} m")
+                       f"2.7 holds for r_c >= {fmt_len(2 * p.a + p.e)} m, or for "
+                       f"{_a_upper((p.r_c - p.e) / 2, p)}")
 
 
 def check_def_2_2(

@@ -71,6 +71,8 @@ class Suggestion:
     bounds: tuple[str, ...] = ()
     why_none: str = ""
     verified: tuple[AssumptionResult, ...] = ()
+    params: dict[str, float] = field(default_factory=dict)
+    flags: str = ""
 
     @property
     def all_hold(self) -> bool:
@@ -82,6 +84,7 @@ class Suggestion:
         return {"a_max": self.a_max, "a_max_strict": self.a_max_strict, "a_min": self.a_min,
                 "a": self.a, "ranges": self.ranges, "bounds": list(self.bounds),
                 "why_none": self.why_none or None, "all_hold": self.all_hold,
+                "params": self.params, "flags": self.flags or None,
                 "verified": [{"id": r.id, "holds": r.holds, "measured": r.measured,
                               "required": r.required} for r in self.verified]}
 
@@ -106,6 +109,8 @@ class Suggestion:
                 f"{v.id} still fails ({v.to_change or v.detail[:120]})" for v in bad))
         else:
             lines.append(f"checked at the suggestion: all {len(self.verified)} checks hold")
+        if self.flags:
+            lines.append(f"check it: trisearch check MAP {self.flags}")
         return "\n".join(lines)
 
 
@@ -189,9 +194,15 @@ def suggest(search_map: SearchMap, params: Params) -> Suggestion:
     a_min = max(a_m1, a_22)
     bounds.append(f"binding upper bound: {'2.4' if strict else '2.8 with 2.6'}")
     if a_max <= a_min or (not strict and a_max < a_min):
+        upper = (f"2.4 needs a < {fmt_len(a24)} m" if strict else
+                 f"2.8 with 2.6 needs a <= {fmt_len(a28)} m")
+        lower = (f"M.1 needs a >= 4/sqrt(3) r_rob = {fmt_len(a_m1)} m" if a_m1 >= a_22 else
+                 f"2.2 needs a >= {fmt_len(a_22)} m (the starts near a corner)")
         return Suggestion(None, strict, a_min, None, tuple(bounds),
-                          why_none=f"the upper bound {fmt_len(a_max)} m is not above the lower "
-                          f"bound {fmt_len(a_min)} m")
+                          why_none=f"{upper}, but {lower}: the checks {'2.4' if strict else '2.8'}"
+                          f" and {'M.1' if a_m1 >= a_22 else '2.2'} conflict, by "
+                          f"{fmt_len(a_min - a_max)} m (a smaller robot, wider passages, or "
+                          f"rounder corners)")
     a = _round_down(a_max) if strict else min(a_max, max(_round_down(a_max), a_min))
     a = max(a, a_min)
     chosen = params.replace(a=a, r_st=max(r28, a + params.r_safe), r_so=a + params.r_safe,
@@ -199,5 +210,43 @@ def suggest(search_map: SearchMap, params: Params) -> Suggestion:
     ranges = {"r_st": [a + params.r_safe, r28 if math.isfinite(a28) else None],
               "r_so": a + params.r_safe,
               "r_c": 2.0 * a + params.e}
-    verified = tuple(check_all(search_map, chosen))
-    return Suggestion(a_max, strict, a_min, a, ranges, tuple(bounds), verified=verified)
+    chosen = _printable(chosen, a + params.r_safe)
+    moved, snap = _snapped_starts(search_map, chosen.a)
+    verified = tuple(check_all(moved, chosen))
+    flags = [f"--{k.replace('_', '-')} {getattr(chosen, k):g}" for k in ("a", "r_st", "r_so",
+                                                                          "r_c")]
+    if snap > 0:
+        flags += [f"--start {x:g},{y:g}" for x, y in moved.starts]
+        bounds.append(f"2.2: at a = {fmt_len(chosen.a)} m the starts move to the nearest grid "
+                      f"vertex, at most {fmt_len(snap)} m (the --start flags below)")
+    return Suggestion(a_max, strict, a_min, a, ranges, tuple(bounds), verified=verified,
+                      params={k: getattr(chosen, k) for k in ("a", "r_st", "r_so", "r_c")},
+                      flags=" ".join(flags))
+
+
+def _up(x: float) -> float:
+    """``x`` rounded up at six significant digits (so ``--x`` printed with %g keeps it)."""
+    return float(f"{math.nextafter(x, math.inf) * (1 + 5e-7):.6g}") if x > 0 else x
+
+
+def _printable(chosen: Params, r_st_low: float) -> Params:
+    """``chosen`` with values that survive being printed with six digits: the lower bounds
+    (r_so, r_c) rounded up, r_st kept within its range."""
+    r_st = max(float(f"{chosen.r_st:.6g}"), _up(r_st_low))
+    return chosen.replace(r_st=r_st, r_so=_up(chosen.r_so), r_c=_up(chosen.r_c))
+
+
+def _snapped_starts(search_map: SearchMap, a: float) -> tuple[SearchMap, float]:
+    """The map with its starts moved to the nearest vertex of the grid of side ``a`` (as
+    ``--start`` does), and the largest move (0 when none moved or there are none)."""
+    if not search_map.starts:
+        return search_map, 0.0
+    grid = search_map.grid(a)
+    pts = [grid.point(grid.nearest_vertex(x, y)) for x, y in search_map.starts]
+    pts = [(float(f"{x:.6g}"), float(f"{y:.6g}")) for x, y in pts]
+    snap = max(math.hypot(x - u, y - v) for (x, y), (u, v) in zip(search_map.starts, pts,
+                                                                  strict=True))
+    if snap <= 1e-9 * a:
+        return search_map, 0.0
+    origin = search_map.grid_origin or pts[0]
+    return search_map.with_(starts=tuple(pts), grid_origin=origin), snap
