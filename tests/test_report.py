@@ -66,7 +66,7 @@ def small_report(tmp: Path, *, failing: bool = True, extra: list[str] | None = N
         argv = ["report", "--builtin", "paper-fig1", "--robots", "2", "--algorithms", "s3",
                 "--seeds", "1", "--situation", "1", "--markov-max-seconds", "0.5"]
     code = cli([*argv, "--out", str(out), "--quiet", "--spec", str(ROOT / "spec"),
-                *(extra or [])])
+                "--verify-examples", "0", *(extra or [])])  # tests/test_report_verify.py
     assert code == 0
     return out
 

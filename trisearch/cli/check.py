@@ -132,6 +132,11 @@ def run(args: argparse.Namespace) -> int:
     params = params_from_args(args)
     search_map = starts_targets_from_args(args, search_map, params)
     check_scale(search_map, params)
+    from trisearch.maps.model import snap_starts, snap_text
+
+    snapped, dists = snap_starts(search_map, params.a)  # the map's starts, as --start's
+    snap_note = snap_text(search_map, snapped, dists)
+    search_map = snapped
     if args.max_vertices < 1:
         raise InputError(f"--max-vertices must be >= 1, got {args.max_vertices}")
     if args.max_witnesses < 0:
@@ -179,6 +184,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"map {search_map.name} ({search_map.source or 'in memory'})")
         if search_map.description:
             print(f"  {search_map.description}")
+        if snap_note:
+            print(f"  {snap_note}")
         print(f"  grid origin {_origin_text(search_map, acc)}")
         print(f"  grid a = {params.a} m; {len(acc.candidate_vertices)} vertices in A_d, "
               f"{len(acc.accessible_vertices)} accessible, |V_a| = {len(acc.V_a)}; "

@@ -115,8 +115,19 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--max-loops", type=int, default=None, metavar="N",
                    help="loop cap per run (default 100 |V_a|, at least 1000)")
     p.add_argument("--verification", type=Path, metavar="FILE",
-                   help="the record of `trisearch verify --json-out FILE` (default "
+                   help="a verification to show instead of verifying MAP: the output of "
+                   "`trisearch verify MAP --json`, or the suites' record of `trisearch verify "
+                   "--record FILE`")
+    p.add_argument("--verify-examples", type=int, default=10, metavar="N",
+                   help="without --verification: verify MAP with N examples (a bounded "
+                   "`trisearch verify MAP`, default 10; its verdicts, counterexamples under "
+                   "DIR/verify/); 0: no verification (then "
                    f"{DEFAULT_VERIFICATION} if it exists)")
+    p.add_argument("--verify-robots", default=None, metavar="N|A-B",
+                   help="robot counts of that verification (default 1 to the largest of "
+                   "--robots, at most 4)")
+    p.add_argument("--verify-seed", type=int, default=0, metavar="N",
+                   help="seed of that verification (default 0)")
     p.add_argument("--spec", type=Path, metavar="DIR",
                    help="the spec/ directory for the traceability table (default ./spec, "
                    "else the checkout holding this package)")
@@ -134,14 +145,27 @@ def _map_args(args: argparse.Namespace) -> list[str]:
 
 
 def default_spec_dir() -> Path | None:
-    """``./spec`` if present, else ``spec/`` of the checkout this package was imported from."""
+    """``./spec`` if present, else ``spec/`` of the checkout this package was imported from,
+    else the copy an installed package ships (:func:`installed_spec_dir`)."""
     here = Path("spec")
     if here.is_dir():
         return here
     import trisearch
 
     up = Path(trisearch.__file__).resolve().parent.parent / "spec"
-    return up if up.is_dir() else None
+    return up if up.is_dir() else installed_spec_dir(Path(trisearch.__file__))
+
+
+def installed_spec_dir(package_init: Path) -> Path | None:
+    """``<prefix>/share/trisearch/spec`` of an installed package (pyproject's data-files):
+    the prefix of the install holding ``package_init`` (``<prefix>/lib/pythonX.Y/site-packages/
+    trisearch/__init__.py``), else this interpreter's data path."""
+    import sysconfig
+
+    tail = Path("share") / "trisearch" / "spec"
+    candidates = [p / tail for p in Path(package_init).resolve().parents[3:5]]
+    candidates.append(Path(sysconfig.get_paths()["data"]) / tail)
+    return next((c for c in candidates if c.is_dir() and any(c.glob("*.toml"))), None)
 
 
 def run(args: argparse.Namespace, *, command: str | None = None) -> int:
@@ -153,12 +177,18 @@ def run(args: argparse.Namespace, *, command: str | None = None) -> int:
     search_map = map_from_args(args)
     params = params_from_args(args)
     search_map = starts_targets_from_args(args, search_map, params)
+    from trisearch.maps.model import snap_starts, snap_text
+
+    snapped, dists = snap_starts(search_map, params.a)  # the map's starts, as --start's
+    if snap_text(search_map, snapped, dists) and show_progress(args):
+        print(f"trisearch report: {snap_text(search_map, snapped, dists)}", file=sys.stderr)
+    search_map = snapped
     if args.situation == 1 and not search_map.targets:
         raise InputError(f"{search_map.source or search_map.name}: situation I needs targets, and "
                          f"the map has none: give --target X,Y (repeatable) or use --situation 2")
     check_scale(search_map, params)
     verification = args.verification
-    if verification is None and DEFAULT_VERIFICATION.is_file():
+    if verification is None and args.verify_examples == 0 and DEFAULT_VERIFICATION.is_file():
         verification = DEFAULT_VERIFICATION
     spec_dir = args.spec if args.spec is not None else default_spec_dir()
     if args.spec is not None and not args.spec.is_dir():
@@ -174,12 +204,25 @@ def run(args: argparse.Namespace, *, command: str | None = None) -> int:
         verification=verification, spec_dir=spec_dir,
         markov_max_states=args.markov_max_states, markov_max_seconds=args.markov_max_seconds,
         max_vertices=args.max_vertices, max_loops=args.max_loops, progress=show_progress(args),
+        verify_examples=args.verify_examples, verify_seed=args.verify_seed,
+        verify_robots=_verify_robots(args.verify_robots),
         command=command, map_args=_map_args(args), param_args=param_flags(args))
     summary = build_report(search_map, params, args.out, opts, force=getattr(args, "force", False))
     ok = summary["assumptions_hold"]
     print(f"report on {search_map.name} written to {args.out}/index.html (and report.md) in "
           f"{summary['seconds']:.1f} s" + ("" if ok else "; the map FAILS some assumptions"))
     return 0
+
+
+def _verify_robots(text: str | None) -> tuple[int, int] | None:
+    if text is None:
+        return None
+    from trisearch.cli.verify import parse_robots
+
+    try:
+        return parse_robots(text)
+    except InputError as exc:
+        raise InputError(str(exc).replace("--robots", "--verify-robots", 1)) from None
 
 
 def _rebuild_command(args: argparse.Namespace) -> str:
@@ -191,5 +234,7 @@ def _rebuild_command(args: argparse.Namespace) -> str:
         parts += ["--moments", args.moments]
     if args.verification is not None:
         parts += ["--verification", str(args.verification)]
+    if args.verify_examples != 10:
+        parts += ["--verify-examples", str(args.verify_examples)]
     parts += param_flags(args)
     return " ".join(shlex.quote(p) for p in parts)

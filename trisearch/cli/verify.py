@@ -167,8 +167,15 @@ def _on_map(args: argparse.Namespace) -> int:
     from trisearch.verify.output import prepare
 
     prepare(args.out, force=args.force)  # before any work
-    space = MapSpace.of(map_from_args(args), params_from_args(args),
-                        max_vertices=args.max_vertices)
+    from trisearch.maps.model import snap_starts, snap_text
+
+    params = params_from_args(args)
+    given = map_from_args(args)
+    search_map, dists = snap_starts(given, params.a)  # the map's starts, as --start's
+    snap_note = snap_text(given, search_map, dists)
+    if snap_note and not args.quiet:
+        print(f"trisearch verify: {snap_note}", file=sys.stderr)
+    space = MapSpace.of(search_map, params, max_vertices=args.max_vertices)
     if args.component is not None:
         from trisearch.accessibility import pick_component
 
@@ -198,8 +205,13 @@ def _on_map(args: argparse.Namespace) -> int:
     if tty and not args.quiet:
         print("\r\033[K", end="", file=sys.stderr)
     if args.json:
-        print(json.dumps(found.to_dict(), indent=2))
+        doc = found.to_dict()
+        if snap_note:
+            doc["starts_snapped"] = snap_note
+        print(json.dumps(doc, indent=2))
     else:
+        if snap_note:
+            print(snap_note)
         print(format_verification(found, strict=args.strict))
     return found.exit_status(strict=args.strict)
 

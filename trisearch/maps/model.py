@@ -20,7 +20,7 @@ from shapely.validation import explain_validity
 from trisearch.errors import MapError
 from trisearch.grid import TriGrid
 
-__all__ = ["Point2", "SearchMap", "check_polygon"]
+__all__ = ["Point2", "SearchMap", "check_polygon", "snap_starts", "snap_text"]
 
 Point2 = tuple[float, float]
 
@@ -159,3 +159,38 @@ class SearchMap:
 def points_tuple(points: Sequence[Sequence[float]]) -> tuple[Point2, ...]:
     """Normalise a sequence of points to a tuple of float pairs."""
     return tuple((float(p[0]), float(p[1])) for p in points)
+
+
+def snap_starts(search_map: SearchMap, a: float) -> tuple[SearchMap, tuple[float, ...]]:
+    """The map with each start moved to the nearest vertex of its grid of side ``a`` (what
+    ``--start X,Y`` does), and how far each moved (m).  The grid is the one the starts would
+    have used: a map without a grid origin keeps the first start's, so it does not move.
+    Starts already on a vertex (within 1e-6 a) are kept exactly."""
+    if not search_map.starts:
+        return search_map, ()
+    grid = search_map.grid(a)
+    moved, dists = [], []
+    for x, y in search_map.starts:
+        if grid.vertex_at(x, y) is not None:
+            moved.append((x, y))
+            dists.append(0.0)
+            continue
+        u, v = grid.point(grid.nearest_vertex(x, y))
+        moved.append((u, v))
+        dists.append(math.hypot(u - x, v - y))
+    if not any(dists):
+        return search_map, tuple(dists)
+    # the first start is on its own grid unless the map sets the origin: the grid stays put
+    return search_map.with_(starts=tuple(moved)), tuple(dists)
+
+
+def snap_text(before: SearchMap, after: SearchMap, dists: Sequence[float]) -> str:
+    """One line naming each start that moved, where to and how far ("" when none moved)."""
+    parts = [f"start {k} {_fmt(*p)} -> {_fmt(*q)} ({d:.3g} m)"
+             for k, (p, q, d) in enumerate(zip(before.starts, after.starts, dists, strict=True))
+             if d > 0]
+    if not parts:
+        return ""
+    return (f"{before.source or before.name}: {len(parts)} start(s) snapped to the nearest grid "
+            f"vertex, as --start does: " + "; ".join(parts[:6])
+            + (f"; and {len(parts) - 6} more" if len(parts) > 6 else ""))

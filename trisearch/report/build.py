@@ -67,6 +67,9 @@ class ReportOptions:
     markov_max_seconds: float = 3.0
     max_vertices: int = DEFAULT_MAX_VERTICES
     max_loops: int | None = None
+    verify_examples: int = 10  # a bounded `verify MAP` when no verification record is given
+    verify_robots: tuple[int, int] | None = None  # default: 1 .. max(robots), at most 4
+    verify_seed: int = 0
     progress: bool = True
     command: str = ""
     map_args: Sequence[str] = ()
@@ -96,6 +99,10 @@ class ReportOptions:
             raise InputError(f"--max-vertices must be >= 1, got {self.max_vertices}")
         if self.max_loops is not None and self.max_loops < 1:
             raise InputError(f"--max-loops must be >= 1, got {self.max_loops}")
+        if isinstance(self.verify_examples, bool) or self.verify_examples < 0:
+            raise InputError(f"--verify-examples must be >= 0, got {self.verify_examples}")
+        if self.verify_seed < 0:
+            raise InputError(f"--verify-seed must be >= 0, got {self.verify_seed}")
 
 
 # -- helpers -----------------------------------------------------------------------------------
@@ -199,6 +206,11 @@ def build_report(search_map: SearchMap, params: Params, out: str | Path,
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent
                                 if str(out.parent) else "."))
     try:
+        if verification is None and opts.verify_examples and acc.V_a:
+            # the map's starts when the runs can use them, else drawn admissible ones
+            verification = _verify_map(tmp, out, search_map, params, opts,
+                                       starts="auto" if world is not None else "random")
+            verification_path = out / VERIFY_JSON
         summary = _build(tmp, search_map, params, opts, acc, results, world, world_error,
                          verification, verification_path, spec_items, spec_dir, out, t_start)
         _publish_modes(tmp)
@@ -206,6 +218,48 @@ def build_report(search_map: SearchMap, params: Params, out: str | Path,
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return summary
+
+
+#: Where the report keeps its own `verify MAP --json` document (counterexamples beside it).
+VERIFY_DIR = "verify"
+VERIFY_JSON = f"{VERIFY_DIR}/verify.json"
+
+
+def _verify_map(tmp: Path, out: Path, search_map: SearchMap, params: Params,
+                opts: ReportOptions, *, starts: str = "auto") -> dict[str, Any]:
+    """A bounded ``verify MAP`` of this map (``opts.verify_examples`` examples, both
+    situations, the report's algorithms and robot counts up to 4), written to
+    ``verify/verify.json`` with any counterexample under ``verify/counterexamples/``; returns
+    its record (:func:`~trisearch.report.correctness.record_from_verify`)."""
+    from trisearch.strategies import MapSpace
+    from trisearch.verify.onmap import _verify_into
+
+    lo, hi = opts.verify_robots or (1, min(4, max(opts.robots)))
+    if opts.progress:
+        print(f"report: verify MAP, {opts.verify_examples} example(s) ...", file=sys.stderr)
+    t0 = time.perf_counter()
+    space = MapSpace.of(search_map, params, max_vertices=opts.max_vertices)
+    target = tmp / VERIFY_DIR
+    target.mkdir()
+    found = _verify_into(target, out / VERIFY_DIR, space, robots=(lo, hi),
+                         algorithms=opts.algorithms, situations=(1, 2),
+                         starts=starts, targets="auto", examples=opts.verify_examples,
+                         seed=opts.verify_seed, engine="reference", progress=None,
+                         write_worst=False, faults=None, drawn_failure=None,
+                         max_loops=opts.max_loops)
+    seconds = time.perf_counter() - t0
+    doc = found.to_dict()
+    command = " ".join(["trisearch verify", *opts.map_args, *opts.param_args, "--robots",
+                        f"{lo}-{hi}", "--algorithms", ",".join(opts.algorithms),
+                        "--examples", str(opts.verify_examples), "--seed",
+                        str(opts.verify_seed), "--starts", starts]
+                       + (["--max-loops", str(opts.max_loops)] if opts.max_loops else []))
+    doc.update(command=command, code_version=trisearch.__version__,
+               started=_dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"))
+    (target / "verify.json").write_text(json.dumps(doc, indent=1, allow_nan=False) + "\n",
+                                        encoding="utf-8")
+    return correctness.record_from_verify(doc, source=str(out / VERIFY_JSON),
+                                          command=command, seconds=round(seconds, 3))
 
 
 def _build(tmp: Path, search_map: SearchMap, params: Params, opts: ReportOptions, acc: Any,

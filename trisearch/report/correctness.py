@@ -21,11 +21,64 @@ from typing import Any
 from trisearch.algorithm.loop import STOP_REASONS
 from trisearch.errors import InputError
 from trisearch.io import bounded, loads_json, loads_toml, read_text, shown_path
+from trisearch.verdict import clip
 
-__all__ = ["bootstrap_mean_ci", "exact_results", "load_spec", "load_verification",
-           "run_statistics", "trace_items", "wilson"]
+__all__ = ["PROPERTY_SPEC", "bootstrap_mean_ci", "exact_results", "load_spec",
+           "load_verification", "outcome_ok", "record_from_verify", "run_statistics",
+           "trace_items", "wilson"]
 
-_OUTCOMES = ("passed", "failed", "skipped", "error")
+#: Test outcomes of the suites' record, and the verdicts of ``verify MAP`` (trisearch.verdict).
+_OUTCOMES = ("passed", "failed", "skipped", "error", "holds", "fails", "not promised",
+             "inconclusive")
+
+#: The spec items each property of ``verify MAP`` bears on.
+PROPERTY_SPEC = {"completeness": ["Theorem 3.1", "verify MAP (ours)", "verdicts (ours)"],
+                 "collision-free-discrete": ["§3.1 step 4", "verify MAP (ours)",
+                                             "verdicts (ours)"],
+                 "collision-free-continuous": ["§3.3", "M.1", "verify MAP (ours)",
+                                               "verdicts (ours)"],
+                 "absorption": ["Theorem 3.1", "verify MAP (ours)", "verdicts (ours)"]}
+
+
+def outcome_ok(outcome: str) -> bool | None:
+    """How an outcome or verdict is coloured: True good (passed, holds), None neither
+    (skipped, not promised, inconclusive, not run), False bad (failed, error, fails)."""
+    if outcome in ("passed", "holds"):
+        return True
+    if outcome in ("failed", "error", "fails"):
+        return False
+    return None
+
+
+def record_from_verify(doc: dict[str, Any], *, source: str, command: str = "",
+                       seconds: float | None = None) -> dict[str, Any]:
+    """The verification record (the suites' format, one "test" per property) of a
+    ``trisearch verify MAP --json`` document: each property's verdict is its outcome."""
+    tests = []
+    for n, p in enumerate(doc.get("properties", [])):
+        if not isinstance(p, dict) or not isinstance(p.get("property"), str) or \
+                p.get("verdict") not in _OUTCOMES:
+            raise InputError(f"{source}: properties[{n}] needs 'property' and a 'verdict' "
+                             f"among holds, fails, not promised, inconclusive")
+        ce = p.get("counterexample")
+        counts = p.get("verdict_counts") or {}
+        reason = str(p.get("reason") or "")
+        tests.append({
+            "nodeid": f"verify MAP: {p['property']}" + (f" ({clip(reason, 240)})" if reason
+                                                         else ""),
+            "property": p["property"],
+            "outcome": p["verdict"], "spec": PROPERTY_SPEC.get(p["property"], []),
+            "duration_s": 0.0, "examples": int(p.get("examples") or 0),
+            "failed_examples": sum(int(v) for k, v in counts.items()
+                                   if k != "holds" and isinstance(v, int)),
+            "counterexamples": [ce] if isinstance(ce, str) else [],
+            "message": reason})
+    return {"profile": f"verify MAP ({doc.get('examples', '?')} examples)",
+            "started": doc.get("started", "?"), "duration_s": seconds,
+            "code_version": doc.get("code_version", "?"),
+            "command": command or doc.get("command") or "trisearch verify MAP --json",
+            "exit_status": doc.get("exit_status"), "verdict": doc.get("verdict"),
+            "tests": tests, "verify_map": doc}
 _REASON_KEYS = {text: key for key, text in STOP_REASONS.items()}
 
 
@@ -33,9 +86,13 @@ def load_verification(path: Path) -> dict[str, Any]:
     """The verification record at ``path``, checked for the fields the report uses."""
     data = loads_json(read_text(path, what="verification record"),
                       source=f"--verification {shown_path(path)}")
+    if isinstance(data, dict) and isinstance(data.get("properties"), list) and \
+            "verdict" in data and "tests" not in data:  # the output of verify MAP --json
+        data = record_from_verify(data, source=f"--verification {shown_path(path)}")
     if not isinstance(data, dict) or not isinstance(data.get("tests"), list):
         raise InputError(f"--verification {path}: expected an object with a 'tests' list "
-                         f"(the output of `trisearch verify --json-out FILE`)")
+                         f"(the record of `trisearch verify --record FILE`) or the output of "
+                         f"`trisearch verify MAP --json`")
     for n, t in enumerate(data["tests"]):
         if not isinstance(t, dict) or not isinstance(t.get("nodeid"), str):
             raise InputError(f"--verification {path}: tests[{n}] has no 'nodeid'")
@@ -86,10 +143,13 @@ def trace_items(items: Sequence[dict[str, Any]],
         ran = [o for _, o in checks if o is not None]
         if not ran:
             verdict = "not in the record"
-        elif any(o in ("failed", "error") for o in ran):
+        elif any(outcome_ok(o) is False for o in ran):
             verdict = "FAILED"
-        elif all(o == "passed" for o in ran):
+        elif all(outcome_ok(o) for o in ran):
             verdict = "passed"
+        elif any(o in ("not promised", "inconclusive") for o in ran):
+            verdict = "; ".join(sorted({o for o in ran if o in ("not promised",
+                                                                "inconclusive")}))
         else:
             verdict = "partly skipped"
         rows.append({

@@ -230,7 +230,8 @@ def properties_figure(verification: Mapping[str, Any], path: Path) -> None:
     """Examples tried per property test, coloured by outcome."""
     tests = verification["tests"]
     colours = {"passed": "#2ca02c", "failed": "#d62728", "error": "#d62728",
-               "skipped": "#bbbbbb"}
+               "skipped": "#bbbbbb", "holds": "#2ca02c", "fails": "#d62728",
+               "not promised": "#ff7f0e", "inconclusive": "#bbbbbb"}  # trisearch.verdict
     fig, ax = plt.subplots(figsize=(9, 0.9 + 0.32 * max(1, len(tests))))
     names = [t["nodeid"].split("::")[-1][:60] for t in tests]
     vals = [float(t.get("examples") or 0) for t in tests]

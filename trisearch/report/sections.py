@@ -225,10 +225,15 @@ def summary_blocks(ctx: Context) -> list[Any]:
     if verification is None:
         summ.append(Status("No verification record", None))
         summ.append(" (see Correctness). ")
+    elif verification.get("verdict"):  # verify MAP on this map (trisearch.verdict's words)
+        summ += ["Verified on this map: ", Status(str(verification["verdict"]),
+                                                  correctness.outcome_ok(verification["verdict"])),
+                 " (" + "; ".join(f"{t.get('property', t['nodeid'])} {t['outcome']}"
+                                  for t in verification["tests"]) + "; see Correctness). "]
     else:
         tests = verification["tests"]
-        nf = sum(1 for t in tests if t["outcome"] in ("failed", "error"))
-        npass = sum(1 for t in tests if t["outcome"] == "passed")
+        nf = sum(1 for t in tests if correctness.outcome_ok(t["outcome"]) is False)
+        npass = sum(1 for t in tests if correctness.outcome_ok(t["outcome"]))
         summ += ["Property tests: ", Status(f"{npass} passed", None if npass < len(tests)
                                             else True), ", ",
                  Status(f"{nf} failed", nf == 0),
@@ -365,9 +370,7 @@ def property_blocks(ctx: Context) -> list[Any]:
                                           out, counterexample_dirs, expected=expected)
             rows.append([Code(t["nodeid"]), ", ".join(t.get("spec") or []),
                          Status("passed: its failures are expected (the suite-can-fail "
-                                "check)" if expected else o,
-                                True if o == "passed" else None if o == "skipped"
-                                else False),
+                                "check)" if expected else o, correctness.outcome_ok(o)),
                          _fmt(t.get("examples")), _fmt(t.get("failed_examples")),
                          _fmt(t.get("duration_s"), 3), links or ""])
         blocks.append(Table(["test", "spec", "outcome", "examples", "failed examples",
@@ -509,9 +512,7 @@ def spec_blocks(ctx: Context) -> list[Any]:
                 if tests_cell:
                     tests_cell.append("; ")
                 tests_cell += [Code(name), " ", Status(o or "not run here",
-                                                       True if o == "passed" else
-                                                       False if o in ("failed", "error")
-                                                       else None)]
+                                                       correctness.outcome_ok(o or ""))]
             status = Status(t["status"], t["status"] == "complete") if t["status"] in (
                 "complete", "pending") else Status(str(t["status"]), None)
             pend = f" (issue {t['pending_issue']})" if t["pending_issue"] else ""
