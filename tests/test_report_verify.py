@@ -96,13 +96,14 @@ def test_report_from_a_non_editable_install_shows_verdicts_and_spec(tmp_path) ->
     env = {**os.environ, "PYTHONPATH": str(site)}
     work = tmp_path / "elsewhere"
     work.mkdir()
-    code = ("import sys, trisearch; assert trisearch.__file__.startswith(%r), trisearch.__file__;"
-            "from trisearch.cli.main import main; sys.exit(main(sys.argv[1:]))" % str(site))
+    code = (f"import sys, trisearch; assert trisearch.__file__.startswith({str(site)!r}), "
+            f"trisearch.__file__; from trisearch.cli.main import main; "
+            f"sys.exit(main(sys.argv[1:]))")
     run = subprocess.run([sys.executable, "-c", code, "report",
                           str(ROOT / "examples" / "small_warehouse.yaml"), "--out", "rep",
                           "--quiet"], cwd=work, env=env, capture_output=True, text=True,
                          timeout=900)
     assert run.returncode == 0, run.stderr
-    md = (work / "rep" / "report.md").read_text()
+    md = (work / "rep" / "report.md").read_text().replace("\\_", "_")  # Markdown escapes
     assert "Verified on this map" in md and "No spec/ directory found" not in md
     assert f"items from {prefix / 'share' / 'trisearch' / 'spec'}" in md
