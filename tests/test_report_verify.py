@@ -90,8 +90,9 @@ def test_report_from_a_non_editable_install_shows_verdicts_and_spec(tmp_path) ->
                    check=True, capture_output=True, timeout=600)
     wheel = next((tmp_path / "whl").glob("*.whl"))
     prefix = tmp_path / "pfx"
-    subprocess.run([*pip, "install", "-q", "--no-deps", "--prefix", str(prefix), str(wheel)],
-                   check=True, capture_output=True, timeout=600)
+    # --ignore-installed: without it pip uninstalls this session's own (editable) trisearch
+    subprocess.run([*pip, "install", "-q", "--no-deps", "--ignore-installed", "--prefix",
+                    str(prefix), str(wheel)], check=True, capture_output=True, timeout=600)
     site = next(prefix.glob("lib/python*/site-packages"))
     env = {**os.environ, "PYTHONPATH": str(site)}
     work = tmp_path / "elsewhere"

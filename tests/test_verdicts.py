@@ -140,6 +140,20 @@ def test_a_cap_below_the_bound_is_inconclusive_never_a_failure(tmp_path, capsys)
     assert props["collision-free-discrete"]["verdict"] == "holds"
 
 
+def test_extend_cap_raises_the_cap_itself_and_then_the_search_holds(tmp_path, capsys) -> None:
+    """--extend-cap K: a cut run is run again with 10x the cap (up to K times) before it is
+    judged; on the corridor, 1500 -> 15000 -> 150000 loops is enough: every property holds."""
+    args = ["verify", str(corridor(tmp_path, 200)), "--robots", "1", "--algorithms", "s1",
+            "--situation", "2", "--starts", "map", "--examples", "2", "--max-loops", "1500",
+            "--extend-cap", "2", "--quiet", "--json", "--out", str(tmp_path / "out")]
+    assert main(args) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["verdict"] == "holds" and doc["cap_raised_in"] >= 1
+    assert doc["loop_cap"] in (15000, 150000)
+    bad = [a if a != "2" or args[k - 1] != "--extend-cap" else "7" for k, a in enumerate(args)]
+    assert main(bad) == 2 and "--extend-cap must be in 0..6" in capsys.readouterr().err
+
+
 def test_a_run_that_reaches_the_bound_without_ending_still_fails() -> None:
     """The cut is only a cut below the bound: a run capped at (or past) the theorem's bound
     that has not absorbed is a real failure of absorption."""

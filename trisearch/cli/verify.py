@@ -102,6 +102,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     g.add_argument("--max-loops", type=int, default=None, metavar="N",
                    help="loop cap of every example (default 100 |V_a|, at least 1000); a run "
                    "cut by it below the theorem's bound is inconclusive, never a failure")
+    g.add_argument("--extend-cap", type=int, default=0, metavar="K",
+                   help="a run cut by the loop cap below the theorem's bound is run again with "
+                   "10x the cap (at most the bound), up to K times, before it is judged "
+                   "(default 0: it is inconclusive)")
     g.add_argument("--component", type=int, default=None, metavar="N",
                    help="on a map without starts, search accessible component N (1 = the "
                    "largest, the default; the report lists them)")
@@ -163,6 +167,9 @@ def _on_map(args: argparse.Namespace) -> int:
         raise InputError(f"--seed must be >= 0, got {args.seed}")
     if args.max_loops is not None and args.max_loops < 1:
         raise InputError(f"--max-loops must be >= 1, got {args.max_loops}")
+    if not 0 <= args.extend_cap <= 6:
+        raise InputError(f"--extend-cap must be in 0..6 (each step is 10x the loops), got "
+                         f"{args.extend_cap}")
     faults = faults_from_args(args)
     from trisearch.verify.output import prepare
 
@@ -199,7 +206,8 @@ def _on_map(args: argparse.Namespace) -> int:
                            starts=args.starts, targets=args.targets, examples=args.examples,
                            seed=args.seed, out=args.out, engine=args.engine,
                            progress=progress, faults=faults, drawn_failure=args.fail_drawn,
-                           max_loops=args.max_loops, force=args.force)
+                           max_loops=args.max_loops, force=args.force,
+                           extend_cap=args.extend_cap)
     except InvalidArgument as exc:
         raise InputError(str(exc)) from None
     if tty and not args.quiet:
@@ -264,7 +272,9 @@ def format_verification(found: MapVerification, *, strict: bool = False) -> str:
     for p in found.properties.values():
         lines += _property_lines(p)
     lines.append(f"loop cap {found.max_loops_cap} (--max-loops); the theorem's bound on loops "
-                 f"to absorption {found.bound}")
+                 f"to absorption {found.bound}"
+                 + (f"; the cap was raised (--extend-cap) in {found.raised} example(s)"
+                    if found.raised else ""))
     for w in found.worst.values():
         unit = " m" if w.metric == "separation" else " loops"
         lines.append(f"  worst {w.label}: {w.value:g}{unit} ({w.case.describe()})")

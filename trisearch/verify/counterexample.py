@@ -84,8 +84,9 @@ def write_counterexample(root: str | Path, prop: str, search_map: SearchMap, par
         run = {"property": prop, "algorithm": algorithm, "robots": result.robots,
                "situation": result.situation, "seed": seed, "failures": failures,
                "loops": result.loops, "terminated": result.terminated}
+        run["max_loops"] = result.max_loops  # the cap it ran with (replay uses the same)
         if faults.active:
-            run.update(faults=faults.to_dict(), max_loops=result.max_loops)
+            run.update(faults=faults.to_dict())
         (tmp / "run.json").write_text(json.dumps(run, indent=1))
         write_trace(result, tmp / "trace.jsonl")
         _picture(search_map, result, failures, tmp / "picture.png")

@@ -112,6 +112,7 @@ class MapVerification:
     faults: str = ""  # the fault model of every example (Faults.describe), "" without faults
     components: list[dict[str, Any]] = field(default_factory=list)  # accessible components
     components_note: str = ""  # which component is searched and what is dropped ("" if one)
+    raised: int = 0  # examples whose loop cap was raised (extend_cap) before they were judged
 
     @property
     def verdict(self) -> Verdict:
@@ -138,6 +139,7 @@ class MapVerification:
                        "replay": f"trisearch replay {w.directory}" if w.directory else None}
                       for w in self.worst.values()],
             "absorption_bound": self.bound, "loop_cap": self.max_loops_cap,
+            **({"cap_raised_in": self.raised} if self.raised else {}),
             "faults": self.faults or None,
             **({"components": self.components, "components_note": self.components_note}
                if self.components else {}),
@@ -220,11 +222,29 @@ class _Search:
         self.written: Path | None = None
         self.bound = 0
         self.cap = 0
+        self.extend = 0  # how many times a cut run may be re-run with a 10x cap
+        self.raised = 0  # examples whose cap was raised
+
+    def _run(self, case: Case, space: Any) -> tuple[Case, RunResult]:
+        """Run ``case``; while it is cut by its cap below the bound (and ``extend`` allows),
+        run it again with the next cap (:attr:`trisearch.verdict.Cut.suggested_cap`)."""
+        from dataclasses import replace
+
+        from trisearch.verify.judge import cut_of
+
+        world = space.world(case.search_map)
+        result = run_case(case, engine=self.engine, world=world)
+        tries, raised = self.extend, False
+        while tries > 0 and (cut := cut_of(result)) is not None:
+            case, tries, raised = replace(case, max_loops=cut.suggested_cap), tries - 1, True
+            result = run_case(case, engine=self.engine, world=world)
+        self.raised += raised
+        return case, result
 
     def example(self, case: Case, space: Any) -> None:
         from hypothesis import target
 
-        result = run_case(case, engine=self.engine, world=space.world(case.search_map))
+        case, result = self._run(case, space)
         self.examples += 1
         self.bound = max(self.bound, absorption_bound(result))
         self.cap = max(self.cap, result.max_loops)
@@ -280,7 +300,8 @@ def verify_map(space: Any, *, robots: tuple[int, int] = (1, 4),
                progress: Callable[[str], None] | None = None,
                write_worst: bool = True, faults: Faults | None = None,
                drawn_failure: str | None = None,
-               max_loops: int | None = None, force: bool = False) -> MapVerification:
+               max_loops: int | None = None, force: bool = False,
+               extend_cap: int = 0) -> MapVerification:
     """Verify the properties on ``space`` (a :class:`~trisearch.strategies.MapSpace`).
 
     Examples are drawn by :func:`~trisearch.strategies.runs_on`; the search is reproducible
@@ -301,7 +322,8 @@ def verify_map(space: Any, *, robots: tuple[int, int] = (1, 4),
                              situations=situations, starts=starts, targets=targets,
                              examples=examples, seed=seed, engine=engine, progress=progress,
                              write_worst=write_worst, faults=faults,
-                             drawn_failure=drawn_failure, max_loops=max_loops)
+                             drawn_failure=drawn_failure, max_loops=max_loops,
+                             extend_cap=extend_cap)
         publish(tmp, out, force=force)
     return found
 
@@ -311,7 +333,7 @@ def _verify_into(tmp: Path, out: Path, space: Any, *, robots: tuple[int, int],
                  targets: str, examples: int, seed: int, engine: str | None,
                  progress: Callable[[str], None] | None, write_worst: bool,
                  faults: Faults | None, drawn_failure: str | None,
-                 max_loops: int | None) -> MapVerification:
+                 max_loops: int | None, extend_cap: int = 0) -> MapVerification:
     """:func:`verify_map`, writing into the build directory ``tmp`` the files that will be
     read from ``out`` (the paths it returns are under ``out``)."""
     from hypothesis import HealthCheck, Phase, given, settings
@@ -324,6 +346,7 @@ def _verify_into(tmp: Path, out: Path, space: Any, *, robots: tuple[int, int],
 
     promises = Promises(space.search_map, space.params, space.acc)
     search = _Search(tmp, engine, progress or (lambda s: None), promises, shown_root=out)
+    search.extend = extend_cap
     strategy = runs_on(space, robots=robots, algorithms=algorithms, situations=situations,
                        starts=starts, targets=targets, faults=faults,
                        drawn_failure=drawn_failure, max_loops=max_loops)
@@ -359,7 +382,8 @@ def _verify_into(tmp: Path, out: Path, space: Any, *, robots: tuple[int, int],
     return MapVerification(space.search_map.name, search.examples, props, worst, search.bound,
                            search.cap, _fault_text(faults, drawn_failure),
                            [c.to_json() for c in comps] if len(comps) > 1 else [],
-                           components_text(space.acc, has_starts=bool(space.search_map.starts)))
+                           components_text(space.acc, has_starts=bool(space.search_map.starts)),
+                           search.raised)
 
 
 def _fault_text(faults: Faults | None, drawn: str | None) -> str:
