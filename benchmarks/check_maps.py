@@ -1,4 +1,5 @@
-"""Benchmark: load and check ROS maps of buildings; prints seconds per phase.
+"""Benchmark: load and check ROS maps of buildings; prints seconds per phase (wall), the CPU
+seconds of each map and the peak RSS.
 
     python benchmarks/check_maps.py            # tb3-sandbox and two synthetic floor plans
     python benchmarks/check_maps.py MAP.yaml   # your own maps
@@ -79,8 +80,18 @@ def write_map(img: np.ndarray, folder: Path, name: str) -> Path:
     return folder / f"{name}.yaml"
 
 
+def _peak_rss_mb() -> float:
+    """Peak resident set size of this process so far (MB; Linux reports KiB)."""
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
 def bench(label: str, load: object, params: Params | None = None) -> None:
+    """One map: wall seconds per phase, the CPU seconds of the whole (issue 20 sets its goals
+    in CPU time, the machine being shared), |V_a|, obstacles, the violated checks, peak RSS."""
     params = params or Params()
+    c0 = time.process_time()
     t0 = time.perf_counter()
     m = load()  # type: ignore[operator]
     t1 = time.perf_counter()
@@ -88,10 +99,12 @@ def bench(label: str, load: object, params: Params | None = None) -> None:
     t2 = time.perf_counter()
     results = check_all(m, params, acc=acc)
     t3 = time.perf_counter()
+    cpu = time.process_time() - c0
     failed = [r.id for r in results if not r.holds]
     print(f"{label:28} load {t1 - t0:6.2f} s  accessibility {t2 - t1:6.2f} s  "
-          f"check {t3 - t2:6.2f} s  total {t3 - t0:6.2f} s  |V_a| {len(acc.V_a):6}  "
-          f"obstacles {len(m.obstacles):5}  violated {','.join(failed) or '-'}")
+          f"check {t3 - t2:6.2f} s  total {t3 - t0:6.2f} s wall, {cpu:6.2f} s CPU  "
+          f"|V_a| {len(acc.V_a):6}  obstacles {len(m.obstacles):5}  "
+          f"violated {','.join(failed) or '-'}  peak RSS {_peak_rss_mb():.0f} MB")
 
 
 def main(argv: list[str]) -> int:

@@ -122,3 +122,30 @@ def test_check_says_where_the_grid_origin_comes_from(two_parts, capsys) -> None:
     assert "grid origin (1, 1), the first start's" in out and "other starts move" in out
     main(["check", str(ROOT / "examples" / "two_rooms.geojson"), "--suggest"])
     assert "grid origin (1, 1), set by the map" in capsys.readouterr().out
+
+
+def test_the_maps_own_starts_are_snapped_like_start_flags(tmp_path, capsys) -> None:
+    """A start of the map's own that is off its grid vertex is moved to the nearest one by
+    check, verify and report, as --start X,Y is, and the move is said with its distance."""
+    from trisearch.maps.model import snap_starts
+
+    doc = json.loads((ROOT / "examples" / "two_rooms.geojson").read_text())
+    for f in doc["features"]:
+        if f["properties"].get("role") == "start":
+            f["geometry"]["coordinates"] = [[1.0, 1.0], [2.2, 1.1]]
+    path = tmp_path / "offgrid.geojson"
+    path.write_text(json.dumps(doc))
+    m = load_map(path)
+    snapped, dists = snap_starts(m, 1.0)
+    assert snapped.starts == ((1.0, 1.0), (2.0, 1.0)) and dists[0] == 0
+    assert dists[1] == pytest.approx((0.2 ** 2 + 0.1 ** 2) ** 0.5)
+    flag, _ = snap_starts(m.with_(starts=((1.0, 1.0), (2.0, 1.0))), 1.0)
+    assert flag.starts == snapped.starts  # what --start 2.2,1.1 gives
+    said = "start 1 (2.2, 1.1) -> (2, 1) (0.224 m)"
+    main(["check", str(path)])
+    out = capsys.readouterr().out
+    assert said in out and "start 1 at (2.2, 1.1) is not on a grid vertex" not in out
+    code = main(["verify", str(path), "--robots", "2", "--starts", "map", "--examples", "1",
+                 "--algorithms", "s3", "--situation", "2", "--out", str(tmp_path / "v")])
+    captured = capsys.readouterr()
+    assert code in (0, 1) and said in captured.out + captured.err

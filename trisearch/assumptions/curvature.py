@@ -317,11 +317,11 @@ def check_2_8(
         places=[{"radius": r, "at": [x, y], "text": f"radius {fmt_len(r)} m at {fmt_xy(x, y)}"}
                 for r, x, y in places],
         highlights=highlights, extra={"scale": s0, "smallest_visible_turn_deg": seen},
-        to_change="" if ok else _to_change_2_8(fs, params, res),
+        to_change="" if ok else _to_change_2_8(fs, params, res, smallest),
     )
 
 
-def _to_change_2_8(fs: object, params: Params, res: float | None) -> str:
+def _to_change_2_8(fs: object, params: Params, res: float | None, smallest: float) -> str:
     best = max_r_st_2_8(fs, params, res, fails_at_r_st=True)
     if best is None:
         low = res if res is not None else params.r_st / 4
@@ -330,11 +330,20 @@ def _to_change_2_8(fs: object, params: Params, res: float | None) -> str:
                 "r_st) or rely on the coverage certificate, which says whether they matter")
     from trisearch.assumptions.domain import advise
 
+    at = params.replace(r_st=best)
+    seen = _measure(fs, at, res)[0]
+    floor = _threshold(at, res, curvature_scale(at, res))
+    scale = (f"; the radius is read at a scale that shrinks with r_st: the measured "
+             f"{fmt_len(smallest)} m is at r_st = {fmt_len(params.r_st)} m, "
+             f"at r_st = {fmt_len(best)} m the tightest convex curve reads "
+             f"{fmt_len(seen)} m, which holds there (>= {fmt_len(floor)} m with the "
+             f"tolerance)" if math.isfinite(seen) else "")
     then = best - params.r_safe
     if then <= 0:
-        return (f"2.8 needs r_st <= {fmt_len(best)} m (bisection), but 2.6 needs r_st >= a + "
+        return (f"2.8 needs r_st <= {fmt_len(best)} m (bisection{scale}), but 2.6 needs "
+                f"r_st >= a + "
                 f"r_safe > r_safe = {fmt_len(params.r_safe)} m: no a meets both (short by "
                 f"more than {fmt_len(-then)} m); round the corners, or judge by the coverage "
                 f"certificate")
-    return (f"2.8 needs r_st <= {fmt_len(best)} m (bisection; then 2.6 needs "
+    return (f"2.8 needs r_st <= {fmt_len(best)} m (bisection{scale}; then 2.6 needs "
             f"{advise('a', '<=', then, params)}, as a <= r_st - r_safe)")
