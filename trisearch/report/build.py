@@ -232,7 +232,7 @@ def _verify_map(tmp: Path, out: Path, search_map: SearchMap, params: Params,
     ``verify/verify.json`` with any counterexample under ``verify/counterexamples/``; returns
     its record (:func:`~trisearch.report.correctness.record_from_verify`)."""
     from trisearch.strategies import MapSpace
-    from trisearch.verify.onmap import _verify_into
+    from trisearch.verify.onmap import verify_into
 
     lo, hi = opts.verify_robots or (1, min(4, max(opts.robots)))
     if opts.progress:
@@ -241,7 +241,7 @@ def _verify_map(tmp: Path, out: Path, search_map: SearchMap, params: Params,
     space = MapSpace.of(search_map, params, max_vertices=opts.max_vertices)
     target = tmp / VERIFY_DIR
     target.mkdir()
-    found = _verify_into(target, out / VERIFY_DIR, space, robots=(lo, hi),
+    found = verify_into(target, out / VERIFY_DIR, space, robots=(lo, hi),
                          algorithms=opts.algorithms, situations=(1, 2),
                          starts=starts, targets="auto", examples=opts.verify_examples,
                          seed=opts.verify_seed, engine="reference", progress=None,

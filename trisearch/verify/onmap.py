@@ -28,7 +28,7 @@ from trisearch.verify.checks import CHECKS, absorption_bound
 from trisearch.verify.judge import Promises, judge_run
 
 __all__ = ["PROPERTIES", "CaseJudge", "MapVerification", "PropertyResult", "WorstCase",
-           "check_case", "judge_case", "verify_map"]
+           "check_case", "judge_case", "verify_into", "verify_map"]
 
 #: The properties checked on every example (keys of :data:`trisearch.verify.checks.CHECKS`).
 PROPERTIES = ("completeness", "collision-free-discrete", "collision-free-continuous",
@@ -318,7 +318,7 @@ def verify_map(space: Any, *, robots: tuple[int, int] = (1, 4),
     out = Path(out)
     prepare(out, force=force)
     with build_dir(out) as tmp:
-        found = _verify_into(tmp, out, space, robots=robots, algorithms=algorithms,
+        found = verify_into(tmp, out, space, robots=robots, algorithms=algorithms,
                              situations=situations, starts=starts, targets=targets,
                              examples=examples, seed=seed, engine=engine, progress=progress,
                              write_worst=write_worst, faults=faults,
@@ -328,14 +328,15 @@ def verify_map(space: Any, *, robots: tuple[int, int] = (1, 4),
     return found
 
 
-def _verify_into(tmp: Path, out: Path, space: Any, *, robots: tuple[int, int],
+def verify_into(tmp: Path, out: Path, space: Any, *, robots: tuple[int, int],
                  algorithms: tuple[str, ...], situations: tuple[int, ...], starts: str,
                  targets: str, examples: int, seed: int, engine: str | None,
                  progress: Callable[[str], None] | None, write_worst: bool,
                  faults: Faults | None, drawn_failure: str | None,
                  max_loops: int | None, extend_cap: int = 0) -> MapVerification:
     """:func:`verify_map`, writing into the build directory ``tmp`` the files that will be
-    read from ``out`` (the paths it returns are under ``out``)."""
+    read from ``out`` (the paths it returns are under ``out``); no ledger, no checks of
+    ``out``: for a caller that installs ``tmp`` itself (``report`` does)."""
     from hypothesis import HealthCheck, Phase, given, settings
     from hypothesis import seed as hseed
 
