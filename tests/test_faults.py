@@ -213,7 +213,9 @@ def test_verify_with_vanishing_robots_holds_on_the_corridor(tmp_path: Path,
                  "--quiet"])
     out = capsys.readouterr().out
     assert code == 0, out
-    assert out.count("holds") == 4 and "vanishes at a drawn loop" in out
+    held = [line for line in out.splitlines() if line.split()[:1] == ["holds"]]
+    assert len(held) == 4 and "vanishes at a drawn loop" in out  # one line per property
+    assert "verdict: holds (exit 0)" in out
 
 
 def test_pictures_show_a_failed_robot_as_failed(fig1: World) -> None:
