@@ -145,6 +145,9 @@ def test_the_maps_own_starts_are_snapped_like_start_flags(tmp_path, capsys) -> N
     main(["check", str(path)])
     out = capsys.readouterr().out
     assert said in out and "start 1 at (2.2, 1.1) is not on a grid vertex" not in out
+    main(["check", str(path), "--json"])
+    r22 = next(r for r in json.loads(capsys.readouterr().out) if r["id"] == "2.2")
+    assert [(m["start"], m["to"]) for m in r22["starts_snapped"]] == [(1, [2.0, 1.0])]
     code = main(["verify", str(path), "--robots", "2", "--starts", "map", "--examples", "1",
                  "--algorithms", "s3", "--situation", "2", "--out", str(tmp_path / "v")])
     captured = capsys.readouterr()

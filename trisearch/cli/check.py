@@ -136,6 +136,9 @@ def run(args: argparse.Namespace) -> int:
 
     snapped, dists = snap_starts(search_map, params.a)  # the map's starts, as --start's
     snap_note = snap_text(search_map, snapped, dists)
+    moves = [{"start": k, "from": list(p), "to": list(q), "distance_m": d}
+             for k, (p, q, d) in enumerate(zip(search_map.starts, snapped.starts, dists,
+                                               strict=True)) if d > 0]
     search_map = snapped
     if args.max_vertices < 1:
         raise InputError(f"--max-vertices must be >= 1, got {args.max_vertices}")
@@ -159,6 +162,9 @@ def run(args: argparse.Namespace) -> int:
                                  f"their component; --component is for maps without starts")
             acc = pick_component(acc, args.component)
         results = check_all(search_map, params, acc=acc, on_check=bar.stage)
+    if moves:  # 2.2 judges the snapped starts: its JSON says where they came from
+        results = [r.with_(extra={**r.extra, "starts_snapped": moves}) if r.id == "2.2" else r
+                   for r in results]
     if args.suggest:
         from trisearch.assumptions.suggest import suggest
 
