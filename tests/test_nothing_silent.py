@@ -152,3 +152,25 @@ def test_the_maps_own_starts_are_snapped_like_start_flags(tmp_path, capsys) -> N
                  "--algorithms", "s3", "--situation", "2", "--out", str(tmp_path / "v")])
     captured = capsys.readouterr()
     assert code in (0, 1) and said in captured.out + captured.err
+
+
+@pytest.mark.parametrize("name", ["paper-fig1", "tb3-sandbox", "corridor", "two_rooms",
+                                  "small_warehouse"])
+def test_starts_verify_draws_pass_the_checkers_2_2(name) -> None:
+    """verify draws starts within D(m) of a corner of A; the corners are the ones Ass. 2.2's
+    checker reads (same reach), so a drawn start set never makes verify blame the map for 2.2
+    (seen on nav2's smoothers_world: 5.707 m from the checker's corner, D = 5.625 m)."""
+    from trisearch.assumptions import check_2_2
+    from trisearch.maps import load_builtin
+    from trisearch.strategies import MapSpace
+
+    m = (load_map(ROOT / "examples" / f"{name}.{'yaml' if 'ware' in name else 'geojson'}")
+         if name in ("two_rooms", "small_warehouse") else load_builtin(name))
+    space = MapSpace.of(m.with_(starts=()))
+    for robots in (1, 2, 4):
+        for group in space.start_groups(robots):
+            far = group[-robots:]  # the farthest the draw can take
+            case_map = space.search_map.with_(starts=tuple(space.acc.grid.point(v)
+                                                          for v in far))
+            res = check_2_2(case_map, space.params)
+            assert res.holds, (robots, res.detail)

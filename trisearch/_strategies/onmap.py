@@ -63,15 +63,20 @@ class MapSpace:
         """V_a in lattice order."""
         return tuple(sorted(self.acc.V_a, key=lambda v: (v[1], v[0])))
 
-    @cached_property
-    def _corner_distances(self) -> tuple[np.ndarray, list[int]]:
-        """Distances (corners x V_a) and, per corner, the vertex indices nearest first."""
+    def _corner_distances(self, limit: float) -> tuple[np.ndarray, list[np.ndarray]]:
+        """Distances (corners x V_a) and, per corner, the vertex indices nearest first; the
+        corners are those Ass. 2.2's checker reads for starts within ``limit`` of a corner
+        (``area_corners(A, limit / 2)``), so that drawn starts pass that check."""
         from trisearch.assumptions.initial import area_corners
 
-        corners = area_corners(self.search_map.area)
-        pts = np.asarray([self.acc.grid.point(v) for v in self.vertices], dtype=float)
-        d = np.hypot(corners[:, None, 0] - pts[None, :, 0], corners[:, None, 1] - pts[None, :, 1])
-        return d, [np.lexsort((np.arange(len(pts)), row)) for row in d]
+        cache = self.__dict__.setdefault("_corner_cache", {})
+        if limit not in cache:
+            corners = area_corners(self.search_map.area, limit / 2.0)
+            pts = np.asarray([self.acc.grid.point(v) for v in self.vertices], dtype=float)
+            d = np.hypot(corners[:, None, 0] - pts[None, :, 0],
+                         corners[:, None, 1] - pts[None, :, 1])
+            cache[limit] = (d, [np.lexsort((np.arange(len(pts)), row)) for row in d])
+        return cache[limit]
 
     def start_groups(self, m: int) -> list[tuple[Vertex, ...]]:
         """For each corner of A (duplicates merged), the accessible vertices within D(m) of
@@ -81,7 +86,7 @@ class MapSpace:
         if m > len(self.vertices):
             return []
         limit = near_corner_distance(m, self.params)
-        d, orders = self._corner_distances
+        d, orders = self._corner_distances(limit)
         groups: list[tuple[Vertex, ...]] = []
         seen: set[frozenset] = set()
         for row, order in zip(d, orders, strict=True):
