@@ -108,3 +108,17 @@ def test_report_from_a_non_editable_install_shows_verdicts_and_spec(tmp_path) ->
     md = (work / "rep" / "report.md").read_text().replace("\\_", "_")  # Markdown escapes
     assert "Verified on this map" in md and "No spec/ directory found" not in md
     assert f"items from {prefix / 'share' / 'trisearch' / 'spec'}" in md
+
+
+@pytest.mark.parametrize("bad,message", [
+    (["--verify-examples", "-1"], "--verify-examples must be >= 0"),
+    (["--verify-robots", "0"], "--verify-robots '0'"),
+    (["--verify-robots", "x"], "--verify-robots 'x'"),
+    (["--verify-seed", "-2"], "--verify-seed must be >= 0"),
+])
+def test_bad_verify_options_of_report_are_one_line_exit_2(bad, message, tmp_path, capsys
+                                                          ) -> None:
+    assert main(["report", str(TWO_ROOMS), "--out", str(tmp_path / "r"), *FAST, *bad]) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and len(err.splitlines()) == 1, err
+    assert not (tmp_path / "r").exists()
