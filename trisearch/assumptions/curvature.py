@@ -202,6 +202,32 @@ def _threshold(params: Params, res: float | None, s0: float) -> float:
     return params.r_st * (1.0 - VECTOR_TOLERANCE)
 
 
+def _convex_lines(fs: object, res: float | None) -> list[np.ndarray]:
+    """The rings of ``fs`` that turn left somewhere, as :func:`_measure` reads them (smoothed
+    on a raster map); they do not depend on r_st, so a bisection computes them once."""
+    rings = [r for r in rings_left_inside(fs) if _turns_left_somewhere(r)]
+    if res is None:
+        return rings
+    return [smooth_ring(r, RASTER_SMOOTHING * float(res)) for r in rings]
+
+
+def _fails(lines: list[np.ndarray], params: Params, res: float | None,
+           first: list[int]) -> bool:
+    """Whether 2.8 fails on ``lines`` (:func:`_convex_lines`): ``bool(_measure(...)[2])``, the
+    same test, stopped at the first ring that fails, trying the rings of ``first`` first (and
+    recording there the one that failed)."""
+    s0 = curvature_scale(params, res)
+    threshold = _threshold(params, res, s0)
+    noise = RASTER_TOLERANCE * float(res) if res is not None else 0.0
+    order = first + [k for k in range(len(lines)) if k not in first]
+    for k in order:
+        _, radius, _ = radius_profile(lines[k], s0, noise=noise)
+        if len(radius) and bool((radius < threshold).any()):
+            first[:] = [k]
+            return True
+    return False
+
+
 def _measure(fs: object, params: Params, res: float | None
              ) -> tuple[float, tuple[float, float] | None, list[tuple[float, float, float]]]:
     """``(smallest convex radius, where, failing places (radius, x, y) sorted)``."""
@@ -242,8 +268,11 @@ def max_r_st_2_8(fs: object, params: Params, res: float | None, *, steps: int = 
     with r_st (the scale is r_st/4), so a corner that fails at r_st/4 fails at every r_st: the
     range is [r_st/4, r_st].
     """
+    lines = _convex_lines(fs, res)
+    first: list[int] = []  # the ring that failed last: tried first next time
+
     def holds(r: float) -> bool:
-        return not _measure(fs, params.replace(r_st=r), res)[2]
+        return not _fails(lines, params.replace(r_st=r), res, first)
 
     hi = params.r_st
     if not fails_at_r_st and holds(hi):
