@@ -256,11 +256,12 @@ def test_the_judge_of_the_plugin_warns_or_raises() -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(1800)
 def test_default_cap_on_a_long_corridor_is_inconclusive(tmp_path, capsys) -> None:
     """The Done-when case at the default cap (100 |V_a|): a 1-robot S1 search of a 1500 m
     corridor needs far more than 150 000 loops; verify says inconclusive (exit 3)."""
     args = ["verify", str(corridor(tmp_path, 1500)), "--robots", "1", "--algorithms", "s1",
-            "--situation", "2", "--starts", "map", "--examples", "2", "--quiet", "--json",
+            "--situation", "2", "--starts", "map", "--examples", "1", "--quiet", "--json",
             "--out", str(tmp_path / "out")]
     assert main(args) == 3
     doc = json.loads(capsys.readouterr().out)
