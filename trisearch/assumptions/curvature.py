@@ -202,6 +202,32 @@ def _threshold(params: Params, res: float | None, s0: float) -> float:
     return params.r_st * (1.0 - VECTOR_TOLERANCE)
 
 
+def _convex_lines(fs: object, res: float | None) -> list[np.ndarray]:
+    """The rings of ``fs`` that turn left somewhere, as :func:`_measure` reads them (smoothed
+    on a raster map); they do not depend on r_st, so a bisection computes them once."""
+    rings = [r for r in rings_left_inside(fs) if _turns_left_somewhere(r)]
+    if res is None:
+        return rings
+    return [smooth_ring(r, RASTER_SMOOTHING * float(res)) for r in rings]
+
+
+def _fails(lines: list[np.ndarray], params: Params, res: float | None,
+           first: list[int]) -> bool:
+    """Whether 2.8 fails on ``lines`` (:func:`_convex_lines`): ``bool(_measure(...)[2])``, the
+    same test, stopped at the first ring that fails, trying the rings of ``first`` first (and
+    recording there the one that failed)."""
+    s0 = curvature_scale(params, res)
+    threshold = _threshold(params, res, s0)
+    noise = RASTER_TOLERANCE * float(res) if res is not None else 0.0
+    order = first + [k for k in range(len(lines)) if k not in first]
+    for k in order:
+        _, radius, _ = radius_profile(lines[k], s0, noise=noise)
+        if len(radius) and bool((radius < threshold).any()):
+            first[:] = [k]
+            return True
+    return False
+
+
 def _measure(fs: object, params: Params, res: float | None
              ) -> tuple[float, tuple[float, float] | None, list[tuple[float, float, float]]]:
     """``(smallest convex radius, where, failing places (radius, x, y) sorted)``."""
@@ -242,8 +268,11 @@ def max_r_st_2_8(fs: object, params: Params, res: float | None, *, steps: int = 
     with r_st (the scale is r_st/4), so a corner that fails at r_st/4 fails at every r_st: the
     range is [r_st/4, r_st].
     """
+    lines = _convex_lines(fs, res)
+    first: list[int] = []  # the ring that failed last: tried first next time
+
     def holds(r: float) -> bool:
-        return not _measure(fs, params.replace(r_st=r), res)[2]
+        return not _fails(lines, params.replace(r_st=r), res, first)
 
     hi = params.r_st
     if not fails_at_r_st and holds(hi):
@@ -317,16 +346,33 @@ def check_2_8(
         places=[{"radius": r, "at": [x, y], "text": f"radius {fmt_len(r)} m at {fmt_xy(x, y)}"}
                 for r, x, y in places],
         highlights=highlights, extra={"scale": s0, "smallest_visible_turn_deg": seen},
-        to_change="" if ok else _to_change_2_8(fs, params, res),
+        to_change="" if ok else _to_change_2_8(fs, params, res, smallest),
     )
 
 
-def _to_change_2_8(fs: object, params: Params, res: float | None) -> str:
+def _to_change_2_8(fs: object, params: Params, res: float | None, smallest: float) -> str:
     best = max_r_st_2_8(fs, params, res, fails_at_r_st=True)
     if best is None:
         low = res if res is not None else params.r_st / 4
         return (f"no r_st down to {fmt_len(low)} m helps: the boundary has sharp "
                 "convex corners, which read as corners at every scale; round them (radius >= "
                 "r_st) or rely on the coverage certificate, which says whether they matter")
-    return (f"2.8 needs r_st <= {fmt_len(best)} m (bisection; then 2.6 needs a <= r_st - r_safe "
-            f"= {fmt_len(best - params.r_safe)} m)")
+    from trisearch.assumptions.domain import advise
+
+    at = params.replace(r_st=best)
+    seen = _measure(fs, at, res)[0]
+    floor = _threshold(at, res, curvature_scale(at, res))
+    scale = (f"; the radius is read at a scale that shrinks with r_st: the measured "
+             f"{fmt_len(smallest)} m is at r_st = {fmt_len(params.r_st)} m, "
+             f"at r_st = {fmt_len(best)} m the tightest convex curve reads "
+             f"{fmt_len(seen)} m, which holds there (>= {fmt_len(floor)} m with the "
+             f"tolerance)" if math.isfinite(seen) else "")
+    then = best - params.r_safe
+    if then <= 0:
+        return (f"2.8 needs r_st <= {fmt_len(best)} m (bisection{scale}), but 2.6 needs "
+                f"r_st >= a + "
+                f"r_safe > r_safe = {fmt_len(params.r_safe)} m: no a meets both (short by "
+                f"more than {fmt_len(-then)} m); round the corners, or judge by the coverage "
+                f"certificate")
+    return (f"2.8 needs r_st <= {fmt_len(best)} m (bisection{scale}; then 2.6 needs "
+            f"{advise('a', '<=', then, params)}, as a <= r_st - r_safe)")

@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from trisearch.accessibility import accessibility
+from trisearch.accessibility import accessibility, components_text, pick_component
 from trisearch.cli.common import (
     PLOT_SUFFIXES,
     add_map_arguments,
@@ -70,6 +70,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help=f"print at most N places per check (default {MAX_WITNESSES}); all are "
                    "counted and all are in --json")
     add_quiet_argument(p)
+    p.add_argument("--component", type=int, default=None, metavar="N",
+                   help="on a map without starts, check V_a = accessible component N (1 = the "
+                   "largest, the default; the header lists them)")
     p.add_argument("--suggest", action="store_true",
                    help="print the largest grid size a, and the matching ranges of r_st, r_so "
                    "and r_c, for which every check holds on this map (or why none exists)")
@@ -109,11 +112,34 @@ def _print_result(r: AssumptionResult, limit: int) -> None:
         print(f"{pad}to change: {r.to_change}")
 
 
+def _origin_text(search_map: object, acc: object) -> str:
+    """Where the grid's origin comes from: the map, the first start (so other starts move the
+    grid: check with the starts the run will use), or the lower-left corner of A."""
+    x, y = acc.grid.origin  # type: ignore[attr-defined]
+    if search_map.grid_origin is not None:  # type: ignore[attr-defined]
+        why = "set by the map"
+    elif search_map.starts:  # type: ignore[attr-defined]
+        why = ("the first start's (the map sets none): these results hold for these starts; "
+               "other starts move the grid, check with the starts the run will use")
+    else:
+        why = ("the lower-left corner of A (the map sets none and has no starts): starts given "
+               "later move the grid, check with them")
+    return f"({x:.6g}, {y:.6g}), {why}"
+
+
 def run(args: argparse.Namespace) -> int:
     search_map = map_from_args(args)
     params = params_from_args(args)
     search_map = starts_targets_from_args(args, search_map, params)
     check_scale(search_map, params)
+    from trisearch.maps.model import snap_starts, snap_text
+
+    snapped, dists = snap_starts(search_map, params.a)  # the map's starts, as --start's
+    snap_note = snap_text(search_map, snapped, dists)
+    moves = [{"start": k, "from": list(p), "to": list(q), "distance_m": d}
+             for k, (p, q, d) in enumerate(zip(search_map.starts, snapped.starts, dists,
+                                               strict=True)) if d > 0]
+    search_map = snapped
     if args.max_vertices < 1:
         raise InputError(f"--max-vertices must be >= 1, got {args.max_vertices}")
     if args.max_witnesses < 0:
@@ -130,7 +156,15 @@ def run(args: argparse.Namespace) -> int:
                   unit="stage") as bar:
         bar.stage("accessibility")
         acc = accessibility(search_map, params, max_vertices=args.max_vertices)
+        if args.component is not None:
+            if search_map.starts:
+                raise InputError(f"--component {args.component}: the map has starts, and V_a is "
+                                 f"their component; --component is for maps without starts")
+            acc = pick_component(acc, args.component)
         results = check_all(search_map, params, acc=acc, on_check=bar.stage)
+    if moves:  # 2.2 judges the snapped starts: its JSON says where they came from
+        results = [r.with_(extra={**r.extra, "starts_snapped": moves}) if r.id == "2.2" else r
+                   for r in results]
     if args.suggest:
         from trisearch.assumptions.suggest import suggest
 
@@ -139,6 +173,7 @@ def run(args: argparse.Namespace) -> int:
             json.dump(advice.to_json(), sys.stdout, indent=1, allow_nan=False)
             print()
         else:
+            print(f"grid origin {_origin_text(search_map, acc)}")
             print(advice.text())
         return 0 if advice.all_hold else 1
     if args.plot is not None:
@@ -155,9 +190,15 @@ def run(args: argparse.Namespace) -> int:
         print(f"map {search_map.name} ({search_map.source or 'in memory'})")
         if search_map.description:
             print(f"  {search_map.description}")
+        if snap_note:
+            print(f"  {snap_note}")
+        print(f"  grid origin {_origin_text(search_map, acc)}")
         print(f"  grid a = {params.a} m; {len(acc.candidate_vertices)} vertices in A_d, "
               f"{len(acc.accessible_vertices)} accessible, |V_a| = {len(acc.V_a)}; "
               f"{len(search_map.starts)} starts, {len(search_map.targets)} targets")
+        comps = components_text(acc, has_starts=bool(search_map.starts))
+        if comps:
+            print(f"  {comps}")
         print(f"  {'check':9} {'holds':5} {'measured':>10} {'required':>10} {'tolerance':>9}"
               "  detail")
         for r in results:

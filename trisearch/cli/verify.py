@@ -12,9 +12,10 @@ from typing import TYPE_CHECKING
 from trisearch.cli.common import add_map_arguments, add_param_arguments, params_from_args
 from trisearch.cli.fault_args import add_fault_arguments, faults_from_args
 from trisearch.errors import InputError
+from trisearch.verdict import Verdict, clip
 
 if TYPE_CHECKING:
-    from trisearch.verify.onmap import MapVerification
+    from trisearch.verify.onmap import MapVerification, PropertyResult
 
 __all__ = ["format_verification", "parse_robots", "register", "run"]
 
@@ -37,7 +38,15 @@ write a JSON record of every test (spec ids, outcome, examples, counterexamples)
 goes to --record FILE (default verify-out/verification.json, so the committed
 reports/verification.json changes only when asked: --record reports/verification.json).
 
-exit status: 0 every property holds, 1 a property fails, 2 bad input or usage
+Every property ends in one verdict: holds; fails (a run broke it on a map that meets its
+assumptions: a counterexample directory, replayable); not promised (the map breaks an
+assumption Theorem 3.1 needs for it, named with measured and required values; no
+counterexample); inconclusive (a run was cut by the loop cap, --max-loops, below the theorem's
+bound: the cap, the bound, how far it got and the cap to try next are printed).
+
+exit status (with a map): 0 every property holds or is not promised, 1 a property fails (with
+--strict also: not promised), 2 bad input or usage, 3 inconclusive (raise --max-loops)
+exit status (suites): 0 every test passes, 1 a test fails, 2 bad input or usage
 """
 
 EPILOG = """\
@@ -77,7 +86,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="engine that runs the examples (default $TRISEARCH_ENGINE or "
                    "reference); replays always use the reference engine")
     g.add_argument("--out", type=Path, default=Path("verify-out"), metavar="DIR",
-                   help="where counterexamples and worst cases go (default verify-out)")
+                   help="where counterexamples and worst cases go (default verify-out; "
+                   "it holds the last run's findings and a ledger of them, .trisearch-files; "
+                   "a directory holding other files is refused)")
+    g.add_argument("--force", action="store_true",
+                   help="write into an --out holding files trisearch did not write: only "
+                   "trisearch's own files are replaced; the others are never touched (a run "
+                   "that would write over one is refused)")
     g.add_argument("--json", action="store_true", help="print the findings as JSON")
     g.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     g.add_argument("--fail-drawn", choices=("stay", "vanish"), default=None, metavar="MODE",
@@ -85,7 +100,18 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "loop in MODE (stay or vanish): the search looks for the failure that "
                    "breaks a property")
     g.add_argument("--max-loops", type=int, default=None, metavar="N",
-                   help="loop cap of every example (default 100 |V_a|, at least 1000)")
+                   help="loop cap of every example (default 100 |V_a|, at least 1000); a run "
+                   "cut by it below the theorem's bound is inconclusive, never a failure")
+    g.add_argument("--extend-cap", type=int, default=0, metavar="K",
+                   help="a run cut by the loop cap below the theorem's bound is run again with "
+                   "10x the cap (at most the bound), up to K times, before it is judged "
+                   "(default 0: it is inconclusive)")
+    g.add_argument("--component", type=int, default=None, metavar="N",
+                   help="on a map without starts, search accessible component N (1 = the "
+                   "largest, the default; the report lists them)")
+    g.add_argument("--strict", action="store_true",
+                   help="a property that is not promised on this map (it breaks an "
+                   "assumption) counts as a failure: exit 1")
     add_param_arguments(p)
     add_fault_arguments(p)
     s = p.add_argument_group("the repository's suites (no map)")
@@ -141,57 +167,123 @@ def _on_map(args: argparse.Namespace) -> int:
         raise InputError(f"--seed must be >= 0, got {args.seed}")
     if args.max_loops is not None and args.max_loops < 1:
         raise InputError(f"--max-loops must be >= 1, got {args.max_loops}")
+    if not 0 <= args.extend_cap <= 6:
+        raise InputError(f"--extend-cap must be in 0..6 (each step is 10x the loops), got "
+                         f"{args.extend_cap}")
     faults = faults_from_args(args)
-    if args.out.exists() and not args.out.is_dir():
-        raise InputError(f"--out {args.out}: exists and is not a directory")
-    space = MapSpace.of(map_from_args(args), params_from_args(args),
-                        max_vertices=args.max_vertices)
+    from trisearch.verify.output import prepare
+
+    prepare(args.out, force=args.force)  # before any work
+    from trisearch.maps.model import snap_starts, snap_text
+
+    params = params_from_args(args)
+    given = map_from_args(args)
+    search_map, dists = snap_starts(given, params.a)  # the map's starts, as --start's
+    snap_note = snap_text(given, search_map, dists)
+    if snap_note and not args.quiet:
+        print(f"trisearch verify: {snap_note}", file=sys.stderr)
+    space = MapSpace.of(search_map, params, max_vertices=args.max_vertices)
+    if args.component is not None:
+        from trisearch.accessibility import pick_component
+
+        if space.search_map.starts:
+            raise InputError(f"--component {args.component}: the map has starts, and V_a is "
+                             f"their component; --component is for maps without starts")
+        space = MapSpace(space.search_map, space.params, pick_component(space.acc,
+                                                                        args.component))
     tty = sys.stderr.isatty()
 
     def progress(line: str) -> None:
         if args.quiet:
             return
         if tty:
-            print("\r\033[K" + line[:150], end="", file=sys.stderr, flush=True)
+            print("\r\033[K" + clip(line, 150), end="", file=sys.stderr, flush=True)
         else:
-            print(line[:300], file=sys.stderr, flush=True)
+            print(clip(line, 300), file=sys.stderr, flush=True)
 
     try:
         found = verify_map(space, robots=robots, algorithms=algorithms, situations=situations,
                            starts=args.starts, targets=args.targets, examples=args.examples,
                            seed=args.seed, out=args.out, engine=args.engine,
                            progress=progress, faults=faults, drawn_failure=args.fail_drawn,
-                           max_loops=args.max_loops)
+                           max_loops=args.max_loops, force=args.force,
+                           extend_cap=args.extend_cap)
     except InvalidArgument as exc:
         raise InputError(str(exc)) from None
     if tty and not args.quiet:
         print("\r\033[K", end="", file=sys.stderr)
     if args.json:
-        print(json.dumps(found.to_dict(), indent=2))
+        doc = found.to_dict()
+        if snap_note:
+            doc["starts_snapped"] = snap_note
+        print(json.dumps(doc, indent=2))
     else:
-        print(format_verification(found))
-    return 0 if found.passed else 1
+        if snap_note:
+            print(snap_note)
+        print(format_verification(found, strict=args.strict))
+    return found.exit_status(strict=args.strict)
 
 
-def format_verification(found: MapVerification) -> str:
-    """The human report: one line per property, then the worst cases with replay commands."""
+#: Width of the wrapped lines of the human report.
+WIDTH = 100
+
+
+def _wrapped(text: str, indent: int) -> list[str]:
+    """``text`` wrapped at spaces (never inside a number) to :data:`WIDTH`."""
+    import textwrap
+
+    return textwrap.wrap(text, WIDTH, initial_indent=" " * indent,
+                         subsequent_indent=" " * (indent + 2), break_long_words=False,
+                         break_on_hyphens=False)
+
+
+def _property_lines(p: PropertyResult) -> list[str]:
+    """One property: its verdict and, unless it holds, why (wrapped, never cut)."""
+    v = p.verdict
+    if v is Verdict.HOLDS:
+        return [f"  {v.label:<13} {p.name:<26} {p.examples} example(s)"]
+    lines = [f"  {v.label:<13} {p.name:<26} in {p.count} of {p.examples} example(s)"]
+    shown = p.shown
+    if v is Verdict.FAILS:
+        more = len(shown.messages) - 1
+        lines += _wrapped(shown.messages[0] + (f" (and {more} more: --json has all)" if more
+                                               else ""), 16)
+        lines.append(f"                counterexample: {p.counterexample}  (trisearch replay "
+                     f"{p.counterexample})" if p.counterexample else
+                     "                (no counterexample kept: another property's was)")
+    elif v is Verdict.NOT_PROMISED:
+        lines += _wrapped("not promised: " + shown.reason() + "; no counterexample (Theorem "
+                          "3.1 promises nothing here)", 16)
+        lines += _wrapped("what the run shows: " + "; ".join(shown.messages), 16)
+    else:
+        lines += _wrapped(shown.reason(), 16)
+    return lines
+
+
+def format_verification(found: MapVerification, *, strict: bool = False) -> str:
+    """The human report: one verdict per property (:mod:`trisearch.verdict`) with its reason,
+    the worst cases with replay commands, and the overall verdict with its exit status."""
     lines = [f"map {found.map_name}: {found.examples} example(s)"]
+    if found.components_note:
+        lines += _wrapped(found.components_note, 2)
     if found.faults:
         lines.append(f"faults in every example: {found.faults} (completeness is claimed while "
                      f"at least one robot works)")
     for p in found.properties.values():
-        if p.holds:
-            lines.append(f"  holds  {p.name:<27} {p.examples} example(s)")
-        else:
-            lines.append(f"  FAILS  {p.name:<27} {p.failures[0][:160]}")
-            lines.append(f"         counterexample: {p.counterexample}  (trisearch replay "
-                         f"{p.counterexample})")
-    lines.append(f"loop bound: {found.bound} (absorption); loop cap {found.max_loops_cap}")
+        lines += _property_lines(p)
+    lines.append(f"loop cap {found.max_loops_cap} (--max-loops); the theorem's bound on loops "
+                 f"to absorption {found.bound}"
+                 + (f"; the cap was raised (--extend-cap) in {found.raised} example(s)"
+                    if found.raised else ""))
     for w in found.worst.values():
         unit = " m" if w.metric == "separation" else " loops"
         lines.append(f"  worst {w.label}: {w.value:g}{unit} ({w.case.describe()})")
         if w.directory:
             lines.append(f"         trisearch replay {w.directory}")
+    code = found.exit_status(strict=strict)
+    lines.append(f"verdict: {found.verdict.value} (exit {code}"
+                 + ("; --strict counts not promised as a failure" if strict and
+                    found.verdict is Verdict.NOT_PROMISED else "") + ")")
     return "\n".join(lines)
 
 
