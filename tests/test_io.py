@@ -161,11 +161,17 @@ def test_install_tree_replaces_only_its_own_files(tmp_path: Path) -> None:
         _build(tmp, {"index.html": "3"})
         install_tree(tmp, out, flag="--out")
     assert (out / "index.html").read_text() == "2"
-    with build_dir(out) as tmp:  # --force: ours replaced, the edited one too, thesis kept
-        _build(tmp, {"index.html": "4", "images/a.png": "c"})
+    with build_dir(out) as tmp, pytest.raises(InputError, match="even with --force"):
+        _build(tmp, {"index.html": "4", "images/a.png": "c"})  # the edited one is foreign
+        install_tree(tmp, out, flag="--out", force=True)
+    assert (out / "images/a.png").read_text() == "edited by hand"
+    assert (out / "index.html").read_text() == "2"
+    with build_dir(out) as tmp:  # --force: ours replaced, the edited one and thesis kept
+        _build(tmp, {"index.html": "4"})
         install_tree(tmp, out, flag="--out", force=True)
     assert (out / "thesis.tex").read_text() == "mine"
-    assert (out / "index.html").read_text() == "4" and (out / "images/a.png").read_text() == "c"
+    assert (out / "index.html").read_text() == "4"
+    assert (out / "images/a.png").read_text() == "edited by hand"
     assert (out / LEDGER).is_file()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]  # no temporary left
 

@@ -14,7 +14,7 @@ import sys
 from trisearch import __version__
 from trisearch.errors import InputError
 
-__all__ = ["main", "build_parser"]
+__all__ = ["main", "build_parser", "short_usage"]
 
 #: Subcommand modules, each with ``register(subparsers)`` setting ``func`` on its parser.
 SUBCOMMANDS = ("check", "run", "replay", "verify", "markov", "compare", "paper", "report",
@@ -65,6 +65,15 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def short_usage(parser: argparse.ArgumentParser) -> str:
+    """What a bare ``trisearch`` prints: four lines (the full help is ``--help``)."""
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    return "\n".join(["usage: trisearch [-h] [--version] COMMAND ...",
+                      f"commands: {', '.join(sub.choices)}",
+                      "trisearch COMMAND --help explains one; trisearch --help shows examples",
+                      "trisearch: error: no command given"])
+
+
 def _safe_streams() -> None:
     """Let stdout/stderr print anything (a lone surrogate in a name is escaped, not fatal)."""
     for stream in (sys.stdout, sys.stderr):
@@ -105,9 +114,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     args.argv = list(sys.argv[1:] if argv is None else argv)
     if not getattr(args, "func", None):
-        parser.print_help(sys.stderr)
-        _say("trisearch: error: no command given (choose one of "
-             f"{', '.join(SUBCOMMANDS)})")
+        _say(short_usage(parser))
         return 2
     try:
         status = int(args.func(args) or 0)

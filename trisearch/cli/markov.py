@@ -118,7 +118,7 @@ def run_markov(args: argparse.Namespace) -> int:
     engine = Engine(world, robots=args.robots, situation=args.situation,
                     variant=args.algorithm)
     t0 = time.perf_counter()
-    if not args.quiet:
+    if show_progress(args):  # progress (this line too) only on a terminal
         print(f"trisearch markov: exploring the chain (at most {args.max_states} states, "
               f"{args.max_seconds:g} s) ...", file=sys.stderr, flush=True)
     with Progress(show_progress(args), desc="markov: states expanded", unit="state") as bar:
@@ -133,10 +133,10 @@ def run_markov(args: argparse.Namespace) -> int:
         ks = sorted({1, max(1, math.ceil(e))} if math.isfinite(e) else {1})
         storm = storm_check(chain, ks=ks, drn_path=args.drn)
     elif args.drn:
+        from trisearch.io import atomic_write
         from trisearch.markov.storm import to_drn
 
-        with open(args.drn, "w", encoding="ascii") as fh:
-            fh.write(to_drn(chain))
+        atomic_write(args.drn, to_drn(chain), flag="--drn")
     total = time.perf_counter() - t0
     diffs = {}
     if storm is not None:

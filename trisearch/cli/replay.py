@@ -12,6 +12,7 @@ from trisearch.cli.common import check_output_file
 from trisearch.cli.progress import add_quiet_argument, show_progress
 from trisearch.cli.run import format_summary
 from trisearch.errors import InputError
+from trisearch.io import shown_path
 from trisearch.params import Params
 
 __all__ = ["register", "run"]
@@ -82,7 +83,8 @@ def _views(args: argparse.Namespace, trace: Path, search_map: object) -> None:
     items = read_trace(trace)
     params = Params.from_mapping(items[0]["params"], source=f"{trace} header")
     acc = accessibility(search_map, params)  # type: ignore[arg-type]
-    movie = movie_from_trace(items, search_map, accessible=sorted(acc.V_a))  # type: ignore
+    movie = movie_from_trace(items, search_map, accessible=sorted(acc.V_a),  # type: ignore
+                             source=shown_path(trace))
     if args.plot:
         from trisearch.plotting.routes import plot_movie_routes
 
@@ -106,6 +108,10 @@ def _views(args: argparse.Namespace, trace: Path, search_map: object) -> None:
 
 
 def _check_view_outputs(args: argparse.Namespace) -> None:
+    from trisearch.plotting.animate import check_view_options
+
+    check_view_options(fps=args.fps, width_px=args.width, substeps=args.substeps,
+                       max_frames=args.max_frames, stride=args.stride)
     for flag in ("animate", "html", "plot"):
         check_output_file(getattr(args, flag), f"--{flag}")
     if args.animate and args.animate.suffix.lower() not in (".gif", ".mp4"):

@@ -27,6 +27,7 @@ from trisearch.io.outdir import LEDGER, build_dir, foreign_entries, install_tree
 from trisearch.io.read import check_input_file, describe_os_error, read_bytes, read_text
 from trisearch.io.records import (
     check_counterexample_run,
+    check_drawn_trace,
     check_trace_header,
     check_trace_lines,
     read_json_lines,
@@ -49,6 +50,7 @@ __all__ = [
     "check_coordinates",
     "check_geometry",
     "check_counterexample_run",
+    "check_drawn_trace",
     "check_database_file",
     "check_input_file",
     "check_output_file",

@@ -3,10 +3,12 @@
 A directory written by :func:`install_tree` holds a ledger, ``.trisearch-files``, listing each
 file it wrote with its SHA-256.  A later run may replace those files (and remove the ones it no
 longer writes) as long as they are unchanged.  Any other entry -- a file the user put there,
-or one of ours the user edited -- is *foreign*: without ``force`` the whole run is refused
-before anything is written; with ``force`` the foreign entries are left exactly as they are
-and only the files this run writes are replaced.  Nothing is ever deleted that is not listed,
-unchanged, in the ledger.  Targets that are links, FIFOs or devices are refused, never replaced.
+or one of ours the user edited, or a file not in the ledger that has one of our names -- is
+*foreign*: without ``force`` the whole run is refused before anything is written; with
+``force`` the foreign entries are left exactly as they are and only this program's own files
+are replaced -- a run that would have to replace a foreign file is refused, with or without
+``force``.  Nothing is ever deleted that is not listed, unchanged, in the ledger.  Targets that
+are links, FIFOs, devices or read-only files are refused, never replaced.
 A file the program keeps growing in place (``paper``'s resumable ``runs.sqlite``) is named in
 ``in_place``: listed in the ledger, it stays ours whatever its content.
 
@@ -38,7 +40,7 @@ from pathlib import Path
 from trisearch.errors import InputError
 from trisearch.io.limits import bounded, shown_path
 from trisearch.io.read import describe_os_error
-from trisearch.io.write import default_mode
+from trisearch.io.write import default_mode, read_only
 
 __all__ = ["LEDGER", "build_dir", "foreign_entries", "install_tree", "prepare_out_dir"]
 
@@ -165,8 +167,9 @@ def build_dir(out: str | Path) -> Iterator[Path]:
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def _plan(tmp: Path, root: Path, flag: str, force: bool) -> list[str]:
-    """The relative paths to install; refuse first if any target must not be replaced."""
+def _plan(tmp: Path, root: Path, flag: str) -> list[str]:
+    """The relative paths to install; refuse first if any target must not be replaced (a
+    foreign file, whatever ``--force`` says, a link or a read-only file)."""
     ledger = _ledger(root) if root.is_dir() else {}
     own = _own_unchanged(root, ledger) if ledger else set()
     files = sorted(p.relative_to(tmp).as_posix() for p in tmp.rglob("*") if p.is_file())
@@ -183,9 +186,13 @@ def _plan(tmp: Path, root: Path, flag: str, force: bool) -> list[str]:
                 raise InputError(f"{flag} {shown_path(target)}: exists and is not a "
                                  f"regular {'file' if is_last else 'directory'}; refusing to "
                                  f"replace it")
-            if is_last and rel not in own and not force:
+            if is_last and rel not in own:
                 raise InputError(f"{flag} {shown_path(target)}: a file trisearch did not "
-                                 f"write (or that changed since); pass --force to replace it")
+                                 f"write (it is not in {LEDGER}, or changed since); refusing "
+                                 f"to replace it, even with --force: move it away")
+            if is_last and read_only(root / rel, st):
+                raise InputError(f"{flag} {shown_path(target)}: exists and is read-only; "
+                                 f"refusing to replace it")
     return files
 
 
@@ -200,7 +207,7 @@ def install_tree(tmp: str | Path, out: str | Path, *, flag: str, force: bool = F
     """
     src, root = Path(tmp), Path(out)
     prepare_out_dir(root, flag=flag, force=force, in_place=in_place, written=in_place)
-    files = _plan(src, root, flag, force)
+    files = _plan(src, root, flag)
     old = _ledger(root) if root.is_dir() else {}
     stale = _own_unchanged(root, old) - set(files) - set(in_place) if old else set()
     try:

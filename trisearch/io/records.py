@@ -14,6 +14,7 @@ t.jsonl: header: missing member(s) map,
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -23,8 +24,11 @@ from trisearch.io.formats import loads_json
 from trisearch.io.limits import MAX_POINTS, MAX_ROBOTS, bounded, shown_path
 from trisearch.io.read import read_text
 
-__all__ = ["check_counterexample_run", "check_trace_header", "check_trace_lines",
-           "read_json_lines"]
+__all__ = ["check_counterexample_run", "check_drawn_trace", "check_trace_header",
+           "check_trace_lines", "read_json_lines"]
+
+#: Largest lattice coordinate a drawn trace may hold (far beyond any map's grid).
+MAX_LATTICE = 10**7
 
 _HEADER = ("map", "map_source", "max_loops", "params", "robots", "seed", "situation", "starts",
            "variant", "version")
@@ -118,6 +122,70 @@ def check_trace_lines(items: list[Any], *, source: str, error: type[InputError] 
     missing = [k for k in _RESULT if k not in last]
     if missing:
         raise error(f"{source}: result line: missing member(s) {', '.join(missing)}")
+    return items
+
+
+def _finite(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) \
+        and abs(v) <= 1e12
+
+
+def _vertices(value: Any, n: int) -> bool:
+    return isinstance(value, list) and len(value) == n and all(
+        _vertex(v) and all(abs(c) <= MAX_LATTICE for c in v) for v in value)
+
+
+def _check_loop_fields(item: dict[str, Any], robots: int, where: str,
+                       error: type[InputError]) -> None:
+    """Every member of one loop line that the pictures and the player draw."""
+    def bad(key: str, want: str) -> InputError:
+        return error(f"{where}: '{key}' must be {want}, got {bounded(item.get(key))}")
+
+    if not _vertices(item.get("positions"), robots):
+        raise bad("positions", f"{robots} lattice vertices [i, j]")
+    if item.get("choices") is not None and not _vertices(item["choices"], robots):
+        raise bad("choices", f"{robots} lattice vertices [i, j]")
+    branches = item.get("branches")
+    if branches is not None and not (isinstance(branches, list) and len(branches) == robots
+                                     and all(isinstance(b, str) for b in branches)):
+        raise bad("branches", f"a list of {robots} branch names")
+    moves = item.get("moves")
+    if moves is not None and not (isinstance(moves, list) and len(moves) == robots and all(
+            isinstance(m, list) and len(m) == 2 and all(_finite(t) and t >= 0 for t in m)
+            for m in moves)):
+        raise bad("moves", f"{robots} pairs [t_rot, t_trans] of seconds >= 0")
+    if "duration" in item and not (_finite(item["duration"]) and item["duration"] >= 0):
+        raise bad("duration", "a finite number of seconds >= 0")
+    detections = item.get("detections")
+    if detections is not None and not (isinstance(detections, list) and all(
+            isinstance(d, list) and len(d) == 2 and all(_is_int(c) for c in d)
+            for d in detections)):
+        raise bad("detections", "a list of pairs [robot, target]")
+
+
+def _check_found(found: Any, where: str, error: type[InputError]) -> None:
+    if not isinstance(found, list):
+        raise error(f"{where}: 'targets_found' must be a list, got {bounded(found)}")
+    for f in found:
+        if not isinstance(f, dict) or not all(_is_int(f.get(k)) and f[k] >= 0
+                                              for k in ("target", "loop")) or (
+                "robot" in f and not _is_int(f["robot"])):
+            raise error(f"{where}: 'targets_found' entries must hold integers 'target' and "
+                        f"'loop' >= 0 (and 'robot'), got {bounded(f)}")
+
+
+def check_drawn_trace(items: list[dict[str, Any]], *, source: str,
+                      error: type[InputError] = InputError) -> list[dict[str, Any]]:
+    """Check the types and shapes of every member a picture of the trace draws (for
+    ``replay --no-check``, which re-runs nothing): positions, choices, branches, moves,
+    durations and detections of each loop line, ``targets_found`` of the result line.
+
+    ``items`` has passed :func:`check_trace_lines` (header, loop numbering, result last).
+    """
+    robots = items[0]["robots"]
+    for n, item in enumerate(items[1:-1], 2):
+        _check_loop_fields(item, robots, f"{source}: line {n}", error)
+    _check_found(items[-1].get("targets_found", []), f"{source}: result line", error)
     return items
 
 

@@ -20,7 +20,7 @@ from pathlib import Path
 from trisearch.errors import InputError
 from trisearch.io.limits import bounded
 
-__all__ = ["check_database_file", "check_schema"]
+__all__ = ["check_database_file", "check_schema", "lock_holders"]
 
 _MAGIC = b"SQLite format 3\x00"
 
@@ -67,3 +67,46 @@ def check_schema(conn: sqlite3.Connection, tables: Mapping[str, Sequence[str]], 
         if have and have != tuple(columns):
             raise error(f"{where}: table {name} has columns {bounded(list(have))}, not the "
                         f"ones trisearch writes; refusing to use it (give another --db file)")
+
+
+def _file_id(path: str | Path) -> str | None:
+    """``major:minor:inode`` of a file as ``/proc/locks`` writes it (hex device numbers)."""
+    try:
+        st = os.stat(path)
+    except OSError:
+        return None
+    return f"{os.major(st.st_dev):02x}:{os.minor(st.st_dev):02x}:{st.st_ino}"
+
+
+def _command(pid: int) -> str:
+    try:
+        raw = Path(f"/proc/{pid}/cmdline").read_bytes()[:400]
+    except OSError:
+        return ""
+    words = [w.decode("utf-8", "replace") for w in raw.split(b"\0") if w]
+    return bounded(" ".join(Path(words[0]).name if i == 0 else w
+                            for i, w in enumerate(words)), 80) if words else ""
+
+
+def lock_holders(path: str | Path) -> list[str]:
+    """The other processes holding a lock on an SQLite database (or its ``-shm`` file, in
+    WAL mode), writers first, as ``"pid N (command)"``; empty where ``/proc/locks`` is
+    not available (not Linux) or nobody holds one."""
+    ids = {i for i in (_file_id(path), _file_id(f"{path}-shm")) if i}
+    try:
+        lines = Path("/proc/locks").read_text().splitlines()
+    except OSError:
+        return []
+    found: dict[int, bool] = {}
+    for line in lines:
+        parts = line.split()
+        if "->" in parts or len(parts) < 6 or parts[5] not in ids:
+            continue
+        try:
+            pid = int(parts[4])
+        except ValueError:
+            continue
+        if pid != os.getpid():
+            found[pid] = found.get(pid, False) or parts[3] == "WRITE"
+    order = sorted(found, key=lambda q: (not found[q], q))
+    return [f"pid {q}" + (f" ({c})" if (c := _command(q)) else "") for q in order[:3]]

@@ -26,7 +26,7 @@ from trisearch.errors import InputError
 from trisearch.io.limits import shown_path
 from trisearch.io.read import describe_os_error
 
-__all__ = ["atomic_path", "atomic_write", "check_output_file", "default_mode"]
+__all__ = ["atomic_path", "atomic_write", "check_output_file", "default_mode", "read_only"]
 
 
 def default_mode(directory: bool = False) -> int:
@@ -50,6 +50,13 @@ def _kind(mode: int) -> str:
     return "not a regular file"
 
 
+def read_only(path: str | Path, st: os.stat_result | None = None) -> bool:
+    """Whether an existing file must not be replaced because it is read-only: no write bit
+    at all (even for root, who may write anything) or not writable by this user."""
+    st = st if st is not None else os.stat(path)
+    return not st.st_mode & 0o222 or not os.access(path, os.W_OK)
+
+
 def check_output_file(path: str | Path | None, flag: str) -> None:
     """Refuse, before any work is done, an output file that cannot or must not be written."""
     if path is None:
@@ -70,6 +77,9 @@ def check_output_file(path: str | Path | None, flag: str) -> None:
     if st is not None and not stat.S_ISREG(st.st_mode):
         raise InputError(f"{flag} {name}: exists and is {_kind(st.st_mode)}; refusing to "
                          f"replace it (give a regular file name)")
+    if st is not None and read_only(p, st):
+        raise InputError(f"{flag} {name}: exists and is read-only; refusing to replace it "
+                         f"(make it writable or give another file name)")
     if len(p.name.encode("utf-8", "surrogateescape")) > 255:
         raise InputError(f"{flag} {name}: file name too long")
     parent = p.parent if str(p.parent) else Path(".")

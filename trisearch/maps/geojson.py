@@ -50,6 +50,27 @@ def _check_coords(obj: Any, where: str) -> int:
     return n
 
 
+def _text(value: Any, where: str, member: str, limit: int) -> str | None:
+    """An optional text member: a string of valid Unicode (no lone surrogate, which no
+    output could encode), cut to ``limit`` characters; ``None`` when absent."""
+    if value is None:
+        return None
+    if not isinstance(value, str):
+        raise MapError(f"{where}: {member} must be a string, got {bounded(value)}")
+    try:
+        value.encode("utf-8")
+    except UnicodeEncodeError as exc:
+        raise MapError(f"{where}: {member} is not valid Unicode (a lone surrogate "
+                       f"U+{ord(value[exc.start]):04X} at character {exc.start})") from None
+    return value[:limit]
+
+
+def _file_stem(source: str) -> str:
+    """The file's stem as valid Unicode (undecodable bytes of a file name shown as U+FFFD)."""
+    stem = Path(source).stem[:200]
+    return stem.encode("utf-8", "surrogateescape").decode("utf-8", "replace")
+
+
 def _looks_like_degrees(search_map: SearchMap) -> bool:
     minx, miny, maxx, maxy = search_map.area.bounds
     in_range = -180 <= minx and maxx <= 180 and -90 <= miny and maxy <= 90
@@ -75,6 +96,8 @@ def _loads(text: str, source: str) -> SearchMap:
     meta = data.get("trisearch") or {}
     if not isinstance(meta, dict):
         raise MapError(f"{source}: member 'trisearch' must be an object")
+    map_name = _text(meta.get("name"), source, "trisearch.name", 200)
+    description = _text(meta.get("description"), source, "trisearch.description", 10_000)
     crs = json.dumps(data.get("crs", "")).lower()
     units = str(meta.get("units", ""))[:40].lower()
     if "4326" in crs or "crs84" in crs or units in ("deg", "degree", "degrees"):
@@ -92,14 +115,18 @@ def _loads(text: str, source: str) -> SearchMap:
     starts: list[tuple[float, float]] = []
     targets: list[tuple[float, float]] = []
     for k, feat in enumerate(feats):
-        if not isinstance(feat, dict):
-            raise MapError(f"{source}: feature {k}: expected a GeoJSON Feature object")
-        props = feat.get("properties") or {}
+        if not isinstance(feat, dict) or feat.get("type") != "Feature":
+            got = bounded(feat.get("type") if isinstance(feat, dict) else feat)
+            raise MapError(f"{source}: feature {k}: expected a GeoJSON Feature object "
+                           f"(\"type\": \"Feature\"), got type {got}")
+        props = feat.get("properties")
+        props = {} if props is None else props
         if not isinstance(props, dict):
-            raise MapError(f"{source}: feature {k}: 'properties' must be an object")
-        label = str(props.get("name") or f"feature {k}")[:200]
-        where = f"{source}: feature {k}" + (f" ({bounded(str(props['name']), 40)})"
-                                            if props.get("name") else "")
+            raise MapError(f"{source}: feature {k}: 'properties' must be an object or null, "
+                           f"got {bounded(props)}")
+        name = _text(props.get("name"), f"{source}: feature {k}", "properties.name", 200)
+        label = name or f"feature {k}"
+        where = f"{source}: feature {k}" + (f" ({bounded(name, 40)})" if name else "")
         role = props.get("role")
         if not isinstance(role, str) or role not in ROLES:
             raise MapError(f"{where}: properties.role must be one of {', '.join(ROLES)}, "
@@ -165,8 +192,8 @@ def _loads(text: str, source: str) -> SearchMap:
         obstacles=tuple(obstacles),
         starts=tuple(starts),
         targets=tuple(targets),
-        name=str(meta.get("name") or Path(source).stem)[:200],
-        description=str(meta.get("description", ""))[:10_000],
+        name=map_name or _file_stem(source),
+        description=description or "",
         source=source,
         grid_origin=origin,
         grid_orientation=orientation,

@@ -33,7 +33,8 @@ from trisearch.maps.model import SearchMap  # noqa: E402
 from trisearch.plotting.mapview import draw_map  # noqa: E402
 from trisearch.plotting.movie import Movie  # noqa: E402
 
-__all__ = ["MAX_FRAMES", "ROBOT_COLOURS", "FramePlan", "animate", "plan_frames"]
+__all__ = ["MAX_FRAMES", "ROBOT_COLOURS", "FramePlan", "animate", "check_view_options",
+           "plan_frames"]
 
 #: Default cap on the number of frames of an animation.
 MAX_FRAMES = 400
@@ -55,6 +56,21 @@ class FramePlan:
     substeps: int
     instants: tuple[tuple[int, float], ...]
     note: str = ""
+
+
+def check_view_options(*, fps: float = 8.0, width_px: int = 560, substeps: int = 1,
+                       max_frames: int = MAX_FRAMES, stride: int | None = None) -> None:
+    """Refuse, before any work, an animation option out of range (NaN and infinity too)."""
+    if not 16 <= width_px <= 4000:
+        raise InputError(f"--width must be in 16..4000 pixels, got {width_px}")
+    if not (math.isfinite(fps) and 0 < fps <= 1000):
+        raise InputError(f"--fps must be a number in (0, 1000], got {fps}")
+    if substeps < 1:
+        raise InputError(f"--substeps must be >= 1, got {substeps}")
+    if max_frames < 2:
+        raise InputError(f"--max-frames must be >= 2, got {max_frames}")
+    if stride is not None and stride < 1:
+        raise InputError(f"--stride must be >= 1, got {stride}")
 
 
 def plan_frames(movie: Movie, *, stride: int | None = None, substeps: int = 1,
@@ -205,10 +221,7 @@ def animate(movie: Movie, search_map: SearchMap, path: str | Path, *,
     if kind == ".mp4" and shutil.which("ffmpeg") is None:
         raise InputError(f"--animate {target}: MP4 needs ffmpeg, which is not installed; "
                          f"write a .gif instead")
-    if not 16 <= width_px <= 4000:
-        raise InputError(f"--width must be in 16..4000 pixels, got {width_px}")
-    if fps <= 0:
-        raise InputError(f"--fps must be > 0, got {fps}")
+    check_view_options(fps=fps, width_px=width_px)
     plan = plan_frames(movie, stride=stride, substeps=substeps, max_frames=max_frames)
     if plan.note and progress:
         print(f"animate: {plan.note}", file=sys.stderr)

@@ -23,13 +23,14 @@ from __future__ import annotations
 
 import bisect
 import math
+import os
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 from trisearch.algorithm.loop import RunResult
 from trisearch.algorithm.motion import Move, plan_move
-from trisearch.algorithm.trace import read_trace, trace_lines
+from trisearch.algorithm.trace import ReplayError, read_trace, trace_lines
 from trisearch.grid import TriGrid, Vertex
 from trisearch.maps.model import SearchMap
 from trisearch.params import Params
@@ -182,24 +183,33 @@ def _frames(items: Sequence[dict[str, Any]], grid: TriGrid, params: Params,
         choices = _choices(items, n)
         if choices is None or len(choices) != len(pos):
             break
-        branches = tuple(str(b) for b in d.get("branches", ())) or ("",) * len(pos)
+        branches = tuple(str(b) for b in d.get("branches") or ()) or ("",) * len(pos)
         kinds = tuple("failed" if b == "failed" else "wait" if c == p else branch_kind(b)
                       for p, c, b in zip(pos, choices, branches, strict=False))
-        moves = _moves(grid, params, pos, choices, d.get("moves", ()), headings)
+        moves = _moves(grid, params, pos, choices, d.get("moves") or (), headings)
         duration = float(d.get("duration", params.t_c + max((m.duration for m in moves),
                                                              default=0.0)))
         frames.append(LoopFrame(int(d.get("loop", len(frames))), clock, duration, pos,
                                 choices, kinds, branches, moves,
-                                tuple((int(a), int(b)) for a, b in d.get("detections", ()))))
+                                tuple((int(a), int(b)) for a, b in d.get("detections") or ())))
         clock += duration
         last = choices
     return frames, last
 
 
 def movie_from_trace(trace: Iterable[Any], search_map: SearchMap, *,
-                     accessible: Iterable[Vertex] = ()) -> Movie:
-    """A :class:`Movie` from a trace (path, JSON lines or dicts) and its map."""
+                     accessible: Iterable[Vertex] = (), source: str | None = None) -> Movie:
+    """A :class:`Movie` from a trace (path, JSON lines or dicts) and its map.
+
+    Every member drawn is checked first (:func:`trisearch.io.check_drawn_trace`): a trace
+    that was never re-run (``replay --no-check``) is refused with one line naming the line
+    and member, never drawn into a traceback.  ``source`` names the trace in that line."""
+    from trisearch.io import check_drawn_trace, shown_path
+
     items = read_trace(trace)  # type: ignore[arg-type]
+    if source is None:
+        source = shown_path(trace) if isinstance(trace, (str, os.PathLike)) else "trace"
+    check_drawn_trace(items, source=source, error=ReplayError)
     header = items[0]
     params = Params.from_mapping(header["params"], source="trace header")
     grid = _grid(search_map, params)
@@ -208,7 +218,7 @@ def movie_from_trace(trace: Iterable[Any], search_map: SearchMap, *,
     results = [d for d in items[1:] if d.get("type") == "result"]
     frames, final = _frames(loops, grid, params, robots)
     summary = results[-1] if results else {}
-    found = [f for f in summary.get("targets_found", []) if isinstance(f, dict)]
+    found = [f for f in summary.get("targets_found") or [] if isinstance(f, dict)]
     variant = header.get("variant") or {}
     return Movie(str(header.get("map", search_map.name)), str(variant.get("name", "?")),
                  robots, int(header.get("situation", 1)), header.get("seed"), params, grid,

@@ -25,15 +25,15 @@ True
 from __future__ import annotations
 
 import html
-import json
-import os
-import tempfile
+import re
 from pathlib import Path
 from typing import Any
 
 from shapely.geometry import Polygon
 
 from trisearch.errors import InputError
+from trisearch.io.escape import script_json
+from trisearch.io.limits import bounded
 from trisearch.maps.model import SearchMap
 from trisearch.plotting.movie import Movie
 
@@ -91,7 +91,8 @@ def player_data(movie: Movie, search_map: SearchMap, *,
         "vertices": verts, "accessible": acc, "final": final,
         "targets": [[round(x, 3), round(y, 3)] for x, y in movie.targets],
         "found": [[int(f["target"]), int(f["loop"]), int(f.get("robot", -1))]
-                  for f in movie.found if "target" in f and "loop" in f],
+                  for f in movie.found if "target" in f and "loop" in f
+                  and 0 <= int(f["target"]) < len(movie.targets)],
         "robots": movie.robots, "r_rob": p.r_rob, "r_so": p.r_so, "r_c": p.r_c,
         "r_st": p.r_st, "t_c": p.t_c, "a": p.a,
         "limits": [p.omega_max, p.alpha_max, p.v_max, p.acc_max],
@@ -107,11 +108,15 @@ def player_data(movie: Movie, search_map: SearchMap, *,
 def player_html(movie: Movie, search_map: SearchMap, *,
                 max_robot_loops: int = MAX_ROBOT_LOOPS) -> str:
     """The whole page (a string); raises :class:`InputError` over the size cap."""
-    data = json.dumps(player_data(movie, search_map, max_robot_loops=max_robot_loops),
-                      separators=(",", ":")).replace("</", "<\\/")
+    try:  # JSON safe inside <script>: no '</script>' or '<!--' can end or stall it
+        data = script_json(player_data(movie, search_map, max_robot_loops=max_robot_loops))
+    except ValueError:
+        raise InputError(f"player: the run of {bounded(movie.map_name, 60)} holds a number "
+                         f"that is not finite (NaN or infinity); nothing written") from None
     title = html.escape(f"trisearch replay: {movie.map_name}")
-    return (_PAGE.replace("__TITLE__", title).replace("__STYLE__", _STYLE)
-            .replace("__SCRIPT__", _script()).replace("__DATA__", data))
+    parts = {"__TITLE__": title, "__STYLE__": _STYLE, "__SCRIPT__": _script(),
+             "__DATA__": data}  # one pass: a name holding "__DATA__" is not substituted
+    return re.sub("__(?:TITLE|STYLE|SCRIPT|DATA)__", lambda m: parts[m.group()], _PAGE)
 
 
 def _script() -> str:
@@ -119,22 +124,13 @@ def _script() -> str:
 
 
 def write_player(movie: Movie, search_map: SearchMap, path: str | Path, *,
-                 max_robot_loops: int = MAX_ROBOT_LOOPS) -> int:
-    """Write the player to ``path`` atomically; return its size in bytes."""
+                 max_robot_loops: int = MAX_ROBOT_LOOPS, flag: str = "--html") -> int:
+    """Write the player to ``path`` atomically (a link, FIFO or read-only file there is
+    refused, :func:`trisearch.io.atomic_write`); return its size in bytes."""
+    from trisearch.io import atomic_write
+
     text = player_html(movie, search_map, max_robot_loops=max_robot_loops)
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(suffix=".html", prefix=f".{target.stem}-",
-                               dir=target.parent if str(target.parent) else ".")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)
-        os.replace(tmp, target)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    atomic_write(path, text, flag=flag)
     return len(text.encode("utf-8"))
 
 

@@ -92,6 +92,9 @@ class ReportOptions:
             raise InputError(f"--checkpoints must be >= 1, got {self.checkpoints}")
         if self.markov_max_states < 1:
             raise InputError(f"--markov-max-states must be >= 1, got {self.markov_max_states}")
+        if not (math.isfinite(self.markov_max_seconds) and self.markov_max_seconds > 0):
+            raise InputError(f"--markov-max-seconds must be a positive number, got "
+                             f"{self.markov_max_seconds}")
         if self.max_vertices < 1:
             raise InputError(f"--max-vertices must be >= 1, got {self.max_vertices}")
         if self.max_loops is not None and self.max_loops < 1:

@@ -18,6 +18,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Union
 
+from trisearch.io.escape import md_code, md_fence, md_href, md_text, safe_href
+
 __all__ = ["Code", "CodeBlock", "Figure", "Heading", "Link", "Nav", "Para", "Status", "Table",
            "Player", "Warning", "render_html", "render_markdown"]
 
@@ -137,7 +139,8 @@ def _inline_html(x: Inline) -> str:
     if isinstance(x, Code):
         return f"<code>{html.escape(x.text)}</code>"
     if isinstance(x, Link):
-        return f'<a href="{html.escape(x.href, quote=True)}">{html.escape(x.text)}</a>'
+        return (f'<a href="{html.escape(safe_href(x.href), quote=True)}">'
+                f"{html.escape(x.text)}</a>")
     if isinstance(x, Status):
         cls = "ok" if x.ok is True else "bad" if x.ok is False else "na"
         return f'<span class="{cls}">{html.escape(x.text)}</span>'
@@ -147,19 +150,17 @@ def _inline_html(x: Inline) -> str:
 
 
 def _md_escape(text: str) -> str:
-    for ch in ("\\", "|", "*", "_", "`", "<", ">", "[", "]"):
-        text = text.replace(ch, "\\" + ch)
-    return text
+    """Markdown text, literal (:func:`trisearch.io.escape.md_text`)."""
+    return md_text(text)
 
 
 def _inline_md(x: Inline) -> str:
     if isinstance(x, str):
         return _md_escape(x)
     if isinstance(x, Code):
-        t = x.text.replace("|", "\\|")
-        return f"``{t}``" if "`" in t else f"`{t}`"
+        return md_code(x.text)
     if isinstance(x, Link):
-        return f"[{_md_escape(x.text)}]({x.href.replace(' ', '%20')})"
+        return f"[{_md_escape(x.text)}]({md_href(x.href)})"
     if isinstance(x, Status):
         return f"**{_md_escape(x.text)}**" if x.ok is not None else _md_escape(x.text)
     if isinstance(x, list):
@@ -181,7 +182,8 @@ def render_html(blocks: Sequence[Block], *, title: str, root: Path) -> str:
     body: list[str] = []
     for b in blocks:
         if isinstance(b, Heading):
-            body.append(f'<h{b.level} id="{b.id}">{html.escape(b.text)}</h{b.level}>')
+            body.append(f'<h{b.level} id="{html.escape(b.id, quote=True)}">'
+                        f"{html.escape(b.text)}</h{b.level}>")
         elif isinstance(b, Nav):
             body.append("<nav>" + "".join(f'<a href="#{i}">{html.escape(t)}</a>'
                                           for t, i in b.links) + "</nav>")
@@ -223,24 +225,24 @@ def render_markdown(blocks: Sequence[Block]) -> str:
     out: list[str] = []
     for b in blocks:
         if isinstance(b, Heading):
-            out.append(f"{'#' * b.level} {b.text}\n")
+            out.append(f"{'#' * b.level} {_md_escape(b.text)}\n")
         elif isinstance(b, Para):
             out.append(_inline_md(b.content) + "\n")
         elif isinstance(b, Warning):
             out.append("> **Warning.** " + _inline_md(b.content) + "\n")
         elif isinstance(b, CodeBlock):
-            out.append(f"```\n{b.text}\n```\n")
+            out.append(md_fence(b.text) + "\n")
         elif isinstance(b, Figure):
-            out.append(f"![{_md_escape(b.alt)}]({b.file})\n")
+            out.append(f"![{_md_escape(b.alt)}]({md_href(b.file)})\n")
             out.append("*" + _inline_md(b.caption).strip() + "*\n" if b.caption else "")
             if b.commands:
-                out.append("Produced by:\n\n```\n" + "\n".join(b.commands) + "\n```\n")
+                out.append("Produced by:\n\n" + md_fence("\n".join(b.commands)) + "\n")
         elif isinstance(b, Player):
-            out.append(f"[{_md_escape(b.title)}]({b.file}) (an HTML player; open it in a "
+            out.append(f"[{_md_escape(b.title)}]({md_href(b.file)}) (an HTML player; open it in a "
                        f"browser)\n")
             out.append("*" + _inline_md(b.caption).strip() + "*\n" if b.caption else "")
             if b.commands:
-                out.append("Produced by:\n\n```\n" + "\n".join(b.commands) + "\n```\n")
+                out.append("Produced by:\n\n" + md_fence("\n".join(b.commands)) + "\n")
         elif isinstance(b, Table):
             if b.caption:
                 out.append(_inline_md(b.caption) + "\n")

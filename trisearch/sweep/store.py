@@ -15,11 +15,16 @@ from pathlib import Path
 
 from trisearch.errors import InputError
 from trisearch.io.limits import shown_path
-from trisearch.io.sqlite import check_database_file, check_schema
+from trisearch.io.sqlite import check_database_file, check_schema, lock_holders
+from trisearch.io.write import read_only
 
 __all__ = ["RESULT_COLUMNS", "RunRow", "SweepStore", "StoreError"]
 
 SCHEMA_VERSION = "1"
+
+#: Seconds to wait for a store another process holds locked before giving up (one line
+#: saying who holds it, exit 2).
+LOCK_WAIT_S = 60.0
 
 #: The columns of the ``runs`` table, in order.
 RUN_COLUMNS = ("algorithm", "robots", "situation", "run_index", "map", "map_hash",
@@ -58,6 +63,22 @@ def _one_line(exc: BaseException) -> str:
     return " ".join(str(exc).split())[:200]
 
 
+def _store_error(path: Path, exc: BaseException, doing: str) -> StoreError:
+    """The one line for an SQLite error while ``doing`` something with the store: a store
+    locked past :data:`LOCK_WAIT_S` names who holds it; a read-only one says so."""
+    where, text = f"--db {shown_path(path)}", str(exc).lower()
+    if "locked" in text or "busy" in text:
+        holders = ", ".join(lock_holders(path)) or "a process this one cannot name"
+        return StoreError(f"{where}: locked by another process for over {LOCK_WAIT_S:g} s "
+                          f"(held by {holders}); nothing was changed: try again when it has "
+                          f"finished, or use another --db file")
+    if "readonly" in text or "read-only" in text:
+        return StoreError(f"{where}: cannot be written (read-only file or directory); every "
+                          f"run is stored in it as it finishes: make it writable or use "
+                          f"another --db file")
+    return StoreError(f"{where}: cannot {doing} ({_one_line(exc)})")
+
+
 _ROW_TYPES = (str, int, int, int, int, int, float, int, int, float, int, float)
 
 
@@ -83,8 +104,12 @@ class SweepStore:
         if self.path.parent and not self.path.parent.is_dir():
             raise StoreError(f"{where}: directory {shown_path(self.path.parent)} does not exist")
         check_database_file(self.path, where=where, error=StoreError)
+        if self.path.is_file() and read_only(self.path):
+            raise StoreError(f"{where}: the file is read-only; every run is stored in it as "
+                             f"it finishes (even a complete sweep records its engine): make "
+                             f"it writable or use another --db file")
         try:
-            self.conn = sqlite3.connect(self.path, timeout=60, isolation_level=None)
+            self.conn = sqlite3.connect(self.path, timeout=LOCK_WAIT_S, isolation_level=None)
             self.conn.execute("PRAGMA trusted_schema=OFF")
             check_schema(self.conn, {"meta": ("key", "value"), "runs": RUN_COLUMNS},
                          where=where, error=StoreError)
@@ -97,6 +122,8 @@ class SweepStore:
             self.conn.execute("PRAGMA synchronous=FULL")
             self._init(map_name, map_hash, params_hash, code_version,
                        "none" if max_loops is None else str(max_loops))
+        except sqlite3.OperationalError as exc:
+            raise _store_error(self.path, exc, "open it") from None
         except sqlite3.DatabaseError as exc:
             raise StoreError(f"{where}: not a usable SQLite database ({_one_line(exc)})"
                              ) from None
@@ -146,13 +173,18 @@ class SweepStore:
         engines give the same rows (the differential property), so both may add to one
         database; the record says which did."""
         c = self.conn
-        c.execute("BEGIN IMMEDIATE")
-        row = c.execute("SELECT value FROM meta WHERE key = 'engines'").fetchone()
-        engines = set(row[0].split(",")) if row and row[0] else set()
-        engines.add(engine)
-        c.execute("INSERT OR REPLACE INTO meta VALUES ('engines', ?)",
-                  (",".join(sorted(engines)),))
-        c.execute("COMMIT")
+        try:
+            c.execute("BEGIN IMMEDIATE")
+            row = c.execute("SELECT value FROM meta WHERE key = 'engines'").fetchone()
+            engines = set(row[0].split(",")) if row and row[0] else set()
+            engines.add(engine)
+            c.execute("INSERT OR REPLACE INTO meta VALUES ('engines', ?)",
+                      (",".join(sorted(engines)),))
+            c.execute("COMMIT")
+        except sqlite3.DatabaseError as exc:
+            if c.in_transaction:
+                c.execute("ROLLBACK")
+            raise _store_error(self.path, exc, "record the engine") from None
 
     def engines(self) -> list[str]:
         """The engines recorded by :meth:`record_engine`."""
@@ -186,7 +218,7 @@ class SweepStore:
             if "full" in str(exc).lower():
                 raise StoreError(f"--db {self.path}: the disk is full; the runs stored so far "
                                  f"are kept, start the sweep again when there is space") from None
-            raise StoreError(f"--db {self.path}: cannot store a run ({_one_line(exc)})") from None
+            raise _store_error(self.path, exc, "store a run") from None
 
     def rows(self, *, situation: int | None = None) -> list[RunRow]:
         """Stored runs, in key order."""
