@@ -3,10 +3,10 @@
 Map and feature names, properties, variant names, paths and trace headers reach Markdown
 pages, HTML pages and JSON inside ``<script>`` elements.  Each place has its own rule:
 
-* :func:`md_text` -- Markdown text: HTML-escaped (``&``, ``<``, ``>``, quotes become
-  character references, which CommonMark decodes back to the literal characters) and every
-  other ASCII punctuation character backslash-escaped, so no emphasis, link, heading, list,
-  table cell or raw HTML can start inside it; line breaks become spaces.
+* :func:`md_text` -- Markdown text: HTML-escaped (``&``, ``<``, ``>`` become character
+  references, which CommonMark decodes back to the literal characters) and every ASCII
+  punctuation character with a Markdown meaning backslash-escaped, so no emphasis, link,
+  heading, list, table cell or raw HTML can start inside it; line breaks become spaces.
 * :func:`md_code` -- a Markdown code span whose backtick fence is longer than any run of
   backticks inside it (code spans are literal: no escaping applies inside them); ``|`` is
   written ``\\|`` for a table cell.
@@ -32,15 +32,16 @@ import html
 import json
 import math
 import re
-import string
 from typing import Any
 from urllib.parse import quote
 
 __all__ = ["finite_json", "md_code", "md_fence", "md_href", "md_text", "safe_href",
            "script_json"]
 
-_HTML_CHARS = "&<>\"'"
-_MD_PUNCT = "".join(c for c in string.punctuation if c not in _HTML_CHARS)
+#: The ASCII punctuation that can start or end Markdown syntax inside a line (emphasis, code,
+#: links, images, headings, lists, tables, strikethrough, attributes); ``&``, ``<`` and ``>``
+#: are written as character references instead.
+_MD_PUNCT = "\\`*_[]()#+-.!|~{}"
 _MD_TABLE = str.maketrans({c: "\\" + c for c in _MD_PUNCT})
 _LINE_BREAKS = re.compile(r"[\r\n\u2028\u2029\x0b\x0c\x85]+")
 _SCRIPT_ESCAPES = {"<": "\\u003c", ">": "\\u003e", "&": "\\u0026", "\u2028": "\\u2028",
@@ -53,7 +54,7 @@ def _one_line(text: str) -> str:
 
 def md_text(text: str) -> str:
     """``text`` as literal Markdown text (CommonMark and GFM tables), on one line."""
-    return html.escape(_one_line(str(text)).translate(_MD_TABLE), quote=True)
+    return html.escape(_one_line(str(text)).translate(_MD_TABLE), quote=False)
 
 
 def md_code(text: str, *, table: bool = True) -> str:
