@@ -32,11 +32,12 @@ import html
 import json
 import math
 import re
+from pathlib import Path
 from typing import Any
 from urllib.parse import quote
 
-__all__ = ["finite_json", "md_code", "md_fence", "md_href", "md_text", "safe_href",
-           "script_json"]
+__all__ = ["file_stem", "finite_json", "md_code", "md_fence", "md_href", "md_text", "safe_href",
+           "script_json", "valid_text"]
 
 #: The ASCII punctuation that can start or end Markdown syntax inside a line (emphasis, code,
 #: links, images, headings, lists, tables, strikethrough, attributes); ``&``, ``<`` and ``>``
@@ -106,3 +107,14 @@ def script_json(value: Any) -> str:
     """Compact JSON for a ``<script>`` element; raises ``ValueError`` on a non-finite number."""
     text = json.dumps(value, separators=(",", ":"), allow_nan=False)
     return re.sub("[<>&\u2028\u2029]", lambda m: _SCRIPT_ESCAPES[m.group()], text)
+
+
+def valid_text(text: str) -> str:
+    """``text`` with every lone surrogate (an undecodable byte of a file name, or a ``\\ud800``
+    escape) replaced by U+FFFD, so that any output can encode it."""
+    return "".join("\ufffd" if 0xD800 <= ord(c) <= 0xDFFF else c for c in text)
+
+
+def file_stem(path: str | Path, limit: int = 200) -> str:
+    """A file's stem as a map name: valid Unicode, at most ``limit`` characters."""
+    return valid_text(Path(path).stem[:limit])

@@ -30,6 +30,7 @@ from trisearch.io import (
     number,
     read_text,
 )
+from trisearch.io.escape import file_stem
 from trisearch.io.limits import MAX_POINTS, MAX_POLYGON_VERTICES
 from trisearch.maps.model import SearchMap, check_polygon
 
@@ -63,12 +64,6 @@ def _text(value: Any, where: str, member: str, limit: int) -> str | None:
         raise MapError(f"{where}: {member} is not valid Unicode (a lone surrogate "
                        f"U+{ord(value[exc.start]):04X} at character {exc.start})") from None
     return value[:limit]
-
-
-def _file_stem(source: str) -> str:
-    """The file's stem as valid Unicode (undecodable bytes of a file name shown as U+FFFD)."""
-    stem = Path(source).stem[:200]
-    return stem.encode("utf-8", "surrogateescape").decode("utf-8", "replace")
 
 
 def _looks_like_degrees(search_map: SearchMap) -> bool:
@@ -192,7 +187,7 @@ def _loads(text: str, source: str) -> SearchMap:
         obstacles=tuple(obstacles),
         starts=tuple(starts),
         targets=tuple(targets),
-        name=map_name or _file_stem(source),
+        name=map_name or file_stem(source),
         description=description or "",
         source=source,
         grid_origin=origin,

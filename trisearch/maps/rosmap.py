@@ -65,6 +65,7 @@ from shapely.geometry import Point, Polygon
 
 from trisearch.errors import MapError
 from trisearch.io import bounded, check_input_file, loads_yaml, number, read_text, shown_path
+from trisearch.io.escape import file_stem
 from trisearch.io.limits import MAX_COORDINATE, MAX_IMAGE_BYTES, MAX_PATH_CHARS
 from trisearch.maps.model import SearchMap
 from trisearch.maps.sidecar import read_sidecar
@@ -536,7 +537,7 @@ def load_rosmap(
         starts=side_starts if side_starts and start == side_starts[0] else (
             (start,) if start is not None else ()),
         targets=side_targets,
-        name=meta.yaml_path.stem,
+        name=file_stem(meta.yaml_path),
         source=src,
         raster_resolution=meta.resolution,
     ).validate()

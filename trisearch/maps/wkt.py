@@ -22,6 +22,7 @@ from shapely.geometry import MultiPolygon, Polygon
 
 from trisearch.errors import MapError
 from trisearch.io import bounded, check_geometry, read_text
+from trisearch.io.escape import file_stem
 from trisearch.io.limits import MAX_POINTS, MAX_POLYGON_VERTICES
 from trisearch.maps.model import SearchMap, check_polygon
 
@@ -66,7 +67,7 @@ def _loads(text: str, source: str) -> SearchMap:
         geom = _parse(lines[0][1], f"{source}: line {lines[0][0]}")
         if not isinstance(geom, Polygon):
             raise MapError(f"{source}: a bare WKT map must be one POLYGON, got {geom.geom_type}")
-        return SearchMap(area=geom, source=source, name=Path(source).stem).validate()
+        return SearchMap(area=geom, source=source, name=file_stem(source)).validate()
     area = None
     obstacles: list[Polygon] = []
     names: list[str] = []
@@ -107,7 +108,7 @@ def _loads(text: str, source: str) -> SearchMap:
     if area is None:
         raise MapError(f"{source}: no 'area' line")
     return SearchMap(area=area, obstacles=tuple(obstacles), starts=tuple(starts),
-                     targets=tuple(targets), source=source, name=Path(source).stem,
+                     targets=tuple(targets), source=source, name=file_stem(source),
                      obstacle_names=tuple(names)).validate()
 
 

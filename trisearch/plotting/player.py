@@ -32,7 +32,7 @@ from typing import Any
 from shapely.geometry import Polygon
 
 from trisearch.errors import InputError
-from trisearch.io.escape import script_json
+from trisearch.io.escape import script_json, valid_text
 from trisearch.io.limits import bounded
 from trisearch.maps.model import SearchMap
 from trisearch.plotting.movie import Movie
@@ -116,7 +116,8 @@ def player_html(movie: Movie, search_map: SearchMap, *,
     title = html.escape(f"trisearch replay: {movie.map_name}")
     parts = {"__TITLE__": title, "__STYLE__": _STYLE, "__SCRIPT__": _script(),
              "__DATA__": data}  # one pass: a name holding "__DATA__" is not substituted
-    return re.sub("__(?:TITLE|STYLE|SCRIPT|DATA)__", lambda m: parts[m.group()], _PAGE)
+    return valid_text(re.sub("__(?:TITLE|STYLE|SCRIPT|DATA)__", lambda m: parts[m.group()],
+                             _PAGE))
 
 
 def _script() -> str:

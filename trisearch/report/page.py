@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Union
 
-from trisearch.io.escape import md_code, md_fence, md_href, md_text, safe_href
+from trisearch.io.escape import md_code, md_fence, md_href, md_text, safe_href, valid_text
 
 __all__ = ["Code", "CodeBlock", "Figure", "Heading", "Link", "Nav", "Para", "Status", "Table",
            "Player", "Warning", "render_html", "render_markdown"]
@@ -213,11 +213,12 @@ def render_html(blocks: Sequence[Block], *, title: str, root: Path) -> str:
             cap = f"<caption>{_inline_html(b.caption)}</caption>" if b.caption else ""
             body.append(f"<table>{cap}<thead><tr>{head}</tr></thead><tbody>"
                         f"{''.join(rows)}</tbody></table>")
-    return ("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+    return valid_text("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
             "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
             "<meta name=\"generator\" content=\"trisearch report\">\n"
             f"<title>{html.escape(title)}</title>\n<style>{_CSS}</style>\n</head>\n<body>\n"
             "<main>\n" + "\n".join(body) + "\n</main>\n</body>\n</html>\n")
+    # (valid_text: an undecodable byte of a file name shown anywhere becomes U+FFFD)
 
 
 def render_markdown(blocks: Sequence[Block]) -> str:
@@ -253,4 +254,4 @@ def render_markdown(blocks: Sequence[Block]) -> str:
                 out.append("| " + " | ".join(_inline_md(c).replace("\n", " ") or " "
                                              for c in r) + " |")
             out.append("")
-    return "\n".join(out).rstrip() + "\n"
+    return valid_text("\n".join(out).rstrip() + "\n")
