@@ -5,7 +5,7 @@
 
 Every input -- a structural or byte-level mutant of a GeoJSON, WKT or ROS YAML map, a PGM
 image, a TOML parameter file, a trace, a counterexample ``run.json`` or an SQLite store (see
-:mod:`trisearch.io.hostile`) -- must either work or be refused with one line: no traceback, no
+:mod:`trisearch._hostile`) -- must either work or be refused with one line: no traceback, no
 hang over ``--timeout`` seconds, no memory over ``--memory-mb`` (the address-space limit of the
 worker process, so a blow-up is a ``MemoryError``, counted as a failure).  Every
 ``--cli-every``-th map also goes through the whole ``trisearch check`` (exit 0/1, or 2 with one
@@ -30,8 +30,8 @@ from pathlib import Path
 
 def _cli_check(kind: str, payload: bytes, workdir: Path, seconds: float) -> str:
     """'' if ``trisearch check`` obeys the rule on this map, else why not."""
+    from trisearch._hostile import seeds, time_limit
     from trisearch.cli.main import main
-    from trisearch.io.hostile import seeds, time_limit
 
     path = workdir / ("cli.geojson" if kind == "geojson" else "cli.wkt" if kind == "wkt"
                       else "cli.yaml")
@@ -58,7 +58,7 @@ def _cli_check(kind: str, payload: bytes, workdir: Path, seconds: float) -> str:
 def _worker(args: argparse.Namespace, queue: mp.Queue) -> None:
     limit = args.memory_mb * 2**20
     resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
-    from trisearch.io.hostile import KINDS, attempt, judge, mutate, seeds
+    from trisearch._hostile import KINDS, attempt, judge, mutate, seeds
 
     seeds()  # build the seeds once, outside the timing of the inputs
     rnd = random.Random(args.seed)

@@ -1,7 +1,7 @@
 """The fuzz property of issue 14, on a small budget: every hostile input either works or is
 refused with one line -- no traceback, no hang over ``T`` seconds, no memory over ``M``.
 
-The inputs are :func:`trisearch.io.hostile.hostile_inputs`: structural and byte-level mutants
+The inputs are :func:`trisearch._hostile.hostile_inputs`: structural and byte-level mutants
 of every kind of file trisearch reads.  ``python benchmarks/fuzz.py`` runs the same rule on
 10^5 inputs and more.
 """
@@ -17,8 +17,8 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, given, settings
 
+from trisearch._hostile import KINDS, attempt, hostile_inputs, judge, mutate, seeds, time_limit
 from trisearch.cli.main import main
-from trisearch.io.hostile import KINDS, attempt, hostile_inputs, judge, mutate, seeds, time_limit
 
 #: No single input may take longer (seconds) ...
 T = 20.0

@@ -20,6 +20,11 @@ FORBIDDEN = {
     "sweep": ("cli", "plotting", "report"),
     "plotting": ("cli", "report"),
     "report": ("cli",),
+    # the edge every reader and writer goes through sits just above grid.py (issue 23: the
+    # hostile-input harness that imported the engines moved up, to trisearch/_hostile.py)
+    "io": ("cli", "plotting", "report", "verify", "sweep", "kernel", "baselines", "markov",
+           "algorithm", "assumptions", "accessibility", "maps", "params", "strategies",
+           "_strategies", "_hostile", "draws"),
 }
 
 

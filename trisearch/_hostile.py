@@ -38,11 +38,15 @@ from trisearch.errors import InputError
 __all__ = ["KINDS", "Attempt", "Verdict", "attempt", "hostile_inputs", "judge", "mutate",
            "seeds", "time_limit"]
 
-#: The kinds of input, each with its seed and its reader.
-KINDS = ("geojson", "wkt", "yaml", "pgm", "toml", "trace", "run", "store")
+#: The kinds of input, each with its seed and its reader (issue 23 added the last three: the
+#: ``trisearch:`` block of a ROS YAML, a trace drawn by ``replay --no-check`` without being
+#: re-run, and map names that must land in the player and the Markdown as text).
+KINDS = ("geojson", "wkt", "yaml", "pgm", "toml", "trace", "run", "store", "yaml-block",
+         "drawn-trace", "named-map")
 
 _SUFFIX = {"geojson": ".geojson", "wkt": ".wkt", "yaml": ".yaml", "pgm": ".pgm",
-           "toml": ".toml", "trace": ".jsonl", "run": ".json", "store": ".sqlite"}
+           "toml": ".toml", "trace": ".jsonl", "run": ".json", "store": ".sqlite",
+           "yaml-block": ".yaml", "drawn-trace": ".jsonl", "named-map": ".geojson"}
 
 _GEOJSON = {
     "type": "FeatureCollection",
@@ -66,6 +70,7 @@ _WKT = ("# fuzz seed\narea POLYGON ((0 0, 8 0, 8 6, 0 6, 0 0))\n"
         "start MULTIPOINT ((1 1), (2 1))\ntarget POINT (6.5 4.5)\n")
 _YAML = ("image: fuzz.pgm\nresolution: 0.5\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
          "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n")
+_YAML_BLOCK = _YAML + "trisearch:\n  starts: [[1.0, 1.0], [1.5, 1.0]]\n  targets: [[3.0, 2.0]]\n"
 _PGM = b"P5\n8 6\n255\n" + bytes(([0] + [254] * 6 + [0]) * 6)
 _RUN = {"property": "collision-free-discrete", "algorithm": "s3", "robots": 2, "situation": 1,
         "seed": 0, "failures": ["loop 3: robots 0 and 1 meet"], "loops": 5, "terminated": True}
@@ -76,7 +81,14 @@ _HOSTILE_VALUES: tuple[Any, ...] = (
     float("nan"), float("inf"), "", "x" * 5000, "\ud800", "1e400", "NaN", [], {}, [[[[[]]]]],
     [0] * 5000, {"type": "Feature"}, [True, False], [1e300, 1e300], [[0, 0], [0, 0]],
     "builtin:paper-fig1", "../../etc/passwd", "/dev/zero",
+    "</script><script>alert(1)</script>", "<!--<script>", "a`b``c```", "\u2028\u2029",
 )
+
+#: Pieces of names that mean something in HTML, Markdown or a <script> element.
+_MARKUP = ("</script>", "<script>alert(1)</script>", "<!--", "-->", "<!--<script>", "`", "``",
+           "```", "|", "*", "_", "[x](javascript:alert(1))", "![i](x)", "<img src=x onerror=1>",
+           "&lt;", "&amp;", "\\", "\n# h\n", "\n- l", "\n> q", "\u2028", "\u2029", "__DATA__",
+           "__SCRIPT__", "__TITLE__", "\"", "'", "<", ">", "&", " ", "\t", "x", "\ufffd")
 _TOKENS: tuple[bytes, ...] = (
     b"[" * 1000, b"{" * 300, b"1" + b"0" * 400, b"9" * 4400, b"1e400", b"-1e309", b"NaN",
     b"Infinity", b"true", b"null", b'"\\ud800"', b"*a", b"&a ", b"\xff\xfe", b"\x00", b"{}",
@@ -121,7 +133,9 @@ def seeds() -> dict[str, bytes]:
 
     return {"geojson": _json_text(_GEOJSON).encode(), "wkt": _WKT.encode(),
             "yaml": _YAML.encode(), "pgm": _PGM, "toml": Params().to_toml().encode(),
-            "trace": _trace_seed(), "run": _json_text(_RUN).encode(), "store": _store_seed()}
+            "trace": _trace_seed(), "run": _json_text(_RUN).encode(), "store": _store_seed(),
+            "yaml-block": _YAML_BLOCK.encode(), "drawn-trace": _trace_seed(),
+            "named-map": _json_text(_GEOJSON).encode()}
 
 
 # -- mutations ---------------------------------------------------------------------------------
@@ -187,16 +201,18 @@ def _structural(kind: str, data: bytes, rnd: random.Random) -> bytes:
     """A member replaced, removed, renamed or retyped, in the file's own syntax."""
     import yaml
 
+    if kind == "named-map":
+        return json.dumps(_rename(json.loads(data), rnd)).encode("utf-8", "surrogatepass")
     if kind in ("geojson", "run"):
         return json.dumps(_mutate_tree(json.loads(data), rnd)).encode("utf-8", "surrogatepass")
-    if kind == "trace":
+    if kind in ("trace", "drawn-trace"):
         lines = [json.loads(ln) for ln in data.decode().splitlines()]
         k = rnd.choice([0, 0, len(lines) - 1, rnd.randrange(len(lines))])
         lines[k] = _mutate_tree(lines[k], rnd)
         if rnd.random() < 0.2:
             del lines[rnd.randrange(len(lines))]
         return "\n".join(json.dumps(x) for x in lines).encode("utf-8", "surrogatepass")
-    if kind == "yaml":
+    if kind in ("yaml", "yaml-block"):
         doc = _mutate_tree(yaml.safe_load(data), rnd)
         text = yaml.safe_dump(doc, allow_unicode=False) if rnd.random() < 0.8 else (
             "a: &a [x, x, x, x, x, x, x, x]\nb: &b [*a, *a, *a, *a, *a, *a]\n"
@@ -218,6 +234,19 @@ def _structural(kind: str, data: bytes, rnd: random.Random) -> bytes:
         w, h = rnd.choice([(0, 0), (1, 1), (100000, 100000), (8, 6), (3, 2)])
         return f"P5\n{w} {h}\n{rnd.choice([1, 255, 65535, 70000])}\n".encode() + data[12:]
     return _mutate_bytes(data, rnd)
+
+
+def _hostile_name(rnd: random.Random) -> str:
+    return "".join(rnd.choice(_MARKUP) for _ in range(rnd.randint(1, 8)))
+
+
+def _rename(doc: Any, rnd: random.Random) -> Any:
+    """The map's name and its features' names made of markup pieces."""
+    doc["trisearch"]["name"] = _hostile_name(rnd)
+    for feat in doc["features"]:
+        if rnd.random() < 0.5:
+            feat["properties"]["name"] = _hostile_name(rnd)
+    return doc
 
 
 def _mutate_store(data: bytes, rnd: random.Random) -> bytes:
@@ -301,9 +330,13 @@ class Verdict:
 def _read_one(kind: str, path: Path) -> None:
     from trisearch.maps import load_map
 
-    if kind == "yaml":
+    if kind in ("yaml", "yaml-block"):
         (path.parent / "fuzz.pgm").write_bytes(_PGM)
         load_map(path)
+    elif kind == "drawn-trace":
+        _draw_trace(path)
+    elif kind == "named-map":
+        _names_in_outputs(load_map(path))
     elif kind in ("geojson", "wkt"):
         load_map(path)
     elif kind == "pgm":
@@ -337,6 +370,44 @@ def _read_one(kind: str, path: Path) -> None:
             store.close()
     else:  # pragma: no cover
         raise ValueError(f"unknown kind {kind!r}")
+
+
+def _draw_trace(path: Path) -> None:
+    """What ``replay --no-check --html`` does with a trace: draw it, re-running nothing."""
+    from trisearch.maps.geojson import loads_geojson
+    from trisearch.plotting.movie import movie_from_trace
+    from trisearch.plotting.player import player_html
+
+    m = loads_geojson(_json_text(_GEOJSON), source="fuzz seed")
+    player_html(movie_from_trace(path, m), m)
+
+
+def _names_in_outputs(search_map: Any) -> None:
+    """The map's names must land as text: the player page keeps its two script elements and
+    its JSON; the Markdown twin renders no element from a name (raises AssertionError)."""
+    import html5lib
+    from markdown_it import MarkdownIt
+
+    from trisearch.algorithm.loop import simulate
+    from trisearch.plotting.movie import movie_from_result
+    from trisearch.plotting.player import player_html
+    from trisearch.report.page import Code, Heading, Para, Table, render_markdown
+
+    ns = "{http://www.w3.org/1999/xhtml}"
+    page = player_html(movie_from_result(simulate(search_map, robots=2, max_loops=2),
+                                         search_map), search_map)
+    scripts = list(html5lib.parse(page).iter(f"{ns}script"))
+    assert len(scripts) == 2, "a map name ended or swallowed a script element"
+    assert json.loads(scripts[0].text)["title"].startswith(search_map.name)
+    names = [search_map.name, *search_map.obstacle_names]
+    md = render_markdown([Heading(1, names[0], "top"), Para([*names, Code(names[0])]),
+                          Table(["name"], [[n] for n in names] + [[Code(n)] for n in names])])
+    rendered = MarkdownIt("commonmark").enable("table").render(md)
+    tags = {el.tag.replace(ns, "") for el in html5lib.parse(rendered).iter()
+            if isinstance(el.tag, str)}
+    allowed = {"html", "head", "body", "h1", "p", "code", "table", "thead", "tbody", "tr",
+               "th", "td"}
+    assert tags <= allowed, f"markup from a name in Markdown: {sorted(tags - allowed)}"
 
 
 def attempt(kind: str, payload: bytes, workdir: str | Path, *, seconds: float = 20.0,
