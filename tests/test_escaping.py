@@ -43,6 +43,8 @@ HOSTILE = [
     "&lt;not an entity&gt; &amp; \\ backslash",
     "\u2028line\u2029sep",
     "__DATA__ __SCRIPT__ __TITLE__",
+    "    four blanks: an indented code block at a line's start",
+    "\t| tab | then a table row",
 ]
 
 

@@ -6,7 +6,8 @@ pages, HTML pages and JSON inside ``<script>`` elements.  Each place has its own
 * :func:`md_text` -- Markdown text: HTML-escaped (``&``, ``<``, ``>`` become character
   references, which CommonMark decodes back to the literal characters) and every ASCII
   punctuation character with a Markdown meaning backslash-escaped, so no emphasis, link,
-  heading, list, table cell or raw HTML can start inside it; line breaks become spaces.
+  heading, list, table cell or raw HTML can start inside it; line breaks become spaces and
+  leading blanks character references (four would start an indented code block).
 * :func:`md_code` -- a Markdown code span whose backtick fence is longer than any run of
   backticks inside it (code spans are literal: no escaping applies inside them); ``|`` is
   written ``\\|`` for a table cell.
@@ -55,7 +56,9 @@ def _one_line(text: str) -> str:
 
 def md_text(text: str) -> str:
     """``text`` as literal Markdown text (CommonMark and GFM tables), on one line."""
-    return html.escape(_one_line(str(text)).translate(_MD_TABLE), quote=False)
+    body = html.escape(_one_line(str(text)).translate(_MD_TABLE), quote=False)
+    lead = len(body) - len(body.lstrip(" \t"))  # indentation would start a code block
+    return "".join(f"&#{ord(c)};" for c in body[:lead]) + body[lead:]
 
 
 def md_code(text: str, *, table: bool = True) -> str:

@@ -87,14 +87,11 @@ class _Refused(Exception):
     """A YAML construct that :func:`loads_yaml` does not accept (with its reason)."""
 
 
-class _LimitedLoader(yaml.SafeLoader):
-    """PyYAML's safe loader without aliases and with a nesting limit."""
+class _Limits:
+    """Composition without aliases and with a nesting limit (mixed into both loaders)."""
 
     max_depth = MAX_DEPTH
-
-    def __init__(self, stream: str) -> None:
-        super().__init__(stream)
-        self._depth = 0
+    _depth = 0
 
     def compose_node(self, parent: Any, index: Any) -> Any:  # noqa: D102
         if self.check_event(yaml.AliasEvent):
@@ -125,16 +122,60 @@ def _yaml_float(loader: yaml.SafeLoader, node: yaml.ScalarNode) -> Any:
     return yaml.SafeLoader.construct_yaml_float(loader, node)
 
 
-_LimitedLoader.add_constructor("tag:yaml.org,2002:int", _yaml_int)
-_LimitedLoader.add_constructor("tag:yaml.org,2002:float", _yaml_float)
+class _PureLoader(_Limits, yaml.SafeLoader):
+    """PyYAML's safe loader (pure Python) without aliases and with a nesting limit."""
+
+
+_C = bool(getattr(yaml, "__with_libyaml__", False))
+_OPEN = (yaml.SequenceStartEvent, yaml.MappingStartEvent)
+_CLOSE = (yaml.SequenceEndEvent, yaml.MappingEndEvent)
+
+
+class _CLoader(yaml.CSafeLoader if _C else yaml.SafeLoader):  # type: ignore[misc]
+    """libyaml's safe loader (C scanner, parser and composer); only ever given a text that
+    :func:`_check_events` has passed, so its recursive composer never meets deep nesting."""
+
+
+def _check_events(text: str) -> None:
+    """The limits of :class:`_Limits` over libyaml's event stream (no recursion, no
+    document built): no alias, at most :data:`MAX_DEPTH` levels (a scalar counts one)."""
+    depth = 0
+    for event in yaml.parse(text, Loader=yaml.CSafeLoader):
+        kind = type(event)
+        if kind is yaml.AliasEvent:
+            raise _Refused(f"aliases (*{str(event.anchor)[:30]}) are not accepted, at line "
+                           f"{event.start_mark.line + 1}")
+        if kind in _OPEN:
+            depth += 1
+        elif kind in _CLOSE:
+            depth -= 1
+        if depth + (kind is yaml.ScalarEvent) > MAX_DEPTH:
+            raise _Refused(f"nested more than {MAX_DEPTH} levels deep")
+
+
+for _loader in (_PureLoader, _CLoader):
+    _loader.add_constructor("tag:yaml.org,2002:int", _yaml_int)
+    _loader.add_constructor("tag:yaml.org,2002:float", _yaml_float)
+
+
+def _load(text: str) -> Any:
+    """One YAML document: with libyaml (its events checked first, then loaded in C), about
+    ten times faster than pure Python; else PyYAML's pure-Python loader with the limits."""
+    if _C:
+        _check_events(text)
+        loader: Any = _CLoader(text)
+    else:  # pragma: no cover - PyYAML built without libyaml
+        loader = _PureLoader(text)
+    try:
+        return loader.get_single_data()
+    finally:
+        loader.dispose()
 
 
 def loads_yaml(text: str, *, source: str, error: type[InputError] = InputError) -> Any:
     """Parse one YAML document safely: no aliases, bounded depth and numbers."""
-    loader = None
     try:
-        loader = _LimitedLoader(text)  # the reader checks the characters here already
-        return loader.get_single_data()
+        return _load(text)
     except _Refused as exc:
         raise error(f"{source}: YAML {exc}") from None
     except yaml.YAMLError as exc:
@@ -144,9 +185,6 @@ def loads_yaml(text: str, *, source: str, error: type[InputError] = InputError) 
         raise error(f"{source}: not valid YAML ({bounded(problem, 80)}{at})") from None
     except (RecursionError, ValueError, OverflowError) as exc:
         raise error(f"{source}: unusable YAML ({type(exc).__name__})") from None
-    finally:
-        if loader is not None:
-            loader.dispose()
 
 
 def _toml_depth(obj: Any) -> int:

@@ -64,11 +64,25 @@ from PIL import Image, UnidentifiedImageError
 from shapely.geometry import Point, Polygon
 
 from trisearch.errors import MapError
-from trisearch.io import bounded, check_input_file, loads_yaml, number, read_text, shown_path
+from trisearch.io import (
+    bounded,
+    check_coordinates,
+    check_input_file,
+    loads_yaml,
+    number,
+    read_text,
+    shown_path,
+)
 from trisearch.io.escape import file_stem
-from trisearch.io.limits import MAX_COORDINATE, MAX_IMAGE_BYTES, MAX_PATH_CHARS
-from trisearch.maps.model import SearchMap
-from trisearch.maps.sidecar import read_sidecar
+from trisearch.io.limits import (
+    MAX_COORDINATE,
+    MAX_IMAGE_BYTES,
+    MAX_PATH_CHARS,
+    MAX_POINTS,
+    MAX_ROBOTS,
+)
+from trisearch.maps.model import Point2, SearchMap
+from trisearch.maps.sidecar import SIDECAR_KEY
 from trisearch.maps.touching import BRIDGE_FRACTION, bridge_pinches
 
 __all__ = [
@@ -116,6 +130,8 @@ class RosMapMeta:
     occupied_thresh: float
     free_thresh: float
     mode: str = "trinary"
+    #: The ``trisearch:`` block as parsed with the rest of the YAML (checked by the loader).
+    block: Any = None
 
 
 # -- YAML ------------------------------------------------------------------------------------
@@ -192,7 +208,47 @@ def read_rosmap_yaml(path: str | Path) -> RosMapMeta:
         occupied_thresh=thresholds["occupied_thresh"],
         free_thresh=thresholds["free_thresh"],
         mode=mode,
+        block=doc.get(SIDECAR_KEY),
     )
+
+
+#: Most points the ``trisearch:`` block may list: starts (robot i takes the i-th, and no
+#: command takes more robots) and targets (as many as a GeoJSON map may have features).
+BLOCK_LIMITS = {"starts": MAX_ROBOTS, "targets": MAX_POINTS}
+
+
+def _block_points(meta: RosMapMeta) -> tuple[tuple[Point2, ...], tuple[Point2, ...]]:
+    """``(starts, targets)`` of the ``trisearch:`` block (:mod:`trisearch.maps.sidecar`),
+    read from the YAML already parsed: a mapping with optional ``starts`` and ``targets``
+    lists of ``[x, y]`` metres, each list within :data:`BLOCK_LIMITS`."""
+    p, block = meta.yaml_path, meta.block
+    if block is None:
+        return (), ()
+    if not isinstance(block, dict):
+        raise MapError(f"{p}: '{SIDECAR_KEY}' must be a mapping with 'starts' and/or "
+                       f"'targets', got {bounded(block)}")
+    unknown = sorted(str(k) for k in set(block) - set(BLOCK_LIMITS))
+    if unknown:
+        raise MapError(f"{p}: unknown key '{SIDECAR_KEY}.{unknown[0][:40]}' (expected "
+                       f"starts, targets)")
+    out = []
+    for key, limit in BLOCK_LIMITS.items():
+        value = block.get(key, [])
+        member = f"{SIDECAR_KEY}.{key}"
+        if not isinstance(value, list):
+            raise MapError(f"{p}: '{member}' must be a list of [x, y] pairs, got "
+                           f"{bounded(value)}")
+        if len(value) > limit:
+            raise MapError(f"{p}: '{member}' lists {len(value)} points, more than the limit "
+                           f"of {limit}")
+        for k, item in enumerate(value):
+            if not isinstance(item, list) or len(item) != 2 or any(
+                    isinstance(c, (list, dict)) for c in item):
+                raise MapError(f"{p}: '{member}[{k}]' must be [x, y] in metres, got "
+                               f"{bounded(item)}")
+            check_coordinates(item, where=f"{p}: '{member}[{k}]'", error=MapError)
+        out.append(tuple((float(x), float(y)) for x, y in value))
+    return out[0], out[1]
 
 
 # -- image -----------------------------------------------------------------------------------
@@ -484,7 +540,7 @@ def load_rosmap(
         start = (float(start[0]), float(start[1]))
         if not (math.isfinite(start[0]) and math.isfinite(start[1])):
             raise MapError(f"{src}: start {start} is NaN or infinite")
-    side_starts, side_targets = read_sidecar(meta.yaml_path)  # the trisearch: block
+    side_starts, side_targets = _block_points(meta)  # the trisearch: block
     if start is None and side_starts:
         start = side_starts[0]
     free = free_cells(meta)
