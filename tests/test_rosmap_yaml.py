@@ -48,20 +48,37 @@ def test_the_limits_hold_on_both_loaders(text: str, monkeypatch: pytest.MonkeyPa
 
 def test_both_loaders_read_the_same(monkeypatch: pytest.MonkeyPatch) -> None:
     text = (HEAD + "mode: Trinary\nlist: [1, 2.5, -3, 0x1f, 1e3, .inf, yes, ~, 'q']\n"
-            "anchored: &a {k: v}\nnested: [[1, [2, [3]]]]\nbinary: !!binary aGk=\n")
+            "anchored: &a {k: v}\nnested: [[1, [2, [3]]]]\nbinary: !!binary aGk=\n"
+            "last: {a: [1, {b: 2}]}\n")
     fast = loads_yaml(text, source="y")
+    some = loads_yaml(text, source="y", keys=["mode", "nested", "last", "absent"])
     monkeypatch.setattr(formats, "_C", False)
-    assert loads_yaml(text, source="y") == fast
+    slow = loads_yaml(text, source="y")
+    assert slow == fast
+    assert some == {k: slow[k] for k in ("mode", "nested", "last")}
+
+
+@pytest.mark.parametrize("text", ["- 1\n- [2]\n", "just text", "", "a: 1\n---\nb: 2\n",
+                                  "a: [1\n"])
+def test_keys_change_nothing_but_the_members_built(text: str) -> None:
+    def outcome(**kw: object) -> object:
+        try:
+            return loads_yaml(text, source="y", **kw)  # type: ignore[arg-type]
+        except InputError as exc:
+            return str(exc)
+    assert outcome() == outcome(keys=["a"]) or isinstance(outcome(), dict)
 
 
 def test_the_yaml_is_parsed_once(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     path = _map(tmp_path, "trisearch:\n  starts: [[1.0, 1.0]]\n  targets: [[3.0, 2.0]]\n")
     calls = []
     real = formats._load
-    monkeypatch.setattr(formats, "_load", lambda text: calls.append(1) or real(text))
+    monkeypatch.setattr(formats, "_load",
+                        lambda text, keys=None: calls.append(keys) or real(text, keys))
     monkeypatch.setattr(yaml, "safe_load", lambda *a, **k: pytest.fail("parsed again"))
     m = load_rosmap(path)
     assert m.starts == ((1.0, 1.0),) and m.targets == ((3.0, 2.0),) and len(calls) == 1
+    assert calls[0] is not None and "trisearch" in calls[0]  # only the keys read are built
 
 
 def test_a_large_ignored_key_loads_quickly(tmp_path: Path) -> None:

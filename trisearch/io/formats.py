@@ -18,10 +18,14 @@ import json
 import math
 import re
 import sys
+from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
 import yaml
+from yaml.composer import Composer
+from yaml.constructor import SafeConstructor
+from yaml.resolver import Resolver
 
 from trisearch.errors import InputError
 from trisearch.io.limits import MAX_DEPTH, MAX_INT_DIGITS, MAX_NUMBER_CHARS, bounded
@@ -127,6 +131,7 @@ class _PureLoader(_Limits, yaml.SafeLoader):
 
 
 _C = bool(getattr(yaml, "__with_libyaml__", False))
+# (the composer and constructors of PyYAML, over events from libyaml or a list)
 _OPEN = (yaml.SequenceStartEvent, yaml.MappingStartEvent)
 _CLOSE = (yaml.SequenceEndEvent, yaml.MappingEndEvent)
 
@@ -136,46 +141,95 @@ class _CLoader(yaml.CSafeLoader if _C else yaml.SafeLoader):  # type: ignore[mis
     :func:`_check_events` has passed, so its recursive composer never meets deep nesting."""
 
 
-def _check_events(text: str) -> None:
-    """The limits of :class:`_Limits` over libyaml's event stream (no recursion, no
-    document built): no alias, at most :data:`MAX_DEPTH` levels (a scalar counts one)."""
-    depth = 0
+def _events(text: str, keys: frozenset[str] | None = None) -> list[Any]:
+    """libyaml's events of ``text``, checked against the limits of :class:`_Limits` (no
+    recursion, no document built): no alias, at most :data:`MAX_DEPTH` levels (a scalar
+    counts one).  With ``keys``, the members of a top-level mapping whose key is not among
+    them are dropped (their events are still checked) and the events are returned."""
+    depth, kept = 0, []
+    in_root = expect_key = skip = False  # inside a top-level mapping; its member's state
     for event in yaml.parse(text, Loader=yaml.CSafeLoader):
         kind = type(event)
         if kind is yaml.AliasEvent:
             raise _Refused(f"aliases (*{str(event.anchor)[:30]}) are not accepted, at line "
                            f"{event.start_mark.line + 1}")
-        if kind in _OPEN:
-            depth += 1
-        elif kind in _CLOSE:
-            depth -= 1
-        if depth + (kind is yaml.ScalarEvent) > MAX_DEPTH:
+        opens, closes = kind in _OPEN, kind in _CLOSE
+        if depth + (opens or kind is yaml.ScalarEvent) > MAX_DEPTH:
             raise _Refused(f"nested more than {MAX_DEPTH} levels deep")
+        if keys is not None:
+            if in_root and depth == 1 and kind is yaml.MappingEndEvent:
+                in_root, skip = False, False
+            elif in_root and depth == 1:  # a key or a value of the top-level mapping starts
+                if expect_key:
+                    skip = not (kind is yaml.ScalarEvent and event.value in keys)
+                expect_key = not expect_key
+            elif depth == 0 and kind is yaml.MappingStartEvent:
+                in_root, expect_key, skip = True, True, False
+                kept.append(event)
+                depth += 1
+                continue
+            if not skip:
+                kept.append(event)
+        depth += opens - closes
+    return kept
 
 
-for _loader in (_PureLoader, _CLoader):
+class _EventLoader(_Limits, Composer, SafeConstructor, Resolver):
+    """Compose and construct a document from a list of events (those :func:`_events` kept)."""
+
+    def __init__(self, events: list[Any]) -> None:
+        self._queue, self._at = events, 0
+        Composer.__init__(self)
+        SafeConstructor.__init__(self)
+        Resolver.__init__(self)
+
+    def check_event(self, *choices: type) -> bool:  # noqa: D102
+        if self._at >= len(self._queue):
+            return False
+        return not choices or isinstance(self._queue[self._at], choices)
+
+    def peek_event(self) -> Any:  # noqa: D102
+        return self._queue[self._at] if self._at < len(self._queue) else None
+
+    def get_event(self) -> Any:  # noqa: D102
+        self._at += 1
+        return self._queue[self._at - 1]
+
+    def dispose(self) -> None:  # noqa: D102
+        self._queue = []
+
+
+for _loader in (_PureLoader, _CLoader, _EventLoader):
     _loader.add_constructor("tag:yaml.org,2002:int", _yaml_int)
     _loader.add_constructor("tag:yaml.org,2002:float", _yaml_float)
 
 
-def _load(text: str) -> Any:
-    """One YAML document: with libyaml (its events checked first, then loaded in C), about
-    ten times faster than pure Python; else PyYAML's pure-Python loader with the limits."""
-    if _C:
-        _check_events(text)
-        loader: Any = _CLoader(text)
-    else:  # pragma: no cover - PyYAML built without libyaml
-        loader = _PureLoader(text)
+def _load(text: str, keys: frozenset[str] | None = None) -> Any:
+    """One YAML document: with libyaml (its events checked first, then loaded in C, or with
+    ``keys`` composed from the kept events: one parse), about ten times faster than pure
+    Python; else PyYAML's pure-Python loader with the limits."""
+    if not _C:  # pragma: no cover - PyYAML built without libyaml
+        loader: Any = _PureLoader(text)
+    elif keys is not None:
+        loader = _EventLoader(_events(text, keys))
+    else:
+        _events(text)
+        loader = _CLoader(text)
     try:
         return loader.get_single_data()
     finally:
         loader.dispose()
 
 
-def loads_yaml(text: str, *, source: str, error: type[InputError] = InputError) -> Any:
-    """Parse one YAML document safely: no aliases, bounded depth and numbers."""
+def loads_yaml(text: str, *, source: str, error: type[InputError] = InputError,
+               keys: Iterable[str] | None = None) -> Any:
+    """Parse one YAML document safely: no aliases, bounded depth and numbers.
+
+    ``keys``: when the document is a mapping, build only its members with these keys (the
+    others are parsed and checked, never built: a map_server YAML's ignored keys cost
+    little)."""
     try:
-        return _load(text)
+        return _load(text, None if keys is None else frozenset(keys))
     except _Refused as exc:
         raise error(f"{source}: YAML {exc}") from None
     except yaml.YAMLError as exc:

@@ -98,6 +98,8 @@ __all__ = [
 MODES = ("trinary", "scale", "raw")
 
 _REQUIRED = ("image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh")
+#: Every top-level key read (the rest of the YAML is parsed and checked, never built).
+_KEYS = (*_REQUIRED, "mode", SIDECAR_KEY)
 #: Largest resolution accepted, metres per pixel.
 _MAX_RESOLUTION = 1000.0
 
@@ -153,7 +155,8 @@ def read_rosmap_yaml(path: str | Path) -> RosMapMeta:
     an unknown ``mode`` or an empty ``image``.
     """
     p = Path(path)
-    doc = loads_yaml(read_text(p, what="map", error=MapError), source=str(p), error=MapError)
+    doc = loads_yaml(read_text(p, what="map", error=MapError), source=str(p), error=MapError,
+                     keys=_KEYS)  # other keys (map_server ignores them) are never built
     if not isinstance(doc, dict):
         raise MapError(f"{p}: expected a map_server YAML mapping (image, resolution, origin, ...)"
                        f", got {type(doc).__name__}")
