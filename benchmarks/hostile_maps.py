@@ -13,8 +13,8 @@
   of 70 000 integers), which map_server skips and trisearch must parse quickly.
 * ``png4000``: a 4000 x 4000 px ROS map (PNG, 0.05 m/pixel, 200 m square) free inside a
   one-pixel wall, checked with a 10 m grid (``--a 10``, the robot's sizes scaled with it).
-* ``starts10000``: the ``yaml480`` image with a ``trisearch:`` block of 10 000 starts (the
-  block's cap) and 100 000 targets (its other cap).
+* ``starts10000``: the ``yaml480`` image with a ``trisearch:`` block of 10 000 starts and
+  10 000 targets (the block's caps), on a 0.1 m grid.
 
 Each map is checked by ``trisearch check MAP --json --quiet`` in a fresh subprocess; the figures
 are the child's wall time, CPU time (user + system) and peak resident memory (``ru_maxrss`` of
@@ -95,12 +95,12 @@ def png4000_map(folder: Path) -> Path:
 
 
 def starts10000_map(folder: Path) -> Path:
-    """The small free map with a ``trisearch:`` block at its caps (10^4 starts, 10^5 targets)."""
+    """The small free map with a ``trisearch:`` block at its caps (10^4 starts and targets)."""
     head = _free_image(folder, 100, "small", ".pgm")
     starts = ", ".join(f"[{0.3 + 0.04 * (i % 100):.2f}, {0.3 + 0.04 * (i // 100):.2f}]"
                        for i in range(10_000))
-    targets = ", ".join(f"[{0.3 + 0.0044 * (i % 1000):.4f}, {0.3 + 0.044 * (i // 1000):.3f}]"
-                        for i in range(100_000))
+    targets = ", ".join(f"[{0.3 + 0.04 * (i % 100):.2f}, {0.32 + 0.04 * (i // 100):.2f}]"
+                        for i in range(10_000))
     path = folder / "starts10000.yaml"
     path.write_text(head + f"trisearch:\n  starts: [{starts}]\n  targets: [{targets}]\n")
     return path

@@ -141,14 +141,16 @@ class _CLoader(yaml.CSafeLoader if _C else yaml.SafeLoader):  # type: ignore[mis
     :func:`_check_events` has passed, so its recursive composer never meets deep nesting."""
 
 
-def _events(text: str, keys: frozenset[str] | None = None) -> list[Any]:
+def _events(text: str, keys: frozenset[str] | None = None) -> tuple[list[Any], int]:
     """libyaml's events of ``text``, checked against the limits of :class:`_Limits` (no
     recursion, no document built): no alias, at most :data:`MAX_DEPTH` levels (a scalar
     counts one).  With ``keys``, the members of a top-level mapping whose key is not among
-    them are dropped (their events are still checked) and the events are returned."""
-    depth, kept = 0, []
+    them are dropped (their events are still checked).  Returns the events kept (none
+    without ``keys``) and how many were read."""
+    depth, kept, total = 0, [], 0
     in_root = expect_key = skip = False  # inside a top-level mapping; its member's state
     for event in yaml.parse(text, Loader=yaml.CSafeLoader):
+        total += 1
         kind = type(event)
         if kind is yaml.AliasEvent:
             raise _Refused(f"aliases (*{str(event.anchor)[:30]}) are not accepted, at line "
@@ -171,7 +173,7 @@ def _events(text: str, keys: frozenset[str] | None = None) -> list[Any]:
             if not skip:
                 kept.append(event)
         depth += opens - closes
-    return kept
+    return kept, total
 
 
 class _EventLoader(_Limits, Composer, SafeConstructor, Resolver):
@@ -210,11 +212,12 @@ def _load(text: str, keys: frozenset[str] | None = None) -> Any:
     Python; else PyYAML's pure-Python loader with the limits."""
     if not _C:  # pragma: no cover - PyYAML built without libyaml
         loader: Any = _PureLoader(text)
-    elif keys is not None:
-        loader = _EventLoader(_events(text, keys))
     else:
-        _events(text)
-        loader = _CLoader(text)
+        kept, total = _events(text, keys)
+        # the kept events composed in Python, or (when they are most of the document, or
+        # all of it is wanted) the whole text in C, which is faster per event
+        loader = _EventLoader(kept) if keys is not None and 2 * len(kept) < total \
+            else _CLoader(text)
     try:
         return loader.get_single_data()
     finally:

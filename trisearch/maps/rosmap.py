@@ -78,7 +78,6 @@ from trisearch.io.limits import (
     MAX_COORDINATE,
     MAX_IMAGE_BYTES,
     MAX_PATH_CHARS,
-    MAX_POINTS,
     MAX_ROBOTS,
 )
 from trisearch.maps.model import Point2, SearchMap
@@ -216,8 +215,9 @@ def read_rosmap_yaml(path: str | Path) -> RosMapMeta:
 
 
 #: Most points the ``trisearch:`` block may list: starts (robot i takes the i-th, and no
-#: command takes more robots) and targets (as many as a GeoJSON map may have features).
-BLOCK_LIMITS = {"starts": MAX_ROBOTS, "targets": MAX_POINTS}
+#: command takes more robots) and targets (as many: YAML is slow to build, about 20 us a
+#: number even with libyaml, so the block stays within seconds).
+BLOCK_LIMITS = {"starts": MAX_ROBOTS, "targets": MAX_ROBOTS}
 
 
 def _block_points(meta: RosMapMeta) -> tuple[tuple[Point2, ...], tuple[Point2, ...]]:
