@@ -5,9 +5,9 @@ pages, HTML pages and JSON inside ``<script>`` elements.  Each place has its own
 
 * :func:`md_text` -- Markdown text: HTML-escaped (``&``, ``<``, ``>`` become character
   references, which CommonMark decodes back to the literal characters) and every ASCII
-  punctuation character with a Markdown meaning backslash-escaped, so no emphasis, link,
-  heading, list, table cell or raw HTML can start inside it; line breaks become spaces and
-  leading blanks character references (four would start an indented code block).
+  punctuation character with a Markdown meaning there backslash-escaped, so no emphasis,
+  link, heading, list, table cell or raw HTML can start inside it; line breaks become spaces
+  and leading blanks character references (four would start an indented code block).
 * :func:`md_code` -- a Markdown code span whose backtick fence is longer than any run of
   backticks inside it (code spans are literal: no escaping applies inside them); ``|`` is
   written ``\\|`` for a table cell.
@@ -40,11 +40,14 @@ from urllib.parse import quote
 __all__ = ["file_stem", "finite_json", "md_code", "md_fence", "md_href", "md_text", "safe_href",
            "script_json", "valid_text"]
 
-#: The ASCII punctuation that can start or end Markdown syntax inside a line (emphasis, code,
-#: links, images, headings, lists, tables, strikethrough, attributes); ``&``, ``<`` and ``>``
-#: are written as character references instead.
-_MD_PUNCT = "\\`*_[]()#+-.!|~{}"
-_MD_TABLE = str.maketrans({c: "\\" + c for c in _MD_PUNCT})
+#: The ASCII punctuation that starts or ends Markdown syntax anywhere in a line (emphasis, code,
+#: links and images, GFM tables and strikethrough, headings' closing #s); ``&``, ``<`` and
+#: ``>`` are written as character references instead.  ``(``, ``)``, ``!`` mean nothing
+#: without an unescaped ``[``, and ``+``, ``-``, ``=`` and ``1.``/``1)`` only at a line's
+#: start (lists, breaks): those are escaped there alone.
+_MD_PUNCT = "\\`*_[]|~#"
+_LINE_START = re.compile(r"[+\-=]|\d{1,9}[.)]")
+_MD_ESCAPES = str.maketrans({c: "\\" + c for c in _MD_PUNCT})
 _LINE_BREAKS = re.compile(r"[\r\n\u2028\u2029\x0b\x0c\x85]+")
 _SCRIPT_ESCAPES = {"<": "\\u003c", ">": "\\u003e", "&": "\\u0026", "\u2028": "\\u2028",
                    "\u2029": "\\u2029"}
@@ -56,7 +59,13 @@ def _one_line(text: str) -> str:
 
 def md_text(text: str) -> str:
     """``text`` as literal Markdown text (CommonMark and GFM tables), on one line."""
-    body = html.escape(_one_line(str(text)).translate(_MD_TABLE), quote=False)
+    body = _one_line(str(text)).translate(_MD_ESCAPES)
+    stripped = body.lstrip(" \t")
+    start = _LINE_START.match(stripped)
+    if start:  # a list marker or a break at the line's start: escape its punctuation
+        at = len(body) - len(stripped) + start.end() - 1
+        body = body[:at] + "\\" + body[at:]
+    body = html.escape(body, quote=False)
     lead = len(body) - len(body.lstrip(" \t"))  # indentation would start a code block
     return "".join(f"&#{ord(c)};" for c in body[:lead]) + body[lead:]
 
