@@ -120,3 +120,18 @@ def test_markov_drn_refuses_a_read_only_file(tmp_path: Path,
     assert "read-only" in _one_error_line(capsys)
     assert drn.read_text() == "keep"
     assert not [p for p in os.listdir(tmp_path) if p != "chain.drn"]
+
+
+def test_pictures_get_the_ordinary_mode_and_read_only_ones_are_kept(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    old = os.umask(0o022)
+    try:
+        picture = tmp_path / "routes.png"
+        assert main([*RUN, "--plot", str(picture)]) == 0
+        assert stat.S_IMODE(picture.stat().st_mode) == 0o644  # not mkstemp's private 0600
+        picture.chmod(0o444)
+        before = picture.read_bytes()
+        assert main([*RUN, "--plot", str(picture)]) == 2
+        assert "read-only" in _one_error_line(capsys) and picture.read_bytes() == before
+    finally:
+        os.umask(old)

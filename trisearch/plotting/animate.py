@@ -12,11 +12,9 @@ chosen to fit the cap; an explicit stride that does not fit is refused with a me
 from __future__ import annotations
 
 import math
-import os
 import shutil
 import subprocess
 import sys
-import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -240,24 +238,17 @@ def animate(movie: Movie, search_map: SearchMap, path: str | Path, *,
 
 
 def _write(frames: list[Image.Image], target: Path, fps: float, robots: int) -> None:
-    fd, tmp = tempfile.mkstemp(suffix=target.suffix, prefix=f".{target.stem}-",
-                               dir=target.parent if str(target.parent) else ".")
-    os.close(fd)
-    try:
+    """Write the frames atomically (:func:`trisearch.io.atomic_path`)."""
+    from trisearch.io import atomic_path
+
+    with atomic_path(target, flag="--animate") as tmp:
         if target.suffix.lower() == ".gif":
             pal = _palette(frames[0], robots)
             quant = [f.quantize(palette=pal, dither=Image.Dither.NONE) for f in frames]
-            quant[0].save(tmp, save_all=True, append_images=quant[1:],
+            quant[0].save(tmp, format="GIF", save_all=True, append_images=quant[1:],
                           duration=int(round(1000 / fps)), loop=0, disposal=1)
         else:
-            _mp4(frames, tmp, fps)
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)  # mkstemp's 0600 -> the ordinary mode
-        os.replace(tmp, target)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+            _mp4(frames, str(tmp), fps)
 
 
 def _mp4(frames: list[Image.Image], tmp: str, fps: float) -> None:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import matplotlib
@@ -93,16 +91,15 @@ def draw_map(ax: Axes, search_map: SearchMap, acc: Accessibility | None = None, 
                    zorder=6, label="targets")
 
 
-def save_figure(fig: Figure, path: str | Path) -> None:
-    """Write the figure atomically (a temporary file renamed into place), then close it."""
-    target = Path(path)
-    suffix = target.suffix or ".png"
-    fd, tmp = tempfile.mkstemp(suffix=suffix, dir=target.parent if str(target.parent) else ".")
-    os.close(fd)
+def save_figure(fig: Figure, path: str | Path, *, flag: str = "--plot") -> None:
+    """Write the figure atomically (:func:`trisearch.io.atomic_path`: a temporary file renamed
+    into place with the ordinary mode; a link, FIFO or read-only file there is refused), then
+    close it."""
+    from trisearch.io import atomic_path
+
     try:
-        fig.savefig(tmp, dpi=130, bbox_inches="tight")
-        os.replace(tmp, target)
+        with atomic_path(path, flag=flag) as tmp:
+            fig.savefig(tmp, dpi=130, bbox_inches="tight",
+                        format=None if Path(path).suffix else "png")
     finally:
         plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)

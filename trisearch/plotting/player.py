@@ -108,8 +108,9 @@ def player_data(movie: Movie, search_map: SearchMap, *,
 def player_html(movie: Movie, search_map: SearchMap, *,
                 max_robot_loops: int = MAX_ROBOT_LOOPS) -> str:
     """The whole page (a string); raises :class:`InputError` over the size cap."""
+    payload = player_data(movie, search_map, max_robot_loops=max_robot_loops)
     try:  # JSON safe inside <script>: no '</script>' or '<!--' can end or stall it
-        data = script_json(player_data(movie, search_map, max_robot_loops=max_robot_loops))
+        data = script_json(payload)
     except ValueError:
         raise InputError(f"player: the run of {bounded(movie.map_name, 60)} holds a number "
                          f"that is not finite (NaN or infinity); nothing written") from None
