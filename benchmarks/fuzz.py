@@ -4,8 +4,10 @@
                               [--cli-every 200] [--save DIR]
 
 Every input -- a structural or byte-level mutant of a GeoJSON, WKT or ROS YAML map, a PGM
-image, a TOML parameter file, a trace, a counterexample ``run.json`` or an SQLite store (see
-:mod:`trisearch._hostile`) -- must either work or be refused with one line: no traceback, no
+image, a TOML parameter file, a trace, a counterexample ``run.json``, an SQLite store, a ROS
+``trisearch:`` block, a trace drawn as ``replay --no-check`` draws it, or a map whose names
+must land as text in the player and the Markdown (see :mod:`trisearch._hostile`) -- must
+either work or be refused with one line: no traceback, no
 hang over ``--timeout`` seconds, no memory over ``--memory-mb`` (the address-space limit of the
 worker process, so a blow-up is a ``MemoryError``, counted as a failure).  Every
 ``--cli-every``-th map also goes through the whole ``trisearch check`` (exit 0/1, or 2 with one
@@ -125,11 +127,11 @@ def main() -> int:
           f"{report['peak_mib']:.0f} MiB; slowest input {report['slowest'][0]:.2f} s "
           f"({report['slowest'][1]})")
     kinds = sorted({k for k, _ in report["outcomes"]})
-    print(f"{'kind':>8} {'works':>7} {'refused':>8} {'crash':>6} {'hang':>5} {'cli':>5}")
+    print(f"{'kind':>11} {'works':>7} {'refused':>8} {'crash':>6} {'hang':>5} {'cli':>5}")
     for k in kinds:
         row = [report["outcomes"].get((k, o), 0) for o in ("works", "refused", "crash",
                                                               "hang", "cli")]
-        print(f"{k:>8} " + " ".join(f"{v:>{w}}" for v, w in zip(row, (7, 8, 6, 5, 5),
+        print(f"{k:>11} " + " ".join(f"{v:>{w}}" for v, w in zip(row, (7, 8, 6, 5, 5),
                                                                    strict=True)))
     failures = report["failures"]
     print(f"{len(failures)} distinct failures")

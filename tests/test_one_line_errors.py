@@ -164,3 +164,16 @@ def test_markov_prints_nothing_on_a_stderr_that_is_not_a_terminal(
         capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["markov", "--example", "path-3", "--no-storm"]) in (0, 1)
     assert capsys.readouterr().err == ""
+
+
+@pytest.mark.parametrize("argv", [
+    ["run", "--builtin", "paper-fig1", "--max-vertices", "-1"],
+    ["compare", "--builtin", "paper-fig1", "--runs", "1", "--robots", "1", "--algorithms",
+     "s3", "--max-vertices", "0"],
+    ["markov", "--builtin", "paper-fig1", "--max-vertices", "0"]])
+def test_max_vertices_must_be_positive(argv: list[str], tmp_path: Path,
+                                       capsys: pytest.CaptureFixture[str]) -> None:
+    assert main([*argv, *(["--db", str(tmp_path / "x.sqlite")] if argv[0] == "compare"
+                          else [])]) == 2
+    assert "--max-vertices must be >= 1" in _error_line(capsys)
+    assert not (tmp_path / "x.sqlite").exists()

@@ -61,6 +61,8 @@ def map_from_args(args: argparse.Namespace) -> SearchMap:
     """Load the map named by ``MAP`` or ``--builtin`` (exactly one of them)."""
     if bool(args.map) == bool(args.builtin):
         raise InputError("give exactly one of MAP or --builtin NAME")
+    if getattr(args, "max_vertices", 1) < 1:
+        raise InputError(f"--max-vertices must be >= 1, got {args.max_vertices}")
     return load_builtin(args.builtin) if args.builtin else load_map(args.map)
 
 
