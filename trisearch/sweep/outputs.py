@@ -86,8 +86,8 @@ def write_outputs(out: Path, rows: Sequence[RunRow], table: Mapping[tuple[int, s
         lines += ["## How long it took", "", timing_note.strip(), ""]
     lines += ["## Verdicts on the paper's claims", "", VERDICT_RULE, "",
               "| claim | metric | verdict | detail |", "| --- | --- | --- | --- |"]
-    lines += [f"| {md_text(v.claim)} | {md_text(v.metric)} | **{md_text(v.verdict)}** | "
-              f"{md_text(v.detail)} |" for v in verdicts]
+    # (the verdicts' words are trisearch's own, from the data: no user text to escape)
+    lines += [f"| {v.claim} | {v.metric} | **{v.verdict}** | {v.detail} |" for v in verdicts]
     for sit in (1, 2):
         rk = ranking(table, sit)
         if not rk:

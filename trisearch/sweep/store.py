@@ -1,15 +1,21 @@
 """The sweep database: one SQLite row per finished run, one transaction per run.
 
 A killed sweep (even ``kill -9``) loses at most the runs in flight; started again with the same
-arguments it skips what is stored.  The ``meta`` table pins the database to one map, one
+arguments it skips what is stored.  Sweeps running at once on one database share the work:
+each *claims* a batch of runs (table ``claims``, one row per run, naming its owner process)
+before computing it, and skips the runs another live process has claimed; the claims of a
+process that is gone (killed) are taken over.  The ``meta`` table pins the database to one map, one
 parameter set and one code version: a run with other ones is refused with a clear message and
 nothing stored is touched.
 """
 
 from __future__ import annotations
 
+import os
+import socket
 import sqlite3
-from collections.abc import Iterable
+import time
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -31,9 +37,52 @@ RUN_COLUMNS = ("algorithm", "robots", "situation", "run_index", "map", "map_hash
                "params_hash", "code_version", "seed", "loops", "seconds", "collisions",
                "targets_found", "coverage", "terminated", "wall_time")
 
+#: The columns of the ``claims`` table: a run's key, who computes it, since when.
+CLAIM_COLUMNS = ("algorithm", "robots", "situation", "run_index", "owner", "claimed_at")
+
+#: A claim by a process on another host is taken over after this many seconds (a process on
+#: this host is asked directly whether it still runs).
+CLAIM_TTL_S = 24 * 3600.0
+
+Key = tuple[str, int, int, int]
+
 #: Result columns of a run row, after the key columns.
 RESULT_COLUMNS = ("seed", "loops", "seconds", "collisions", "targets_found", "coverage",
                   "terminated", "wall_time")
+
+
+def _start_time(pid: int) -> str:
+    """The start time of process ``pid`` (Linux ``/proc``; '' elsewhere or when it is gone),
+    so a reused process id is not taken for the owner of a claim."""
+    try:
+        stat = open(f"/proc/{pid}/stat", encoding="ascii", errors="replace").read()
+    except OSError:
+        return ""
+    fields = stat.rsplit(")", 1)[-1].split()
+    return fields[19] if len(fields) > 19 else ""
+
+
+def _owner() -> str:
+    """This process as a claim's owner: ``host:pid:start``."""
+    return f"{socket.gethostname()}:{os.getpid()}:{_start_time(os.getpid())}"
+
+
+def _alive(owner: str, claimed_at: float, now: float) -> bool:
+    """Whether the owner of a claim may still be computing it."""
+    parts = owner.split(":")
+    if len(parts) < 3:
+        return False
+    host, pid_text, start = ":".join(parts[:-2]), parts[-2], parts[-1]
+    if host != socket.gethostname():
+        return now - claimed_at < CLAIM_TTL_S
+    try:
+        pid = int(pid_text)
+        os.kill(pid, 0)
+    except (ValueError, ProcessLookupError, OverflowError):
+        return False
+    except PermissionError:  # a process of another user: it exists
+        pass
+    return not start or _start_time(pid) == start
 
 
 class StoreError(InputError):
@@ -111,8 +160,8 @@ class SweepStore:
         try:
             self.conn = sqlite3.connect(self.path, timeout=LOCK_WAIT_S, isolation_level=None)
             self.conn.execute("PRAGMA trusted_schema=OFF")
-            check_schema(self.conn, {"meta": ("key", "value"), "runs": RUN_COLUMNS},
-                         where=where, error=StoreError)
+            check_schema(self.conn, {"meta": ("key", "value"), "runs": RUN_COLUMNS,
+                                     "claims": CLAIM_COLUMNS}, where=where, error=StoreError)
             (health,) = self.conn.execute("PRAGMA quick_check").fetchone()
             if health != "ok":
                 why = " ".join(str(health).split())[:80]
@@ -146,6 +195,12 @@ class SweepStore:
             " collisions INTEGER NOT NULL, targets_found INTEGER NOT NULL,"
             " coverage REAL NOT NULL, terminated INTEGER NOT NULL, wall_time REAL NOT NULL,"
             " PRIMARY KEY (algorithm, robots, situation, run_index))")
+        c.execute(
+            "CREATE TABLE IF NOT EXISTS claims ("
+            " algorithm TEXT NOT NULL, robots INTEGER NOT NULL, situation INTEGER NOT NULL,"
+            " run_index INTEGER NOT NULL, owner TEXT NOT NULL, claimed_at REAL NOT NULL,"
+            " PRIMARY KEY (algorithm, robots, situation, run_index))")
+        self.owner = _owner()
         want = {"schema_version": SCHEMA_VERSION, "map": map_name, "map_hash": map_hash,
                 "params_hash": params_hash, "code_version": code_version, "max_loops": max_loops}
         have = dict(c.execute("SELECT key, value FROM meta").fetchall())
@@ -219,6 +274,48 @@ class SweepStore:
                 raise StoreError(f"--db {self.path}: the disk is full; the runs stored so far "
                                  f"are kept, start the sweep again when there is space") from None
             raise _store_error(self.path, exc, "store a run") from None
+
+    def claim(self, keys: Sequence[Key], limit: int) -> list[Key]:
+        """Claim up to ``limit`` of ``keys`` (in their order) that are neither stored nor
+        claimed by another live process; return them.  Claims of processes that are gone
+        are taken over.  One transaction: two sweeps never claim the same run."""
+        c, now = self.conn, time.time()
+        try:
+            c.execute("BEGIN IMMEDIATE")
+            taken = {}
+            for *key, owner, at in c.execute("SELECT * FROM claims").fetchall():
+                if owner != self.owner and _alive(str(owner), float(at), now):
+                    taken[tuple(key)] = owner
+            done = {tuple(r) for r in c.execute(
+                "SELECT algorithm, robots, situation, run_index FROM runs").fetchall()}
+            mine = [k for k in keys if k not in done and k not in taken][:max(0, limit)]
+            c.executemany("INSERT OR REPLACE INTO claims VALUES (?,?,?,?,?,?)",
+                          [(*k, self.owner, now) for k in mine])
+            c.execute("COMMIT")
+        except sqlite3.DatabaseError as exc:
+            if c.in_transaction:
+                c.execute("ROLLBACK")
+            raise _store_error(self.path, exc, "claim runs") from None
+        return mine  # type: ignore[return-value]
+
+    def claimed_elsewhere(self, keys: Iterable[Key]) -> dict[Key, str]:
+        """Of ``keys``, those not stored that another live process has claimed: its owner."""
+        now, wanted = time.time(), set(keys)
+        try:
+            rows = self.conn.execute("SELECT * FROM claims").fetchall()
+        except sqlite3.DatabaseError as exc:
+            raise _store_error(self.path, exc, "read the claims") from None
+        done = self.done_keys()
+        return {tuple(key): str(owner) for *key, owner, at in rows  # type: ignore[misc]
+                if tuple(key) in wanted and tuple(key) not in done
+                and owner != self.owner and _alive(str(owner), float(at), now)}
+
+    def release(self) -> None:
+        """Drop this process's claims (its runs are stored, or it stops)."""
+        try:
+            self.conn.execute("DELETE FROM claims WHERE owner = ?", (self.owner,))
+        except sqlite3.DatabaseError:  # closing anyway: a stale claim is taken over later
+            pass
 
     def rows(self, *, situation: int | None = None) -> list[RunRow]:
         """Stored runs, in key order."""

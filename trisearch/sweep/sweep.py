@@ -16,11 +16,16 @@ from trisearch.maps.geojson import to_geojson
 from trisearch.maps.model import SearchMap
 from trisearch.params import Params
 from trisearch.sweep.executors import execute
-from trisearch.sweep.plan import map_hash, params_hash, plan_runs
+from trisearch.sweep.plan import RunSpec, map_hash, params_hash, plan_runs
 from trisearch.sweep.runner import RunContext
 from trisearch.sweep.store import RunRow, SweepStore
 
 __all__ = ["SweepOutcome", "run_sweep"]
+
+#: Seconds between looks at the store while other sweeps compute the runs they claimed.
+WAIT_POLL_S = 0.5
+#: Batches a sweep claims its runs in (so that sweeps started together share them).
+ROUNDS = 8
 
 
 @dataclass(frozen=True)
@@ -64,37 +69,65 @@ def run_sweep(search_map: SearchMap, params: Params, *, algorithms: list[str],
                        code_version=__version__, max_loops=max_loops)
     try:
         specs = plan_runs(f"{mh}|{ph}", algorithms, robots, situations, runs)
-        done = store.done_keys()
-        todo = [s for s in specs if s.key not in done]
         ctx = RunContext(json.dumps(to_geojson(search_map)), params.to_dict(), mh, max_loops,
                          engine, fault_dict)
         store.record_engine(engine)
-        bar = None
-        if progress and todo:
-            from tqdm import tqdm
-
-            bar = tqdm(total=len(specs), initial=len(specs) - len(todo), unit="run",
-                       desc=desc, file=sys.stderr, dynamic_ncols=True)
-
-        def on_result(row: RunRow) -> None:
-            store.add(row)
-            if bar is not None:
-                bar.update(1)
-
         t0 = time.perf_counter()
-        if engine == "kernel" and todo:
-            from trisearch.kernel import warm_up
-
-            warm_up()  # compile once here: forked workers inherit the compiled kernel
-        try:
-            execute(ctx, todo, on_result, jobs=jobs, scheduler=scheduler)
-        finally:
-            if bar is not None:
-                bar.close()
+        ran = _run_shared(store, ctx, specs, jobs=jobs, scheduler=scheduler,
+                          progress=progress, desc=desc, engine=engine)
         wall = time.perf_counter() - t0
         keys = {s.key for s in specs}
         rows = [r for r in store.rows()
                 if (r.algorithm, r.robots, r.situation, r.run_index) in keys]
     finally:
+        store.release()
         store.close()
-    return SweepOutcome(rows, len(specs), len(todo), wall)
+    return SweepOutcome(rows, len(specs), ran, wall)
+
+
+def _run_shared(store: SweepStore, ctx: RunContext, specs: list[RunSpec], *, jobs: int,
+                scheduler: str | None, progress: bool, desc: str, engine: str) -> int:
+    """Compute the runs of ``specs`` the store lacks, in claimed batches, sharing them with
+    any other sweep on the same store; wait for the runs others claimed.  Returns how many
+    this process computed."""
+    done = store.done_keys()
+    todo = [s for s in specs if s.key not in done]
+    batch = max(4 * jobs, -(-len(todo) // ROUNDS))
+    bar = None
+    if progress and todo:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(specs), initial=len(specs) - len(todo), unit="run",
+                   desc=desc, file=sys.stderr, dynamic_ncols=True)
+
+    def on_result(row: RunRow) -> None:
+        store.add(row)
+        if bar is not None:
+            bar.update(1)
+
+    ran, warmed = 0, False
+    try:
+        while todo:
+            claimed = set(store.claim([s.key for s in todo], batch))
+            mine = [s for s in todo if s.key in claimed]
+            if mine:
+                if engine == "kernel" and not warmed:
+                    from trisearch.kernel import warm_up
+
+                    warm_up()  # compile once here: forked workers inherit the kernel
+                    warmed = True
+                execute(ctx, mine, on_result, jobs=jobs, scheduler=scheduler)
+                ran += len(mine)
+            elif not store.claimed_elsewhere(s.key for s in todo):
+                continue  # their owners are gone (or they are stored now): claim again
+            else:
+                time.sleep(WAIT_POLL_S)  # another sweep computes these: wait for them
+            done = store.done_keys()
+            todo = [s for s in todo if s.key not in done]
+            if bar is not None:
+                bar.n = len(specs) - len(todo)
+                bar.refresh()
+    finally:
+        if bar is not None:
+            bar.close()
+    return ran
