@@ -52,3 +52,11 @@ def test_room_imports_only_downwards(room: str) -> None:
            if any(m == f"trisearch.{up}" or m.startswith(f"trisearch.{up}.")
                   for up in FORBIDDEN[room])]
     assert not bad, bad
+
+
+def test_nothing_in_the_package_imports_the_hostile_input_harness() -> None:
+    """trisearch/_hostile.py sits above every room (it drives the engines, readers and
+    writers); only tests and benchmarks may import it."""
+    bad = [str(f.relative_to(PACKAGE)) for f in sorted(PACKAGE.rglob("*.py"))
+           if f.name != "_hostile.py" and any(m == "trisearch._hostile" for m in _imports(f))]
+    assert not bad, bad

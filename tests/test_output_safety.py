@@ -135,3 +135,23 @@ def test_pictures_get_the_ordinary_mode_and_read_only_ones_are_kept(
         assert "read-only" in _one_error_line(capsys) and picture.read_bytes() == before
     finally:
         os.umask(old)
+
+
+def test_report_force_keeps_a_report_md_the_user_wrote(tmp_path: Path,
+                                                        capsys: pytest.CaptureFixture[str]
+                                                        ) -> None:
+    from test_geojson_members import BASE
+
+    path = tmp_path / "room.geojson"
+    path.write_text(json.dumps(BASE))
+    out = tmp_path / "rep"
+    out.mkdir()
+    (out / "report.md").write_text("my own report")
+    argv = ["report", str(path), "--out", str(out), "--robots", "1", "--seeds", "1",
+            "--algorithms", "s3", "--quiet"]
+    assert main([*argv, "--force"]) == 2
+    line = _one_error_line(capsys)
+    assert "report.md" in line and "even with --force" in line
+    assert (out / "report.md").read_text() == "my own report"
+    assert sorted(p.name for p in out.iterdir()) == ["report.md"]  # nothing half-written
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".rep.tmp")]
