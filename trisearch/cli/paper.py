@@ -15,6 +15,7 @@ from trisearch.cli.common import command_line
 from trisearch.cli.progress import add_quiet_argument, show_progress
 from trisearch.errors import InputError
 from trisearch.io import build_dir, default_mode, install_tree, prepare_out_dir
+from trisearch.io.escape import md_code
 from trisearch.maps import load_builtin
 from trisearch.params import Params
 from trisearch.sweep.plan import parse_robot_range
@@ -121,12 +122,13 @@ def _write(args: argparse.Namespace, tmp: Path, *, rows: list, first: SweepOutco
     else:
         note.write_text(
             f"# How this reproduction was made\n\n"
-            f"- command: `{command_line(args)}`\n"
+            f"- command: {md_code(command_line(args), table=False)}\n"
             f"- trisearch {__version__}, git commit {_git_commit()}\n"
             f"- machine: {platform.machine()}, {platform.processor() or 'cpu'}, Python "
             f"{platform.python_version()}, {args.jobs} job(s)\n"
             f"- runs: {first.planned + second.planned} planned, {ran} run by this call, "
-            f"{first.planned + second.planned - ran} already in `{db.name}`\n"
+            f"{first.planned + second.planned - ran} already in "
+            f"{md_code(db.name, table=False)}\n"
             f"- wall time of this call: {wall:.1f} s ({wall / 60:.1f} min)\n")
 
     timing = "\n".join(ln for ln in note.read_text().splitlines() if ln.startswith("- "))
