@@ -114,3 +114,16 @@ def test_an_undecodable_file_name_still_gives_a_report(tmp_path: Path) -> None:
                  "--algorithms", "s3", "--quiet"]) == 0
     md = Path(out, "report.md").read_text(encoding="utf-8")
     assert "bad\ufffdname" in md
+
+
+@pytest.mark.parametrize("name", ["bad $x^{ name $\\frac", "$$", "a $ b", "\\$ $\\alpha$"])
+def test_a_dollar_in_a_name_is_drawn_not_parsed_as_tex(name: str, tmp_path: Path) -> None:
+    doc = copy.deepcopy(BASE)
+    doc["trisearch"]["name"] = name
+    path = tmp_path / "m.geojson"
+    path.write_text(json.dumps(doc))
+    picture = tmp_path / "m.png"
+    assert main(["check", str(path), "--plot", str(picture), "--quiet"]) in (0, 1)
+    assert main(["run", str(path), "--robots", "1", "--situation", "2", "--max-loops", "3",
+                 "--plot", str(picture)]) == 0
+    assert picture.stat().st_size > 1000

@@ -94,9 +94,13 @@ def draw_map(ax: Axes, search_map: SearchMap, acc: Accessibility | None = None, 
 def save_figure(fig: Figure, path: str | Path, *, flag: str = "--plot") -> None:
     """Write the figure atomically (:func:`trisearch.io.atomic_path`: a temporary file renamed
     into place with the ordinary mode; a link, FIFO or read-only file there is refused), then
-    close it."""
+    close it.  No text is read as mathtext: names are drawn as written."""
+    from matplotlib.text import Text
+
     from trisearch.io import atomic_path
 
+    for text in fig.findobj(Text):  # a "$" in a map name is a dollar, never TeX math
+        text.set_parse_math(False)
     try:
         with atomic_path(path, flag=flag) as tmp:
             fig.savefig(tmp, dpi=130, bbox_inches="tight",
