@@ -430,7 +430,14 @@ def test_large_check_says_it_will_take_a_while(capsys: pytest.CaptureFixture[str
     assert "may take a while" in capsys.readouterr().err
 
 
-def test_markov_says_what_it_explores(capsys: pytest.CaptureFixture[str]) -> None:
+def test_markov_says_what_it_explores(capsys: pytest.CaptureFixture[str],
+                                      monkeypatch: pytest.MonkeyPatch) -> None:
+    """On a terminal only (issue 23: progress only on a terminal, everywhere)."""
+    from trisearch.cli import progress
+
+    assert main(["markov", "--example", "path-3", "--no-storm", "--json"]) in (0, 1)
+    assert capsys.readouterr().err == ""
+    monkeypatch.setattr(progress, "_stderr_is_terminal", lambda: True)
     assert main(["markov", "--example", "path-3", "--no-storm", "--json"]) in (0, 1)
     assert "at most 200000 states, 120 s" in capsys.readouterr().err
 

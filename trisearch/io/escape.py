@@ -48,6 +48,7 @@ __all__ = ["file_stem", "finite_json", "md_code", "md_fence", "md_href", "md_tex
 _MD_PUNCT = "\\`*_[]|~#"
 _LINE_START = re.compile(r"[+\-=]|\d{1,9}[.)]")
 _MD_ESCAPES = str.maketrans({c: "\\" + c for c in _MD_PUNCT})
+_SURROGATES = re.compile("[\ud800-\udfff]")
 _LINE_BREAKS = re.compile(r"[\r\n\u2028\u2029\x0b\x0c\x85]+")
 _SCRIPT_ESCAPES = {"<": "\\u003c", ">": "\\u003e", "&": "\\u0026", "\u2028": "\\u2028",
                    "\u2029": "\\u2029"}
@@ -124,7 +125,7 @@ def script_json(value: Any) -> str:
 def valid_text(text: str) -> str:
     """``text`` with every lone surrogate (an undecodable byte of a file name, or a ``\\ud800``
     escape) replaced by U+FFFD, so that any output can encode it."""
-    return "".join("\ufffd" if 0xD800 <= ord(c) <= 0xDFFF else c for c in text)
+    return _SURROGATES.sub("\ufffd", text)
 
 
 def file_stem(path: str | Path, limit: int = 200) -> str:

@@ -238,6 +238,8 @@ def loads_yaml(text: str, *, source: str, error: type[InputError] = InputError,
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        if "nesting depth" in str(problem):  # libyaml's own limit (1000) met first
+            raise error(f"{source}: YAML nested more than {MAX_DEPTH} levels deep") from None
         at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
         raise error(f"{source}: not valid YAML ({bounded(problem, 80)}{at})") from None
     except (RecursionError, ValueError, OverflowError) as exc:

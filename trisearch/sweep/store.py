@@ -55,7 +55,8 @@ def _start_time(pid: int) -> str:
     """The start time of process ``pid`` (Linux ``/proc``; '' elsewhere or when it is gone),
     so a reused process id is not taken for the owner of a claim."""
     try:
-        stat = open(f"/proc/{pid}/stat", encoding="ascii", errors="replace").read()
+        with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as fh:
+            stat = fh.read()
     except OSError:
         return ""
     fields = stat.rsplit(")", 1)[-1].split()
@@ -125,6 +126,8 @@ def _store_error(path: Path, exc: BaseException, doing: str) -> StoreError:
         return StoreError(f"{where}: cannot be written (read-only file or directory); every "
                           f"run is stored in it as it finishes: make it writable or use "
                           f"another --db file")
+    if doing == "open it":
+        return StoreError(f"{where}: not a usable SQLite database ({_one_line(exc)})")
     return StoreError(f"{where}: cannot {doing} ({_one_line(exc)})")
 
 
