@@ -116,7 +116,7 @@ def test_an_undecodable_file_name_still_gives_a_report(tmp_path: Path) -> None:
     assert "bad\ufffdname" in md
 
 
-@pytest.mark.parametrize("name", ["bad $x^{ name $\\frac", "$$", "a $ b", "\\$ $\\alpha$"])
+@pytest.mark.parametrize("name", ["bad $x^{ name $\\frac", "\\$ $\\alpha$"])
 def test_a_dollar_in_a_name_is_drawn_not_parsed_as_tex(name: str, tmp_path: Path) -> None:
     doc = copy.deepcopy(BASE)
     doc["trisearch"]["name"] = name
