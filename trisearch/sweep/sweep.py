@@ -118,9 +118,14 @@ def _run_shared(store: SweepStore, ctx: RunContext, specs: list[RunSpec], *, job
                     warmed = True
                 execute(ctx, mine, on_result, jobs=jobs, scheduler=scheduler)
                 ran += len(mine)
-            elif not store.claimed_elsewhere(s.key for s in todo):
-                continue  # their owners are gone (or they are stored now): claim again
             else:
+                others = store.claimed_elsewhere(s.key for s in todo)
+                if not others:
+                    continue  # their owners are gone (or they are stored now): claim again
+                if bar is not None:
+                    owner = next(iter(others.values())).split(":")
+                    bar.set_postfix_str(f"waiting for {len(others)} run(s) of pid "
+                                        f"{owner[-2]}", refresh=False)
                 time.sleep(WAIT_POLL_S)  # another sweep computes these: wait for them
             done = store.done_keys()
             todo = [s for s in todo if s.key not in done]
