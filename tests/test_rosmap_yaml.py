@@ -116,3 +116,26 @@ def test_bad_blocks_are_one_line(block: str, message: str, tmp_path: Path) -> No
     with pytest.raises(MapError, match=message) as info:
         load_rosmap(_map(tmp_path, block + "\n"))
     assert "\n" not in str(info.value) and "m.yaml" in str(info.value)
+
+
+# -- found by `python benchmarks/fuzz.py --seed 2323` (50 000 inputs, issue 23) --------------
+@pytest.mark.parametrize("value", ["1.0e-320", "1e-7", "5.0e-324"])
+def test_a_vanishing_resolution_is_one_line(value: str, tmp_path: Path) -> None:
+    path = _map(tmp_path, "trisearch:\n  starts: [[1.0, 1.0]]\n")
+    path.write_text(path.read_text().replace("resolution: 0.1", f"resolution: {value}"))
+    with pytest.raises(MapError, match="'resolution' must be a positive number"):
+        load_rosmap(path)
+
+
+def test_a_nested_geojson_grid_origin_is_one_line() -> None:
+    import json
+
+    from trisearch.maps.geojson import loads_geojson
+
+    doc = {"type": "FeatureCollection",
+           "trisearch": {"grid": {"origin": [[0, 0], [0, 0]]}},
+           "features": [{"type": "Feature", "properties": {"role": "area"},
+                         "geometry": {"type": "Polygon", "coordinates": [
+                             [[0, 0], [8, 0], [8, 6], [0, 6], [0, 0]]]}}]}
+    with pytest.raises(MapError, match=r"trisearch.grid.origin must be \[x, y\]"):
+        loads_geojson(json.dumps(doc), source="m.geojson")

@@ -174,7 +174,8 @@ def _loads(text: str, source: str) -> SearchMap:
         raise MapError(f"{source}: trisearch.grid must be an object")
     origin = grid.get("origin")
     if origin is not None:
-        if not isinstance(origin, list) or len(origin) != 2:
+        if not isinstance(origin, list) or len(origin) != 2 or any(
+                isinstance(c, (list, dict)) for c in origin):
             raise MapError(f"{source}: trisearch.grid.origin must be [x, y], got "
                            f"{bounded(origin)}")
         _check_coords(origin, f"{source}: trisearch.grid.origin")

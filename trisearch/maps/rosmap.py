@@ -101,6 +101,9 @@ _REQUIRED = ("image", "resolution", "origin", "negate", "occupied_thresh", "free
 _KEYS = (*_REQUIRED, "mode", SIDECAR_KEY)
 #: Largest resolution accepted, metres per pixel.
 _MAX_RESOLUTION = 1000.0
+#: Smallest resolution accepted (a micrometre per pixel; a subnormal one made world-to-pixel
+#: coordinates infinite).
+_MIN_RESOLUTION = 1e-6
 
 
 @dataclass(frozen=True)
@@ -171,9 +174,9 @@ def read_rosmap_yaml(path: str | Path) -> RosMapMeta:
         raise MapError(f"{p}: 'image' is a name of {len(image)} characters, more than "
                        f"{MAX_PATH_CHARS}")
     resolution = _number(doc["resolution"], "resolution", p, limit=_MAX_RESOLUTION)
-    if not (math.isfinite(resolution) and resolution > 0):
-        raise MapError(f"{p}: 'resolution' must be a positive number of metres per pixel, "
-                       f"got {bounded(doc['resolution'])}")
+    if not (math.isfinite(resolution) and resolution >= _MIN_RESOLUTION):
+        raise MapError(f"{p}: 'resolution' must be a positive number of metres per pixel "
+                       f"(at least {_MIN_RESOLUTION:g}), got {bounded(doc['resolution'])}")
     origin_raw = doc["origin"]
     if not isinstance(origin_raw, (list, tuple)) or len(origin_raw) != 3:
         raise MapError(f"{p}: 'origin' must be a list of three numbers [x, y, yaw], "
