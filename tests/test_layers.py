@@ -20,6 +20,11 @@ FORBIDDEN = {
     "sweep": ("cli", "plotting", "report"),
     "plotting": ("cli", "report"),
     "report": ("cli",),
+    # the edge every reader and writer goes through sits just above grid.py (issue 23: the
+    # hostile-input harness that imported the engines moved up, to trisearch/_hostile.py)
+    "io": ("cli", "plotting", "report", "verify", "sweep", "kernel", "baselines", "markov",
+           "algorithm", "assumptions", "accessibility", "maps", "params", "strategies",
+           "_strategies", "_hostile", "draws"),
 }
 
 
@@ -46,4 +51,12 @@ def test_room_imports_only_downwards(room: str) -> None:
     bad = [f"{f.relative_to(PACKAGE)} imports {m}" for f in files for m in _imports(f)
            if any(m == f"trisearch.{up}" or m.startswith(f"trisearch.{up}.")
                   for up in FORBIDDEN[room])]
+    assert not bad, bad
+
+
+def test_nothing_in_the_package_imports_the_hostile_input_harness() -> None:
+    """trisearch/_hostile.py sits above every room (it drives the engines, readers and
+    writers); only tests and benchmarks may import it."""
+    bad = [str(f.relative_to(PACKAGE)) for f in sorted(PACKAGE.rglob("*.py"))
+           if f.name != "_hostile.py" and any(m == "trisearch._hostile" for m in _imports(f))]
     assert not bad, bad

@@ -30,6 +30,7 @@ from trisearch.io import (
     number,
     read_text,
 )
+from trisearch.io.escape import file_stem
 from trisearch.io.limits import MAX_POINTS, MAX_POLYGON_VERTICES
 from trisearch.maps.model import SearchMap, check_polygon
 
@@ -48,6 +49,21 @@ def _check_coords(obj: Any, where: str) -> int:
     if n > MAX_POLYGON_VERTICES:
         raise MapError(f"{where}: {n} positions, more than the limit of {MAX_POLYGON_VERTICES}")
     return n
+
+
+def _text(value: Any, where: str, member: str, limit: int) -> str | None:
+    """An optional text member: a string of valid Unicode (no lone surrogate, which no
+    output could encode), cut to ``limit`` characters; ``None`` when absent."""
+    if value is None:
+        return None
+    if not isinstance(value, str):
+        raise MapError(f"{where}: {member} must be a string, got {bounded(value)}")
+    try:
+        value.encode("utf-8")
+    except UnicodeEncodeError as exc:
+        raise MapError(f"{where}: {member} is not valid Unicode (a lone surrogate "
+                       f"U+{ord(value[exc.start]):04X} at character {exc.start})") from None
+    return value[:limit]
 
 
 def _looks_like_degrees(search_map: SearchMap) -> bool:
@@ -75,6 +91,8 @@ def _loads(text: str, source: str) -> SearchMap:
     meta = data.get("trisearch") or {}
     if not isinstance(meta, dict):
         raise MapError(f"{source}: member 'trisearch' must be an object")
+    map_name = _text(meta.get("name"), source, "trisearch.name", 200)
+    description = _text(meta.get("description"), source, "trisearch.description", 10_000)
     crs = json.dumps(data.get("crs", "")).lower()
     units = str(meta.get("units", ""))[:40].lower()
     if "4326" in crs or "crs84" in crs or units in ("deg", "degree", "degrees"):
@@ -92,14 +110,18 @@ def _loads(text: str, source: str) -> SearchMap:
     starts: list[tuple[float, float]] = []
     targets: list[tuple[float, float]] = []
     for k, feat in enumerate(feats):
-        if not isinstance(feat, dict):
-            raise MapError(f"{source}: feature {k}: expected a GeoJSON Feature object")
-        props = feat.get("properties") or {}
+        if not isinstance(feat, dict) or feat.get("type") != "Feature":
+            got = bounded(feat.get("type") if isinstance(feat, dict) else feat)
+            raise MapError(f"{source}: feature {k}: expected a GeoJSON Feature object "
+                           f"(\"type\": \"Feature\"), got type {got}")
+        props = feat.get("properties")
+        props = {} if props is None else props
         if not isinstance(props, dict):
-            raise MapError(f"{source}: feature {k}: 'properties' must be an object")
-        label = str(props.get("name") or f"feature {k}")[:200]
-        where = f"{source}: feature {k}" + (f" ({bounded(str(props['name']), 40)})"
-                                            if props.get("name") else "")
+            raise MapError(f"{source}: feature {k}: 'properties' must be an object or null, "
+                           f"got {bounded(props)}")
+        name = _text(props.get("name"), f"{source}: feature {k}", "properties.name", 200)
+        label = name or f"feature {k}"
+        where = f"{source}: feature {k}" + (f" ({bounded(name, 40)})" if name else "")
         role = props.get("role")
         if not isinstance(role, str) or role not in ROLES:
             raise MapError(f"{where}: properties.role must be one of {', '.join(ROLES)}, "
@@ -152,7 +174,8 @@ def _loads(text: str, source: str) -> SearchMap:
         raise MapError(f"{source}: trisearch.grid must be an object")
     origin = grid.get("origin")
     if origin is not None:
-        if not isinstance(origin, list) or len(origin) != 2:
+        if not isinstance(origin, list) or len(origin) != 2 or any(
+                isinstance(c, (list, dict)) for c in origin):
             raise MapError(f"{source}: trisearch.grid.origin must be [x, y], got "
                            f"{bounded(origin)}")
         _check_coords(origin, f"{source}: trisearch.grid.origin")
@@ -165,8 +188,8 @@ def _loads(text: str, source: str) -> SearchMap:
         obstacles=tuple(obstacles),
         starts=tuple(starts),
         targets=tuple(targets),
-        name=str(meta.get("name") or Path(source).stem)[:200],
-        description=str(meta.get("description", ""))[:10_000],
+        name=map_name or file_stem(source),
+        description=description or "",
         source=source,
         grid_origin=origin,
         grid_orientation=orientation,

@@ -64,10 +64,24 @@ from PIL import Image, UnidentifiedImageError
 from shapely.geometry import Point, Polygon
 
 from trisearch.errors import MapError
-from trisearch.io import bounded, check_input_file, loads_yaml, number, read_text, shown_path
-from trisearch.io.limits import MAX_COORDINATE, MAX_IMAGE_BYTES, MAX_PATH_CHARS
-from trisearch.maps.model import SearchMap
-from trisearch.maps.sidecar import read_sidecar
+from trisearch.io import (
+    bounded,
+    check_coordinates,
+    check_input_file,
+    loads_yaml,
+    number,
+    read_text,
+    shown_path,
+)
+from trisearch.io.escape import file_stem
+from trisearch.io.limits import (
+    MAX_COORDINATE,
+    MAX_IMAGE_BYTES,
+    MAX_PATH_CHARS,
+    MAX_ROBOTS,
+)
+from trisearch.maps.model import Point2, SearchMap
+from trisearch.maps.sidecar import SIDECAR_KEY
 from trisearch.maps.touching import BRIDGE_FRACTION, bridge_pinches
 
 __all__ = [
@@ -83,8 +97,13 @@ __all__ = [
 MODES = ("trinary", "scale", "raw")
 
 _REQUIRED = ("image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh")
+#: Every top-level key read (the rest of the YAML is parsed and checked, never built).
+_KEYS = (*_REQUIRED, "mode", SIDECAR_KEY)
 #: Largest resolution accepted, metres per pixel.
 _MAX_RESOLUTION = 1000.0
+#: Smallest resolution accepted (a micrometre per pixel; a subnormal one made world-to-pixel
+#: coordinates infinite).
+_MIN_RESOLUTION = 1e-6
 
 
 @dataclass(frozen=True)
@@ -115,6 +134,8 @@ class RosMapMeta:
     occupied_thresh: float
     free_thresh: float
     mode: str = "trinary"
+    #: The ``trisearch:`` block as parsed with the rest of the YAML (checked by the loader).
+    block: Any = None
 
 
 # -- YAML ------------------------------------------------------------------------------------
@@ -136,7 +157,8 @@ def read_rosmap_yaml(path: str | Path) -> RosMapMeta:
     an unknown ``mode`` or an empty ``image``.
     """
     p = Path(path)
-    doc = loads_yaml(read_text(p, what="map", error=MapError), source=str(p), error=MapError)
+    doc = loads_yaml(read_text(p, what="map", error=MapError), source=str(p), error=MapError,
+                     keys=_KEYS)  # other keys (map_server ignores them) are never built
     if not isinstance(doc, dict):
         raise MapError(f"{p}: expected a map_server YAML mapping (image, resolution, origin, ...)"
                        f", got {type(doc).__name__}")
@@ -152,9 +174,9 @@ def read_rosmap_yaml(path: str | Path) -> RosMapMeta:
         raise MapError(f"{p}: 'image' is a name of {len(image)} characters, more than "
                        f"{MAX_PATH_CHARS}")
     resolution = _number(doc["resolution"], "resolution", p, limit=_MAX_RESOLUTION)
-    if not (math.isfinite(resolution) and resolution > 0):
-        raise MapError(f"{p}: 'resolution' must be a positive number of metres per pixel, "
-                       f"got {bounded(doc['resolution'])}")
+    if not (math.isfinite(resolution) and resolution >= _MIN_RESOLUTION):
+        raise MapError(f"{p}: 'resolution' must be a positive number of metres per pixel "
+                       f"(at least {_MIN_RESOLUTION:g}), got {bounded(doc['resolution'])}")
     origin_raw = doc["origin"]
     if not isinstance(origin_raw, (list, tuple)) or len(origin_raw) != 3:
         raise MapError(f"{p}: 'origin' must be a list of three numbers [x, y, yaw], "
@@ -191,7 +213,48 @@ def read_rosmap_yaml(path: str | Path) -> RosMapMeta:
         occupied_thresh=thresholds["occupied_thresh"],
         free_thresh=thresholds["free_thresh"],
         mode=mode,
+        block=doc.get(SIDECAR_KEY),
     )
+
+
+#: Most points the ``trisearch:`` block may list: starts (robot i takes the i-th, and no
+#: command takes more robots) and targets (as many: YAML is slow to build, about 20 us a
+#: number even with libyaml, so the block stays within seconds).
+BLOCK_LIMITS = {"starts": MAX_ROBOTS, "targets": MAX_ROBOTS}
+
+
+def _block_points(meta: RosMapMeta) -> tuple[tuple[Point2, ...], tuple[Point2, ...]]:
+    """``(starts, targets)`` of the ``trisearch:`` block (:mod:`trisearch.maps.sidecar`),
+    read from the YAML already parsed: a mapping with optional ``starts`` and ``targets``
+    lists of ``[x, y]`` metres, each list within :data:`BLOCK_LIMITS`."""
+    p, block = meta.yaml_path, meta.block
+    if block is None:
+        return (), ()
+    if not isinstance(block, dict):
+        raise MapError(f"{p}: '{SIDECAR_KEY}' must be a mapping with 'starts' and/or "
+                       f"'targets', got {bounded(block)}")
+    unknown = sorted(str(k) for k in set(block) - set(BLOCK_LIMITS))
+    if unknown:
+        raise MapError(f"{p}: unknown key '{SIDECAR_KEY}.{unknown[0][:40]}' (expected "
+                       f"starts, targets)")
+    out = []
+    for key, limit in BLOCK_LIMITS.items():
+        value = block.get(key, [])
+        member = f"{SIDECAR_KEY}.{key}"
+        if not isinstance(value, list):
+            raise MapError(f"{p}: '{member}' must be a list of [x, y] pairs, got "
+                           f"{bounded(value)}")
+        if len(value) > limit:
+            raise MapError(f"{p}: '{member}' lists {len(value)} points, more than the limit "
+                           f"of {limit}")
+        for k, item in enumerate(value):
+            if not isinstance(item, list) or len(item) != 2 or any(
+                    isinstance(c, (list, dict)) for c in item):
+                raise MapError(f"{p}: '{member}[{k}]' must be [x, y] in metres, got "
+                               f"{bounded(item)}")
+            check_coordinates(item, where=f"{p}: '{member}[{k}]'", error=MapError)
+        out.append(tuple((float(x), float(y)) for x, y in value))
+    return out[0], out[1]
 
 
 # -- image -----------------------------------------------------------------------------------
@@ -483,7 +546,7 @@ def load_rosmap(
         start = (float(start[0]), float(start[1]))
         if not (math.isfinite(start[0]) and math.isfinite(start[1])):
             raise MapError(f"{src}: start {start} is NaN or infinite")
-    side_starts, side_targets = read_sidecar(meta.yaml_path)  # the trisearch: block
+    side_starts, side_targets = _block_points(meta)  # the trisearch: block
     if start is None and side_starts:
         start = side_starts[0]
     free = free_cells(meta)
@@ -536,7 +599,7 @@ def load_rosmap(
         starts=side_starts if side_starts and start == side_starts[0] else (
             (start,) if start is not None else ()),
         targets=side_targets,
-        name=meta.yaml_path.stem,
+        name=file_stem(meta.yaml_path),
         source=src,
         raster_resolution=meta.resolution,
     ).validate()
