@@ -171,4 +171,12 @@ def test_compiled_discrete_collisions_equal_the_checks() -> None:
         pos = rng.integers(0, 6, size=(rng.integers(1, 8), rng.integers(1, 6)))
         paths = [[(int(v), 0) for v in pos[:, i]] for i in range(pos.shape[1])]
         d = discrete_collisions(paths)
-        assert nb_discrete_collisions(pos, 6) == (d["same_vertex"], d["swap"], d["follow"])
+        never = np.full(pos.shape[1], pos.shape[0] + 1, np.int64)
+        assert nb_discrete_collisions(pos, 6, never) == (d["same_vertex"], d["swap"],
+                                                         d["follow"])
+        # robots vanishing at random loops (loop.Engine.presence: present up to that loop)
+        gone = rng.integers(0, pos.shape[0] + 2, size=pos.shape[1]).astype(np.int64)
+        present = [[k <= gone[i] for k in range(pos.shape[0])] for i in range(pos.shape[1])]
+        d = discrete_collisions(paths, present=present)
+        assert nb_discrete_collisions(pos, 6, gone) == (d["same_vertex"], d["swap"],
+                                                        d["follow"])

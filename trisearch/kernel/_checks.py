@@ -1,4 +1,6 @@
-"""checks.discrete_collisions over the kernel's position array, compiled (same counts)."""
+"""checks.discrete_collisions over the kernel's position array, compiled (same counts), with the
+presence mask of loop.Engine.presence (a robot that vanishes at the start of loop g stands at
+its vertex up to loop g and is absent after)."""
 
 from __future__ import annotations
 
@@ -9,8 +11,9 @@ __all__ = ["nb_discrete_collisions"]
 
 
 @njit(cache=True)
-def nb_discrete_collisions(positions, n):
-    """(same_vertex, swap, follow) of paths positions[k, i] (vertex ids < n)."""
+def nb_discrete_collisions(positions, n, gone):
+    """checks.discrete_collisions: (same_vertex, swap, follow) of paths positions[k, i]
+    (vertex ids < n); robot i is present at loop k iff k <= gone[i]."""
     loops, m = positions.shape[0], positions.shape[1]
     head = np.full(n, -1, np.int64)  # robots standing on v before the move: a linked list
     nxt = np.full(m, -1, np.int64)
@@ -18,19 +21,27 @@ def nb_discrete_collisions(positions, n):
     same = swaps = follows = 0
     for k in range(loops):
         distinct = 0
+        here = 0
         for i in range(m):
+            if k > gone[i]:
+                continue
+            here += 1
             v = positions[k, i]
             if seen[v] != k + 1:
                 seen[v] = k + 1
                 distinct += 1
-        same += m - distinct
+        same += here - distinct
         if k == 0:
             continue
         for i in range(m - 1, -1, -1):  # lists in increasing robot index
+            if k > gone[i]:
+                continue
             v = positions[k - 1, i]
             nxt[i] = head[v]
             head[v] = i
         for i in range(m):
+            if k > gone[i]:
+                continue
             before_i = positions[k - 1, i]
             now_i = positions[k, i]
             if now_i == before_i:

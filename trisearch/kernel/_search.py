@@ -20,6 +20,11 @@ Data layout (m robots, n = |V_a| vertex ids, see kernel/world.py):
   across loops (Def. 2.4 budget).  Scalar per-robot state (route length and head, open search,
   its first steps, queue head/tail) is one row ``rs[r]``: calls with few arrays are cheap.
 * routes: ``route[r, rs[r, _RHEAD]:rs[r, _RLEN]]``.
+* faults (algorithm/faults.py): ``mode[r]`` 0 working, 1 failed and staying (a static obstacle
+  that working robots sense), 2 vanished; ``failed_at[r]`` the loop of the failure.  Failures
+  and lost messages take the reference's draws (FAIL_STREAM, LOSS_STREAM + receiver).  With
+  explicit failures only, the fixed-point stop (loop.Engine._check_fixed_point) compares each
+  loop's state signature (``_signature``) with the one before.
 """
 
 from __future__ import annotations
@@ -27,13 +32,21 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from trisearch.kernel._draws import nb_draw_index
+from trisearch.kernel._draws import nb_draw_index, nb_draw_uniform
 from trisearch.kernel._motion import _direction
 
-__all__ = ["STOP_CODES", "run_search"]
+__all__ = ["FAIL_CODES", "STOP_CODES", "run_search"]
 
 #: stop codes of the kernel -> keys of trisearch.algorithm.loop.STOP_REASONS
-STOP_CODES = {0: None, 1: "targets", 2: "explored", 3: "undetectable", 4: "max_loops"}
+STOP_CODES = {0: None, 1: "targets", 2: "explored", 3: "undetectable", 4: "max_loops",
+              5: "failed", 6: "deadlock"}
+#: failure modes of the kernel (``mode[r]``) -> algorithm.faults.FAIL_MODES
+FAIL_CODES = {1: "stay", 2: "vanish"}
+# the draw streams of algorithm/faults.py (FAIL_STREAM, LOSS_STREAM), tested equal
+_FAIL_STREAM = 1 << 32
+_LOSS_POSITION = 2 << 32
+_LOSS_MAP = 3 << 32
+_LOSS_CHOICE = 4 << 32
 
 _FOUND = 1 << 30
 
@@ -75,9 +88,12 @@ def _visit(r, v, visited, bits, log, loglen, fcount, indptr, indices):
 
 
 @njit(cache=True)
-def _within(xs, ys, pos, m, r_c, r_so, comm, ccnt, sens, scnt):
+def _within(xs, ys, pos, m, r_c, r_so, mode, comm, ccnt, sens, scnt):
     """communication.within for r_c and r_so at once: for every robot the others at distance
-    <= radius + 1e-9, in increasing robot index (row i gets j < i before j > i, in order)."""
+    <= radius + 1e-9, in increasing robot index (row i gets j < i before j > i, in order).
+    With failed robots, loop.Engine._links: N_c among working robots (``mode`` 0), robots
+    sensed among present ones (not vanished, ``mode`` != 2; only working robots' rows are
+    read)."""
     lc = r_c + 1e-9
     ls = r_so + 1e-9
     lc2 = lc * lc
@@ -90,14 +106,19 @@ def _within(xs, ys, pos, m, r_c, r_so, comm, ccnt, sens, scnt):
     for i in range(m):
         xi = xs[pos[i]]
         yi = ys[pos[i]]
+        if mode[i] == 2:
+            continue
         for j in range(i + 1, m):
+            if mode[j] == 2:
+                continue
             dx = xs[pos[j]] - xi
             dy = ys[pos[j]] - yi
             d2 = dx * dx + dy * dy
             if d2 > lc_hi and d2 > ls_hi:
                 continue  # the common case with many robots: far apart
             # math.hypot(dx, dy) <= radius + 1e-9, decided by d2 outside a 1e-12 sliver
-            if d2 < lc_lo or (d2 <= lc_hi and np.hypot(dx, dy) <= lc):
+            if mode[i] == 0 and mode[j] == 0 and (
+                    d2 < lc_lo or (d2 <= lc_hi and np.hypot(dx, dy) <= lc)):
                 comm[i, ccnt[i]] = j
                 ccnt[i] += 1
                 comm[j, ccnt[j]] = i
@@ -110,11 +131,15 @@ def _within(xs, ys, pos, m, r_c, r_so, comm, ccnt, sens, scnt):
 
 
 @njit(cache=True)
-def _choosing_order(flag, pos, key_x, key_y, m, order):
-    """priority.choosing_order: flag first, then larger x, then larger y, then index."""
+def _choosing_order(flag, pos, key_x, key_y, m, mode, order):
+    """priority.choosing_order over the working robots (``mode`` 0, as loop.Engine.step):
+    flag first, then larger x, then larger y, then index; returns how many work."""
+    nw = 0
     for i in range(m):
-        order[i] = i
-    for a in range(1, m):
+        if mode[i] == 0:
+            order[nw] = i
+            nw += 1
+    for a in range(1, nw):
         i = order[a]
         ki0 = 0 if flag[i] else 1
         b = a - 1
@@ -134,12 +159,17 @@ def _choosing_order(flag, pos, key_x, key_y, m, order):
             order[b + 1] = j
             b -= 1
         order[b + 1] = i
+    return nw
 
 
 # per-robot scalar state rs[r, :] (one array, so that calls stay cheap)
 _RLEN, _RHEAD, _ACTIVE, _NFIRST, _SID, _QHEAD, _QTAIL, _QFOUND, _DFOUND = range(9)
 _FIRST = 9  # rs[r, 9:15] the free first steps of the open search, rs[r, 15] its origin
 _ORIGIN = 15
+_CHECKS = 16  # checks of the open search over all loops (BfsProgress.checks)
+_RVER = 17  # how many routes robot r has taken (a route's identity, for _signature)
+_SUPP = 18  # |support| of the choice _plan made (Choice.support; forced when <= 1)
+_RS = 19
 # per-robot BFS arrays bfs[r, :, v]
 _FATHER, _DEPTH, _MARK, _QUEUE = range(4)
 
@@ -178,6 +208,7 @@ def _bfs_start(r, p, free, nfree, rs, bfs):
     rs[r, _QFOUND] = -1
     rs[r, _DFOUND] = -1
     rs[r, _ORIGIN] = p
+    rs[r, _CHECKS] = 0
     rs[r, _NFIRST] = nfree
     for a in range(nfree):
         rs[r, _FIRST + a] = free[a]
@@ -250,6 +281,7 @@ def _bfs_run(r, left, count_first, ties_first, visited, indptr, indices, rs, bfs
     rs[r, _QTAIL] = tail
     rs[r, _QFOUND] = qfound
     rs[r, _DFOUND] = dfound
+    rs[r, _CHECKS] += u
     if status == 0 and qfound >= 0:
         status = 1
     return status, u
@@ -269,6 +301,8 @@ def _take_route(r, seed, k, flag, route, rs, bfs, found_buf):
             found_buf[c] = w
             c += 1
     target = found_buf[nb_draw_index(seed, k, r, c, 0)]
+    rs[r, _SUPP] = c
+    rs[r, _RVER] += 1
     n = 0
     v = target
     while father[v] >= 0:
@@ -346,6 +380,7 @@ def _plan(r, p, free, nfree, nvv, budget, head_wait, ties_first, count_first, se
     flag[r] = False
     if head_wait or nvv == 0:
         return p  # "no_route"
+    rs[r, _SUPP] = nvv
     return vv[nb_draw_index(seed, k, r, nvv, 0)]  # "v_no_route" (s3-replan)
 
 
@@ -384,10 +419,12 @@ def _search_on(m, extra, incomplete, count_first, ties_first, visited, indptr, i
 
 
 @njit(cache=True)
-def _detect(pos, m, k, det_ptr, det_idx, found_loop, found_robot, found_vertex):
-    """Step 2: targets within r_st, first detector in robot index order; returns how many
-    targets are known after the loop's detections."""
+def _detect(pos, m, k, mode, det_ptr, det_idx, found_loop, found_robot, found_vertex):
+    """Step 2: targets within r_st of working robots, first detector in robot index order;
+    returns how many targets are known after the loop's detections."""
     for i in range(m):
+        if mode[i] != 0:
+            continue
         v = pos[i]
         for e in range(det_ptr[v], det_ptr[v + 1]):
             t = det_idx[e]
@@ -446,14 +483,88 @@ def _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount, indp
 
 
 @njit(cache=True)
+def _fail_start(k, m, seed, fail_loop, fail_mode, fail_rate, rate_mode, mode, failed_at):
+    """loop.Engine._fail with faults.Faults.failing: the working robots that fail at the start
+    of loop k (an explicit failure at k, else a fail-rate draw on FAIL_STREAM)."""
+    for i in range(m):
+        if mode[i] == 0:
+            md = 0
+            if fail_loop[i] == k:
+                md = fail_mode[i]
+            elif fail_rate > 0 and nb_draw_uniform(seed, k, i, _FAIL_STREAM) < fail_rate:
+                md = rate_mode
+            if md != 0:
+                mode[i] = md
+                failed_at[i] = k
+
+
+@njit(cache=True)
+def _receive(k, seed, stream, loss, m, comm, ccnt, ok, got, gcnt):
+    """loop.Engine._received with faults.Faults.received: message ``stream`` (LOSS_STREAM of
+    a kind) from j reaches i unless draw_uniform(seed, k, j, stream + i) < loss.  ``ok[i, a]``
+    says whether comm[i, a]'s message arrived, ``got[i, :gcnt[i]]`` lists those senders;
+    returns how many were lost."""
+    lost = 0
+    for i in range(m):
+        gcnt[i] = 0
+        for a in range(ccnt[i]):
+            j = comm[i, a]
+            if nb_draw_uniform(seed, k, j, stream + i) >= loss:
+                ok[i, a] = 1
+                got[i, gcnt[i]] = j
+                gcnt[i] += 1
+            else:
+                ok[i, a] = 0
+                lost += 1
+    return lost
+
+
+@njit(cache=True)
+def _signature(m, pos, flag, loglen, known, rs, bfs, sig, sfound, have):
+    """loop.Engine._check_fixed_point's signature: per robot its position, flag, route,
+    explored-map size, known targets and BFS progress (origin, checks, queue length, found
+    vertices), kept in ``sig``/``sfound``; returns whether it equals the stored one
+    (``have``: one is stored), and stores the new one."""
+    same = have
+    for r in range(m):
+        rem = rs[r, _RLEN] - rs[r, _RHEAD]
+        active = rs[r, _ACTIVE] == 1
+        nf = 0
+        if active and rs[r, _QFOUND] >= 0:
+            queue = bfs[r, _QUEUE]
+            depth = bfs[r, _DEPTH]
+            for q in range(rs[r, _QFOUND], rs[r, _QHEAD]):
+                w = queue[q]
+                if depth[w] & _FOUND:
+                    if nf >= sig[r, 10] or sfound[r, nf] != w:
+                        same = False
+                    sfound[r, nf] = w
+                    nf += 1
+        row = (pos[r], 1 if flag[r] else 0, rem, rs[r, _RVER] if rem > 0 else -1, loglen[r],
+               known, 1 if active else 0, rs[r, _ORIGIN] if active else -1,
+               rs[r, _CHECKS] if active else -1,
+               rs[r, _QTAIL] - rs[r, _QHEAD] if active else -1, nf)
+        for c in range(11):
+            if sig[r, c] != row[c]:
+                same = False
+                sig[r, c] = row[c]
+    return same
+
+
+@njit(cache=True)
 def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx, n_targets,
                starts, situation, variant, budget, r_c, r_so, seed, max_loops, table, trans,
-               move_rate):
-    """Run one search; returns (positions per loop [loops+1, m], stop code, found_loop,
-    found_robot, found_vertex).  ``variant`` = (repulsion, bfs, ordered, head_wait,
-    ties_first, breadth_one_checks) as uint8; ``budget`` < 0 = unbounded; ``move_rate``:
-    checks per second in the movement phase (0: none; Params.move_checks), whose length comes
-    from the rotation ``table`` and the edge times ``trans`` (kernel/_motion.py)."""
+               move_rate, fail_loop, fail_mode, fail_rate, rate_mode, loss, fixed_from):
+    """loop.Engine.run: run one search; returns (positions per loop [loops+1, m], stop code,
+    found_loop, found_robot, found_vertex, mode, failed_at, messages lost).  ``variant`` =
+    (repulsion, bfs, ordered, head_wait, ties_first, breadth_one_checks) as uint8; ``budget``
+    < 0 = unbounded; ``move_rate``: checks per second in the movement phase (0: none;
+    Params.move_checks), whose length comes from the rotation ``table`` and the edge times
+    ``trans`` (kernel/_motion.py).  Faults (algorithm/faults.py): robot r fails at the start of
+    loop ``fail_loop[r]`` (-1: never) in mode ``fail_mode[r]`` (FAIL_CODES), every working
+    robot with probability ``fail_rate`` per loop in mode ``rate_mode``, every ad-hoc message
+    is lost with probability ``loss``; from loop ``fixed_from`` on (-1: never) a fixed point
+    of the loop stops the search as ``deadlock``."""
     n = xs.shape[0]
     m = starts.shape[0]
     visited = np.zeros((m, n), np.uint8)
@@ -466,7 +577,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     snap = np.zeros(m, np.int64)
     bfs = np.empty((m, 4, n), np.int32)
     bfs[:, _MARK, :] = 0
-    rs = np.zeros((m, 16), np.int64)
+    rs = np.zeros((m, _RS), np.int64)
     route = np.empty((m, n), np.int32)
     flag = np.zeros(m, np.bool_)
     pos = starts.copy()
@@ -485,6 +596,31 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     found_loop = np.full(max(n_targets, 1), -1, np.int64)[:n_targets]
     found_robot = np.full(max(n_targets, 1), -1, np.int64)[:n_targets]
     found_vertex = np.full(max(n_targets, 1), -1, np.int64)[:n_targets]
+    # faults: failure state, the messages that arrived (only with loss), the fixed point
+    mode = np.zeros(m, np.int64)
+    failed_at = np.full(m, -1, np.int64)
+    faulty = fail_rate > 0 or loss > 0
+    for r in range(m):
+        if fail_loop[r] >= 0:
+            faulty = True
+    lossy = loss > 0
+    mm = m if lossy else 0
+    h_ok = np.zeros((mm, mm), np.uint8)
+    heard = np.empty((mm, mm), np.int64)
+    hcnt = np.zeros(mm, np.int64)
+    m_ok = np.zeros((mm, mm), np.uint8)
+    mapped = np.empty((mm, mm), np.int64)
+    mcnt = np.zeros(mm, np.int64)
+    t_ok = np.zeros((mm, mm), np.uint8)
+    told = np.empty((mm, mm), np.int64)
+    tcnt = np.zeros(mm, np.int64)
+    lost = 0
+    ms = m if fixed_from >= 0 else 0
+    sig = np.zeros((ms, 11), np.int64)
+    sfound = np.empty((ms, n if ms > 0 else 0), np.int64)
+    have_sig = False
+    fixed = False
+    forced = True
     cap = 1024
     hist = np.empty((cap, m), np.int64)
     for r in range(m):
@@ -496,6 +632,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     vmax = np.empty(6, np.int64)
     k = 0
     stop = 0
+    known = 0
     while True:
         if k >= cap:
             bigger = np.empty((cap * 2, m), np.int64)
@@ -503,37 +640,61 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
             hist = bigger
             cap *= 2
         hist[k] = pos
+        if faulty:
+            _fail_start(k, m, seed, fail_loop, fail_mode, fail_rate, rate_mode, mode,
+                        failed_at)
         # step 1: positions to communication neighbours; robots sensed; choosing order
-        _within(xs, ys, pos, m, r_c, r_so, comm, ccnt, sens, scnt)
-        for i in range(m):
-            for a in range(ccnt[i]):
-                v = pos[comm[i, a]]
-                if not visited[i, v]:
-                    _visit(i, v, visited, bits, log, loglen, fcount, indptr, indices)
-        _choosing_order(flag, pos, key_x, key_y, m, order)
+        _within(xs, ys, pos, m, r_c, r_so, mode, comm, ccnt, sens, scnt)
+        if lossy:
+            lost += _receive(k, seed, _LOSS_POSITION, loss, m, comm, ccnt, h_ok, heard, hcnt)
+            for i in range(m):
+                for a in range(hcnt[i]):
+                    v = pos[heard[i, a]]
+                    if not visited[i, v]:
+                        _visit(i, v, visited, bits, log, loglen, fcount, indptr, indices)
+        else:
+            for i in range(m):
+                for a in range(ccnt[i]):
+                    v = pos[comm[i, a]]
+                    if not visited[i, v]:
+                        _visit(i, v, visited, bits, log, loglen, fcount, indptr, indices)
+        nw = _choosing_order(flag, pos, key_x, key_y, m, mode, order)
         # step 2: detection, broadcast; eq. (2)
-        known = _detect(pos, m, k, det_ptr, det_idx, found_loop, found_robot, found_vertex)
-        if situation == 1 and known >= n_targets:
+        known = _detect(pos, m, k, mode, det_ptr, det_idx, found_loop, found_robot,
+                        found_vertex)
+        if nw == 0:
+            stop = 5
+        elif situation == 1 and known >= n_targets:
             stop = 1
         # step 3: explored maps; eq. (3)
         if stop == 0:
-            _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount, indptr,
-                   indices, pmark, k * m)
+            if lossy:
+                lost += _receive(k, seed, _LOSS_MAP, loss, m, comm, ccnt, m_ok, mapped, mcnt)
+                _share(m, mapped, mcnt, visited, bits, log, loglen, cursor, snap, fcount,
+                       indptr, indices, pmark, k * m)
+            else:
+                _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount,
+                       indptr, indices, pmark, k * m)
             complete = False
             for i in range(m):
-                if fcount[i] == 0:
+                if fcount[i] == 0 and mode[i] == 0:
                     complete = True
             if complete:
                 stop = 2 if situation == 2 else 3
+        if stop == 0 and fixed:
+            stop = 6
         if stop == 0 and k >= max_loops:
             stop = 4
         if stop != 0:
             break
         # steps 4-6: choose in priority order
+        if lossy:
+            lost += _receive(k, seed, _LOSS_CHOICE, loss, m, comm, ccnt, t_ok, told, tcnt)
         for i in range(m):
             chosen[i] = -1
             incomplete[i] = False
-        for a in range(m):
+        forced = True
+        for a in range(nw):
             i = order[a]
             p = pos[i]
             nfree = 0
@@ -546,18 +707,32 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                         break
                 if ok and ordered:
                     for b in range(ccnt[i]):
-                        if chosen[comm[i, b]] == w:
+                        if chosen[comm[i, b]] == w and (not lossy or t_ok[i, b]):
                             ok = False
                             break
                 if ok:
                     free[nfree] = w
                     nfree += 1
-            npts = ccnt[i]
-            for b in range(npts):
-                j = comm[i, b]
-                q = chosen[j] if (ordered and chosen[j] >= 0) else pos[j]
-                points_i[b] = lattice[q, 0]
-                points_j[b] = lattice[q, 1]
+            npts = 0
+            if not lossy:
+                npts = ccnt[i]
+                for b in range(npts):
+                    j = comm[i, b]
+                    q = chosen[j] if (ordered and chosen[j] >= 0) else pos[j]
+                    points_i[b] = lattice[q, 0]
+                    points_j[b] = lattice[q, 1]
+            else:  # loop.Engine._repulsion_points: the choice sent, else the position heard
+                for b in range(ccnt[i]):
+                    j = comm[i, b]
+                    if ordered and chosen[j] >= 0 and t_ok[i, b]:
+                        q = chosen[j]
+                    elif h_ok[i, b]:
+                        q = pos[j]
+                    else:
+                        continue
+                    points_i[npts] = lattice[q, 0]
+                    points_j[npts] = lattice[q, 1]
+                    npts += 1
             # eq. (1) / Figure 4 (choose.choose), written out here: no call on the common path
             c = p  # |N_s| = 0: stay, keep flag, route and search
             if nfree > 0:
@@ -595,10 +770,13 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                             vmax[nbest] = vu[a2]
                             nbest += 1
                     c = vmax[nb_draw_index(seed, k, i, nbest, 0)]
+                    forced = forced and nbest <= 1
                 elif nvu > 0:
                     c = vu[nb_draw_index(seed, k, i, nvu, 0)]
+                    forced = forced and nvu <= 1
                 elif not use_bfs:
                     c = vv[nb_draw_index(seed, k, i, nvv, 0)]
+                    forced = forced and nvv <= 1
                 elif (flag[i] and rs[i, _RHEAD] < rs[i, _RLEN]
                       and not visited[i, route[i, rs[i, _RLEN] - 1]]
                       and _is_free(route[i, rs[i, _RHEAD]], free, nfree)):
@@ -607,10 +785,16 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     rs[i, _RHEAD] += 1
                     rs[i, _ACTIVE] = 0
                 else:
+                    rs[i, _SUPP] = 1
                     c = _plan(i, p, free, nfree, nvv, budget, head_wait, ties_first,
                               count_first, seed, k, visited, indptr, indices, flag, route, rs,
                               bfs, found_buf, vv, incomplete)
+                    forced = forced and rs[i, _SUPP] <= 1
             chosen[i] = c
+        if nw < m:  # failed robots stand still (loop.Engine._choose)
+            for i in range(m):
+                if mode[i] != 0:
+                    chosen[i] = pos[i]
         # step 7: move, all at once; unfinished searches go on meanwhile (§3.2)
         longest = _move_phase(pos, chosen, lattice, heading, table, trans, m)
         if move_rate > 0 and longest > 0:
@@ -621,5 +805,10 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
         for i in range(m):
             pos[i] = chosen[i]
             _visit(i, pos[i], visited, bits, log, loglen, fcount, indptr, indices)
+        if fixed_from >= 0 and k >= fixed_from:  # loop.Engine._check_fixed_point
+            same = _signature(m, pos, flag, loglen, known, rs, bfs, sig, sfound, have_sig)
+            have_sig = True
+            fixed = forced and same
         k += 1
-    return hist[:k + 1].copy(), stop, found_loop, found_robot, found_vertex
+    return (hist[:k + 1].copy(), stop, found_loop, found_robot, found_vertex, mode, failed_at,
+            lost)

@@ -5,7 +5,10 @@ a summary reports that follows from positions (search time and distances from th
 discrete collisions, continuous-time clearance) is computed here from those arrays, with the
 same formulas as the reference (clearance.py is shared by both engines).  ``KernelResult.summary``
 is the JSON of ``trisearch run --json``, equal to the reference's
-(``properties/test_differential.py``).
+(``properties/test_differential.py``).  Faults (:class:`~trisearch.algorithm.faults.Faults`:
+failures that vanish or stay, a fail rate, message loss) run in the kernel with the reference's
+draws; a vanished robot leaves the collision counts and the clearance from its failure on
+(loop.Engine.presence / clearance).
 
 >>> from trisearch.maps import load_builtin
 >>> r = simulate_kernel(load_builtin("paper-fig1"), robots=3, seed=1)
@@ -21,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from trisearch.algorithm.clearance import Clearance, clearance
+from trisearch.algorithm.faults import NO_FAULTS, Faults
 from trisearch.algorithm.loop import STOP_REASONS, default_max_loops, run_summary
 from trisearch.algorithm.variants import Variant, get_variant
 from trisearch.algorithm.world import World, resolve_starts
@@ -28,7 +32,7 @@ from trisearch.draws import check_seed
 from trisearch.errors import InputError
 from trisearch.grid import Vertex
 from trisearch.kernel._motion import edge_translation_times, turn_table
-from trisearch.kernel._search import STOP_CODES, run_search
+from trisearch.kernel._search import FAIL_CODES, STOP_CODES, run_search
 from trisearch.kernel.world import KernelWorld
 from trisearch.maps.model import SearchMap
 from trisearch.params import Params
@@ -51,6 +55,10 @@ class KernelResult:
     max_loops: int
     variant: Variant
     starts_generated: bool
+    faults: Faults = NO_FAULTS
+    failed_at: np.ndarray | None = None  # (robots,) loop of each robot's failure, -1: none
+    fail_mode: np.ndarray | None = None  # (robots,) FAIL_CODES of each robot, 0: working
+    messages_lost: int = 0
     _cache: dict[str, Any] = field(default_factory=dict, repr=False)
 
     @property
@@ -156,16 +164,46 @@ class KernelResult:
         if len(loops) == 0:
             return clearance(empty, empty, params)
         t_rot, t_trans = self._motion()
+        gone = self._gone()  # a robot that vanishes at the start of loop k is absent from k on
+        present = None if gone is None else loops[:, None] < gone[None, :]
         c = clearance(xy[pos[loops]], xy[pos[loops + 1]], params, t_rot=t_rot[loops],
-                      t_trans=t_trans[loops], candidates=(local.astype(np.int64), ps, bs))
+                      t_trans=t_trans[loops], candidates=(local.astype(np.int64), ps, bs),
+                      present=present)
         return replace(c, loop=int(loops[c.loop])) if c.loop >= 0 else c
+
+    def _gone(self) -> np.ndarray | None:
+        """loop.Engine._vanished: the loop at whose start each robot vanished (a number past
+        every loop for the others), or None when no robot vanished."""
+        if self.fail_mode is None or self.failed_at is None or not np.any(self.fail_mode == 2):
+            return None
+        return np.where(self.fail_mode == 2, self.failed_at, self.positions.shape[0] + 1)
+
+    @property
+    def fault_report(self) -> dict[str, Any] | None:
+        """loop.Engine.fault_report: the ``faults`` member of the summary (None without
+        faults)."""
+        if not self.faults.active or self.failed_at is None or self.fail_mode is None:
+            return None
+        down = [i for i in range(self.robots) if self.fail_mode[i] != 0]
+        return {
+            "model": self.faults.to_dict(),
+            "failed": [[i, int(self.failed_at[i]), FAIL_CODES[int(self.fail_mode[i])]]
+                       for i in down],
+            "working_at_end": self.robots - len(down),
+            "messages_lost": int(self.messages_lost),
+        }
 
     @property
     def collisions(self) -> dict[str, int]:
-        """Discrete collisions of the paths plus continuous-time overlaps."""
+        """Discrete collisions of the paths plus continuous-time overlaps (vanished robots
+        leave them: loop.Engine.presence)."""
         from trisearch.kernel._checks import nb_discrete_collisions
 
-        d = nb_discrete_collisions(self.positions, max(self.kworld.n, 1))
+        gone = self._gone()
+        if gone is None:
+            gone = np.full(self.robots, self.positions.shape[0] + 1, np.int64)
+        d = nb_discrete_collisions(self.positions, max(self.kworld.n, 1),
+                                   gone.astype(np.int64))
         over = self.clearance.overlaps
         return {"same_vertex": d[0], "swap": d[1], "follow": d[2], "overlap": over,
                 "total": d[0] + d[1] + over}
@@ -200,6 +238,24 @@ def _variant_code(v: Variant) -> np.ndarray:
                      v.breadth_one_checks], dtype=np.uint8)
 
 
+_MODE_CODES = {name: code for code, name in FAIL_CODES.items()}
+
+
+def _fault_arrays(faults: Faults, robots: int) -> tuple[np.ndarray, np.ndarray, int]:
+    """(fail_loop, fail_mode, fixed_from) of run_search for ``faults``: the explicit
+    failures per robot, and the loop from which loop.Engine._check_fixed_point runs (only
+    with explicit failures and nothing random: after the last failure; -1: never)."""
+    fail_loop = np.full(robots, -1, np.int64)
+    fail_mode = np.zeros(robots, np.int64)
+    for f in faults.failures:
+        fail_loop[f.robot] = f.loop
+        fail_mode[f.robot] = _MODE_CODES[f.mode]
+    fixed_from = -1
+    if faults.active and faults.fail_rate <= 0 and faults.message_loss <= 0:
+        fixed_from = max(f.loop for f in faults.failures)
+    return fail_loop, fail_mode, fixed_from
+
+
 def _move_rate(p: Params, v: Variant) -> float:
     """Checks per second of an unfinished search in the movement phase (Params.move_checks):
     the check rate with the ``auto`` budget and a variant that searches on, else 0."""
@@ -210,11 +266,15 @@ def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, 
                     algorithm: str | Variant = "s3", robots: int = 3, situation: int = 1,
                     seed: int = 0, max_loops: int | None = None, world: World | None = None,
                     kworld: KernelWorld | None = None,
-                    starts: list[Vertex] | None = None) -> KernelResult:
-    """Run one search on the compiled kernel; the same run as ``algorithm.loop.simulate``.
+                    starts: list[Vertex] | None = None,
+                    faults: Faults | None = None) -> KernelResult:
+    """loop.simulate on the compiled kernel: the same run, ``faults`` included.
 
     Give a map (and parameters), a prebuilt reference ``world``, or a prebuilt ``kworld``.
     """
+    faults = NO_FAULTS if faults is None else faults
+    if not isinstance(faults, Faults):
+        raise InputError(f"faults must be a Faults object, got {type(faults).__name__}")
     if isinstance(robots, bool) or not isinstance(robots, int) or robots < 1:
         raise InputError(f"robots must be a positive integer, got {robots!r}")
     seed = check_seed(seed)
@@ -239,20 +299,25 @@ def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, 
             start_ids = kworld.starts[:robots].copy()
         if len(set(start_ids.tolist())) != robots:
             raise InputError("two robots share a start vertex (Ass. 2.2: different vertices)")
+    faults.check_robots(robots)
     p = kworld.params
     cap = max(1000, 100 * kworld.n) if max_loops is None else max_loops
     if kworld.world is not None and max_loops is None:
         cap = default_max_loops(kworld.world, robots)
     budget = p.bfs_budget
-    hist, stop, f_loop, f_robot, f_vertex = run_search(
+    fail_loop, fail_mode, fixed_from = _fault_arrays(faults, robots)
+    hist, stop, f_loop, f_robot, f_vertex, mode, failed_at, lost = run_search(
         kworld.xy[:, 0].copy(), kworld.xy[:, 1].copy(), kworld.lattice, kworld.indptr,
         kworld.indices, kworld.key_x, kworld.key_y, kworld.det_ptr, kworld.det_idx,
         kworld.n_targets, np.asarray(start_ids, np.int64), situation, _variant_code(variant),
         -1 if budget is None else int(budget), float(p.r_c), float(p.r_so), seed, cap,
-        turn_table(kworld.grid, p), edge_translation_times(kworld.grid, p), _move_rate(p, variant))
+        turn_table(kworld.grid, p), edge_translation_times(kworld.grid, p), _move_rate(p, variant),
+        fail_loop, fail_mode, float(faults.fail_rate), _MODE_CODES[faults.rate_mode],
+        float(faults.message_loss), fixed_from)
     found = np.stack([f_loop, f_robot, f_vertex], axis=1) if kworld.n_targets else \
         np.zeros((0, 3), np.int64)
     return KernelResult(algorithm=variant.name, situation=situation, robots=robots, seed=seed,
                         kworld=kworld, positions=hist, stop=STOP_CODES[int(stop)] or "running",
                         found=found, max_loops=cap, variant=variant,
-                        starts_generated=kworld.starts_generated)
+                        starts_generated=kworld.starts_generated, faults=faults,
+                        failed_at=failed_at, fail_mode=mode, messages_lost=int(lost))
