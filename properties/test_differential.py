@@ -4,7 +4,9 @@ Over hypothesis environments -- the assumption-class environments and one-lane c
 ``trisearch.strategies`` and open floors with pillars of up to ~2 000 vertices that need not
 satisfy any assumption (the engines must agree on every map) -- with 1-30 robots, every S1-S3
 variant, both situations, varied grid size, communication range and BFS budget (none, 1, 3,
-auto), :func:`trisearch.kernel.differential.compare_runs` must find no difference.  The first
+auto), :func:`trisearch.kernel.differential.compare_runs` must find no difference -- also with
+faults drawn (explicit failures of both modes, fail rates, message loss; both engines take the
+same draws), where a run may end ``failed`` or ``deadlock``.  The first
 difference is written as a counterexample directory (``trisearch replay DIR`` re-runs the
 reference).  ``test_a_perturbed_kernel_is_caught`` shows the property can fail.
 
@@ -17,13 +19,14 @@ import shutil
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Point, Polygon, box
 from shapely.ops import unary_union
 
 from properties._support import n_examples, report_root
 from trisearch.accessibility import accessibility
+from trisearch.algorithm.faults import FAIL_MODES, Faults, RobotFailure
 from trisearch.algorithm.variants import VARIANTS
 from trisearch.algorithm.world import World
 from trisearch.kernel import engine as kernel_engine
@@ -88,16 +91,35 @@ ENVS = st.one_of(environments(max_cells=8, robots=(1, 6), targets=(0, 3)),
                  open_floors())
 
 
+@st.composite
+def fault_models(draw: st.DrawFn, robots: int) -> Faults:
+    """Something that can fail: explicit failures (either mode, loops 0-40), a fail rate,
+    message loss, or several of them."""
+    failures = []
+    for i in draw(st.lists(st.integers(0, robots - 1), max_size=min(robots, 3), unique=True)):
+        failures.append(RobotFailure(i, draw(st.integers(0, 40)),
+                                     draw(st.sampled_from(FAIL_MODES))))
+    rate = draw(st.sampled_from([0.0, 0.0, 0.003, 0.02, 0.2]))
+    loss = draw(st.sampled_from([0.0, 0.0, 0.05, 0.3, 1.0]))
+    if not failures and rate == 0 and loss == 0:
+        loss = 0.1
+    return Faults(tuple(failures), rate, draw(st.sampled_from(FAIL_MODES)), loss)
+
+
 def _check(env: Environment, algorithm: str, situation: int, seed: int,
-           root: Path | None = None) -> None:
+           root: Path | None = None, faults: Faults | None = None) -> None:
     world = World.build(env.search_map, env.params, robots=env.robots)
     cap = 3000 if len(world.V_a) > 300 else None
+    if faults is not None:  # a faulty search may never stop: keep the reference's runs short
+        cap = 400
     diff, ref, _ker = compare_runs(world, algorithm=algorithm, robots=env.robots,
-                                   situation=situation, seed=seed, max_loops=cap)
+                                   situation=situation, seed=seed, max_loops=cap,
+                                   faults=faults)
     if diff is not None:
         where = root or report_root()
         d = write_counterexample(where, "differential", env.search_map, env.params, ref,
-                                 [diff], algorithm=algorithm, seed=seed)
+                                 [diff if faults is None else f"{diff} (faults: "
+                                  f"{faults.describe()})"], algorithm=algorithm, seed=seed)
         previous = _LAST.get(str(where))
         if previous is not None and previous != d and previous.exists():
             shutil.rmtree(previous)  # an earlier, less shrunk example of this run
@@ -114,6 +136,17 @@ def _check(env: Environment, algorithm: str, situation: int, seed: int,
 def test_kernel_run_equals_the_reference_loop_by_loop(env: Environment, algorithm: str,
                                                        situation: int, seed: int) -> None:
     _check(env, algorithm, situation, seed)
+
+
+@settings(max_examples=n_examples(25), deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(env=ENVS, algorithm=ALGORITHMS, situation=st.sampled_from([1, 2]),
+       seed=st.integers(0, 2**63 - 1), data=st.data())
+def test_kernel_run_with_faults_equals_the_reference(env: Environment, algorithm: str,
+                                                     situation: int, seed: int,
+                                                     data: st.DataObject) -> None:
+    faults = data.draw(fault_models(env.robots), label="faults")
+    _check(env, algorithm, situation, seed, faults=faults)
 
 
 def test_a_perturbed_kernel_is_caught(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -137,3 +170,22 @@ def test_a_perturbed_kernel_is_caught(tmp_path: Path, monkeypatch: pytest.Monkey
         run()
     dirs = [d for d in tmp_path.iterdir() if d.name.startswith("differential-")]
     assert dirs and (dirs[0] / "trace.jsonl").stat().st_size > 0
+
+
+def test_a_kernel_with_swapped_failure_modes_is_caught(tmp_path: Path,
+                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    """The kernel simulating 'stay' as 'vanish' and back (its fault report left right) must
+    be caught by the positions or the collisions, not by the report."""
+    monkeypatch.setattr(kernel_engine, "_MODE_CODES", {"stay": 2, "vanish": 1})
+    monkeypatch.setattr(kernel_engine, "FAIL_CODES", {1: "vanish", 2: "stay"})
+
+    @settings(max_examples=100, database=None, derandomize=True, deadline=None,
+              phases=[Phase.generate], report_multiple_bugs=False,
+              suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+    @given(env=open_floors(max_side=10.0, robots=(2, 5)), seed=st.integers(0, 2**32),
+           loop=st.integers(0, 5))
+    def run(env: Environment, seed: int, loop: int) -> None:
+        _check(env, "s3", 2, seed, root=tmp_path, faults=Faults((RobotFailure(0, loop),)))
+
+    with pytest.raises(AssertionError, match="differential fails: (loop|the ref|collisions)"):
+        run()

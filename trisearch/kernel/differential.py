@@ -3,8 +3,9 @@
 :func:`compare_runs` runs both engines on one world with the same algorithm, robots,
 situation and seed, and returns the first difference as a message (``None`` when the runs are
 the same): positions at every loop, the stop loop and reason, then the search time and every
-member of the JSON summary, bit for bit (the targets found, collisions, clearance, distances:
-both engines compute the same floats in the same order).  The property
+member of the JSON summary, bit for bit (the targets found, collisions, clearance, distances,
+the ``faults`` member: both engines compute the same floats in the same order).  Faults
+(failures, fail rate, message loss) are given to both engines alike.  The property
 suite (``properties/test_differential.py``) and ``benchmarks/kernel.py`` call it.
 """
 
@@ -12,6 +13,7 @@ from __future__ import annotations
 
 import json
 
+from trisearch.algorithm.faults import Faults
 from trisearch.algorithm.loop import RunResult, simulate
 from trisearch.algorithm.world import World
 from trisearch.kernel.engine import KernelResult, simulate_kernel
@@ -46,12 +48,13 @@ def first_difference(ref: RunResult, ker: KernelResult) -> str | None:
 
 
 def compare_runs(world: World, *, algorithm: str, robots: int, situation: int, seed: int,
-                 max_loops: int | None = None, kworld: KernelWorld | None = None
+                 max_loops: int | None = None, kworld: KernelWorld | None = None,
+                 faults: Faults | None = None
                  ) -> tuple[str | None, RunResult, KernelResult]:
     """Run both engines and return (first difference or None, reference run, kernel run)."""
     ref = simulate(None, world=world, algorithm=algorithm, robots=robots, situation=situation,
-                   seed=seed, max_loops=max_loops)
+                   seed=seed, max_loops=max_loops, faults=faults)
     kw = kworld if kworld is not None else KernelWorld.from_world(world)
     ker = simulate_kernel(None, kworld=kw, algorithm=algorithm, robots=robots,
-                          situation=situation, seed=seed, max_loops=max_loops)
+                          situation=situation, seed=seed, max_loops=max_loops, faults=faults)
     return first_difference(ref, ker), ref, ker
