@@ -1,6 +1,7 @@
 """What faults do to the search: terminated runs, collisions and loops, per fault scenario.
 
     python benchmarks/faults.py [--runs 50] [--jobs 2] [--max-loops 5000] [--json FILE]
+                                [--engine kernel|reference]
 
 On the built-in maps paper-fig1 and corridor (two rooms, a one-lane corridor, every assumption
 holds on it), with
@@ -8,14 +9,17 @@ holds on it), with
 robot 0 vanishes at loop 20; robot 0 stays at loop 20; robot 0 stays at loop 0 (before anybody
 heard where it stood); 10 % and 30 % of messages lost.  Prints, per cell, the share of runs
 that terminated (a stop rule held), how they ended otherwise, the share with a collision, and
-the mean loops of the terminated runs.  Runs on the reference engine (the only one with
-faults); the loop cap is the same for every run and printed.
+the mean loops of the terminated runs.  Runs on the compiled kernel by default (the same runs
+as the reference, faults included: properties/test_differential.py), ``--engine reference``
+on the explicit engine; the loop cap is the same for every run and printed, with the wall and
+CPU time (this process and its workers).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import resource
 import sys
 import time
 from collections import Counter
@@ -38,21 +42,27 @@ SCENARIOS = {
 MAPS = {"paper-fig1": "builtin:paper-fig1", "corridor": "builtin:corridor"}
 
 
-def _cell(job: tuple[str, str, str, int, int, int]) -> dict:
+def _cell(job: tuple[str, str, str, int, int, int, str]) -> dict:
     from trisearch.algorithm.loop import simulate
     from trisearch.algorithm.world import World
+    from trisearch.kernel import KernelWorld, simulate_kernel
     from trisearch.maps import load_builtin, load_map
     from trisearch.params import Params
 
-    map_name, scenario, algorithm, situation, runs, cap = job
+    map_name, scenario, algorithm, situation, runs, cap, engine = job
     src = MAPS[map_name]
     smap = load_builtin(src.split(":", 1)[1]) if src.startswith("builtin:") else load_map(src)
     world = World.build(smap, Params(), robots=3)
+    kworld = KernelWorld.from_world(world) if engine == "kernel" else None
     ends: Counter = Counter()
     collided, loops = 0, []
     for seed in range(runs):
-        r = simulate(None, world=world, robots=3, situation=situation, seed=seed,
-                     algorithm=algorithm, max_loops=cap, faults=SCENARIOS[scenario])
+        if kworld is not None:
+            r = simulate_kernel(None, kworld=kworld, robots=3, situation=situation, seed=seed,
+                                algorithm=algorithm, max_loops=cap, faults=SCENARIOS[scenario])
+        else:
+            r = simulate(None, world=world, robots=3, situation=situation, seed=seed,
+                         algorithm=algorithm, max_loops=cap, faults=SCENARIOS[scenario])
         ends[r.reason] += 1
         collided += r.collisions["total"] > 0
         if r.terminated:
@@ -71,14 +81,23 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--max-loops", type=int, default=5000)
     ap.add_argument("--json", type=Path)
+    ap.add_argument("--engine", choices=("kernel", "reference"), default="kernel",
+                    help="kernel (default: compiled, the same runs) or reference")
     args = ap.parse_args(argv)
-    jobs = [(m, s, a, sit, args.runs, args.max_loops) for m in MAPS for s in SCENARIOS
-            for a in ("s3", "s3-replan") for sit in (1, 2)]
+    jobs = [(m, s, a, sit, args.runs, args.max_loops, args.engine) for m in MAPS
+            for s in SCENARIOS for a in ("s3", "s3-replan") for sit in (1, 2)]
     t0 = time.perf_counter()
+    if args.engine == "kernel":
+        from trisearch.kernel import warm_up
+
+        warm_up()  # compiled (or loaded) once here; forked workers inherit it
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
         rows = list(pool.map(_cell, jobs))
     wall = time.perf_counter() - t0
-    print(f"{len(jobs) * args.runs} runs, 3 robots, loop cap {args.max_loops}, {wall:.0f} s")
+    cpu = sum(getattr(resource.getrusage(who), f) for who in (resource.RUSAGE_SELF,
+              resource.RUSAGE_CHILDREN) for f in ("ru_utime", "ru_stime"))
+    print(f"{len(jobs) * args.runs} runs on the {args.engine} engine, 3 robots, loop cap "
+          f"{args.max_loops}, {wall:.0f} s wall, {cpu:.0f} s CPU")
     print(f"{'map':<11} {'scenario':<28} {'alg':<10} sit  term%  coll%  loops  other ends")
     for r in rows:
         other = {k: v for k, v in r["ends"].items() if not k.startswith(("all targets",
@@ -90,7 +109,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         args.json.write_text(json.dumps({"command": "python benchmarks/faults.py "
                                          + " ".join(argv or sys.argv[1:]),
-                                         "wall_s": round(wall, 1), "rows": rows}, indent=1)
+                                         "engine": args.engine, "wall_s": round(wall, 1),
+                                         "cpu_s": round(cpu, 1), "rows": rows}, indent=1)
                              + "\n")
     return 0
 

@@ -32,7 +32,7 @@ EXCEPTIONS: dict[str, tuple[dict[str, object], str]] = {
     "engine": ({"run": "reference", "verify": None, "compare": None, "paper": "kernel"},
                "run's trace records every choice only with the reference engine; sweeps need "
                "the compiled one; verify follows $TRISEARCH_ENGINE; compare's None is kernel, "
-               "or reference when faults are given (the only engine that simulates them)"),
+               "faults included"),
     "algorithms": ({"compare": "all", "verify": "s1,s2,s3", "report": "s1,s2,s3"},
                    "compare draws the paper's Figures 7-9 with the baselines"),
     "out": ({"verify": Path("verify-out"), "compare": None, "report": None,

@@ -161,8 +161,6 @@ def test_traces_of_faulty_runs_replay_and_tampering_is_caught(fig1: World,
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["run", "--builtin", "paper-fig1", "--fail", "0@1", "--engine", "kernel"],
-     "reference engine only"),
     (["run", "--builtin", "paper-fig1", "--fail", "7@1"], "robot 7 does not exist"),
     (["run", "--builtin", "paper-fig1", "--fail", "1@1", "--fail", "1@2"], "more than one"),
     (["compare", "--builtin", "paper-fig1", "--fail", "0@1", "--robots", "2", "--runs", "1"],

@@ -15,7 +15,7 @@ from trisearch.cli.common import (
     params_from_args,
     starts_targets_from_args,
 )
-from trisearch.cli.fault_args import add_fault_arguments, faults_from_args, refuse_kernel_faults
+from trisearch.cli.fault_args import add_fault_arguments, faults_from_args
 from trisearch.cli.progress import add_quiet_argument, show_progress
 from trisearch.errors import InputError
 from trisearch.io import build_dir, check_scale, install_tree, prepare_out_dir
@@ -77,8 +77,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.add_argument("--engine", choices=("kernel", "reference"), default=None,
                    help="kernel (default: compiled, fast) or reference (the explicit engine); "
-                   "both give the same runs (the differential property); with faults the "
-                   "default is reference, the only engine that simulates them")
+                   "both give the same runs, faults included (the differential property)")
     add_quiet_argument(p, old_spelling=True)
     add_fault_arguments(p)
     p.set_defaults(func=run)
@@ -109,8 +108,7 @@ def run(args: argparse.Namespace) -> int:
     if args.jobs < 1:
         raise InputError(f"--jobs must be >= 1, got {args.jobs}")
     faults = faults_from_args(args, min(robots))
-    engine = args.engine or ("reference" if faults.active else "kernel")
-    refuse_kernel_faults(faults, engine)
+    engine = args.engine or "kernel"
     if faults.active:
         baselines = [a for a in algorithms if a not in ENGINE_ALGORITHMS]
         if baselines:
@@ -168,7 +166,7 @@ def run(args: argparse.Namespace) -> int:
             stuck = ", ".join(f"{c.algorithm} {c.robots} robot(s) sit {c.situation}: "
                               f"{c.unterminated} of {c.n}" for c in table.values()
                               if c.unterminated)
-            print(f"faults in every run: {faults.describe()} (reference engine); runs that "
+            print(f"faults in every run: {faults.describe()} ({engine} engine); runs that "
                   f"never stopped (mean loops include them): {stuck or 'none'}")
         print(f"{'sit':>3} {'alg':>4} {'robots':>6} {'n':>4} {'mean loops':>11} "
               f"{'95% CI':>19} {'mean s':>10} {'collisions':>10}")

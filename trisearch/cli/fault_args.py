@@ -6,16 +6,15 @@ import argparse
 import math
 
 from trisearch.algorithm.faults import FAIL_MODES, Faults, parse_failure
-from trisearch.errors import InputError
 
-__all__ = ["add_fault_arguments", "faults_from_args", "format_faults", "refuse_kernel_faults"]
+__all__ = ["add_fault_arguments", "faults_from_args", "format_faults"]
 
 FAULTS_HELP = ("A failed robot no longer senses, communicates, detects or moves; in mode 'stay' "
                "it remains a static obstacle that others sense, in mode 'vanish' it is gone. "
                "Lost messages: each position, map or choice message between two robots is "
                "lost with probability P in every loop; broadcasts (targets, stop signal) are "
-               "reliable. Faults are drawn from the run's seed; only the reference engine "
-               "simulates them.")
+               "reliable. Faults are drawn from the run's seed; both engines (reference, kernel) "
+               "simulate them alike.")
 
 
 def _probability(text: str) -> float:
@@ -52,13 +51,6 @@ def faults_from_args(args: argparse.Namespace, robots: int | None = None) -> Fau
     if robots is not None:
         faults.check_robots(robots)
     return faults
-
-
-def refuse_kernel_faults(faults: Faults, engine: str) -> None:
-    """The kernel has no fault model: say so (exit 2) rather than ignore the options."""
-    if faults.active and engine == "kernel":
-        raise InputError("--fail/--fail-rate/--message-loss are simulated by the reference "
-                         "engine only: use --engine reference")
 
 
 def format_faults(report: dict | None) -> str | None:

@@ -24,7 +24,6 @@ from trisearch.cli.fault_args import (
     add_fault_arguments,
     faults_from_args,
     format_faults,
-    refuse_kernel_faults,
 )
 from trisearch.cli.progress import add_quiet_argument
 from trisearch.errors import InputError
@@ -59,7 +58,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--engine", choices=("reference", "kernel"), default="reference",
                    help="reference (default: the explicit engine, whose trace records every "
                    "choice, branch and support) or kernel (compiled, the same run, for big "
-                   "maps; its trace holds positions and replays against the reference)")
+                   "maps, faults included; its trace holds positions and replays against the "
+                   "reference)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     add_quiet_argument(p, help="accepted by every command; run draws no progress")
     p.add_argument("--trace", type=Path, metavar="FILE", help="write a JSON Lines trace")
@@ -172,11 +172,10 @@ def run(args: argparse.Namespace) -> int:
 
         zoom = parse_zoom(args.plot_zoom)
     faults = faults_from_args(args, args.robots)
-    refuse_kernel_faults(faults, args.engine)
     _warn_if_collisions_not_guaranteed(params)
     _warn_if_motion_clearance_fails(params)
     if args.engine == "kernel":
-        return _run_kernel(args, search_map, params, robot_plot)
+        return _run_kernel(args, search_map, params, robot_plot, faults)
     world = World.build(search_map, params, robots=args.robots,
                         acc=_accessibility(search_map, params, args))
     if not world.starts_generated and args.robots > len(world.starts):
@@ -206,7 +205,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run_kernel(args: argparse.Namespace, search_map, params: Params,  # type: ignore
-                robot_plot) -> int:
+                robot_plot, faults) -> int:
     """``--engine kernel``: the compiled engine on the array world (no networkx graph)."""
     from trisearch.kernel import KernelWorld, simulate_kernel
     from trisearch.kernel.trace import write_kernel_trace
@@ -218,7 +217,7 @@ def _run_kernel(args: argparse.Namespace, search_map, params: Params,  # type: i
                                max_vertices=args.max_vertices)
     result = simulate_kernel(None, kworld=kworld, algorithm=args.algorithm,
                              robots=args.robots, situation=args.situation, seed=args.seed,
-                             max_loops=args.max_loops)
+                             max_loops=args.max_loops, faults=faults)
     if args.trace:
         write_kernel_trace(result, args.trace)
     if args.json:

@@ -28,7 +28,7 @@ class RunContext:
     map_hash: str
     max_loops: int | None = None
     engine: str = "kernel"  # "kernel" (compiled) or "reference": the same runs, by either
-    faults: dict[str, Any] | None = None  # Faults.to_dict() (reference engine, S1-S3 only)
+    faults: dict[str, Any] | None = None  # Faults.to_dict() (S1-S3 only, either engine)
 
 
 _WORLDS: dict[tuple[str, int], object] = {}
@@ -61,11 +61,13 @@ def run_spec(ctx: RunContext, spec: RunSpec) -> RunRow:
     t0 = time.perf_counter()
     world = _world(ctx, spec.robots)
     if spec.algorithm in ENGINE_ALGORITHMS and ctx.engine == "kernel":
+        from trisearch.algorithm.faults import Faults
         from trisearch.kernel import simulate_kernel
 
         r = simulate_kernel(None, kworld=_kworld(ctx, spec.robots),  # type: ignore[arg-type]
                             algorithm=spec.algorithm, robots=spec.robots,
-                            situation=spec.situation, seed=spec.seed, max_loops=ctx.max_loops)
+                            situation=spec.situation, seed=spec.seed, max_loops=ctx.max_loops,
+                            faults=Faults.from_dict(ctx.faults))
         loops, seconds, collisions = r.loops, r.search_time, r.collisions["total"]
         found, coverage, terminated = len(r.targets_found), r.visited_fraction, r.terminated
     elif spec.algorithm in ENGINE_ALGORITHMS:

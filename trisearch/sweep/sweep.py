@@ -41,8 +41,8 @@ def run_sweep(search_map: SearchMap, params: Params, *, algorithms: list[str],
     """Run every planned run not yet in ``db`` and return all of the sweep's rows.
 
     ``engine`` (``kernel`` or ``reference``) gives the same rows either way (the differential
-    property); the store records which engine made the sweep.  ``faults`` (S1-S3 on the
-    reference engine only) are part of the store's parameter identity: rows with and without
+    property); the store records which engine made the sweep.  ``faults`` (S1-S3, either
+    engine) are part of the store's parameter identity: rows with and without
     faults never mix."""
     from trisearch.algorithm.world import World
 
@@ -56,8 +56,6 @@ def run_sweep(search_map: SearchMap, params: Params, *, algorithms: list[str],
     mh, ph = map_hash(search_map), params_hash(params)
     fault_dict = faults.to_dict() if faults is not None and faults.active else None
     if fault_dict is not None:
-        if engine != "reference":
-            raise InputError("faults are simulated by the reference engine only")
         ph += "+faults-" + hashlib.sha256(json.dumps(fault_dict, sort_keys=True)
                                           .encode()).hexdigest()[:12]
     store = SweepStore(db, map_name=search_map.name, map_hash=mh, params_hash=ph,

@@ -78,6 +78,7 @@ class KernelRun:
         self.clearance, self.collisions = result.clearance, s["collisions"]
         self.visited, self.V_a = s["visited_vertices"], s["accessible_vertices"]
         self.reason, self.targets_total = s["reason"], s["targets_total"]
+        self.faults, self.fault_report = result.faults, s.get("faults")
 
 
 def _engine_name(engine: str | None) -> str:
@@ -112,8 +113,6 @@ def run_case(case: Case, *, engine: str | None = None, world: Any = None) -> Run
     :class:`~trisearch.algorithm.World` of exactly this map and parameters, if any."""
     extra: dict[str, Any] = {"max_loops": case.max_loops}
     if case.faults.active:
-        if _engine_name(engine) == "kernel":
-            engine = "reference"  # the kernel has no fault model
         extra["faults"] = case.faults
     simulate = simulator(engine)
     if world is not None:
