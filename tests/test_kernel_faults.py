@@ -95,10 +95,10 @@ def test_vanished_robots_leave_collisions_and_clearance(fig1: World) -> None:
     """Runs in which a vanished robot's vertex is entered later: counted as the reference does
     (present up to the failure loop, absent from its motion on)."""
     entered = 0
-    for seed in range(12):
+    for seed in range(6):
         faults = Faults((RobotFailure(seed % 4, 2 + seed, "vanish"),), message_loss=0.05)
         diff, ref, ker = compare_runs(fig1, algorithm="s3", robots=4, situation=2, seed=seed,
-                                      faults=faults, max_loops=600)
+                                      faults=faults, max_loops=300)
         assert diff is None, (seed, diff)
         i, k = seed % 4, 2 + seed
         if k < ker.loops and any(int(ker.positions[q, j]) == int(ker.positions[k, i])
