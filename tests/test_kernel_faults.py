@@ -155,3 +155,18 @@ def test_fail_rate_and_loss_give_the_same_json_text(fig1: World) -> None:
     b = simulate_kernel(None, world=fig1, robots=4, situation=2, seed=9, faults=faults,
                         max_loops=300)
     assert json.dumps(a.summary()) == json.dumps(b.summary())
+
+
+def test_run_engine_kernel_plot_draws_the_kernel_s_routes(tmp_path: Path,
+                                                          capsys: pytest.CaptureFixture) -> None:
+    """``run --engine kernel --plot`` (with faults too) draws PNGs from the kernel's
+    positions; the printed summary is the one without --plot."""
+    common = ["run", "--builtin", "paper-fig1", "--robots", "3", "--seed", "1", "--json",
+              "--engine", "kernel", "--fail", "1@6:stay"]
+    assert main(common) == 0
+    plain = capsys.readouterr().out
+    png, one = tmp_path / "routes.png", tmp_path / "robot0.png"
+    assert main([*common, "--plot", str(png), "--plot-robot", "0", str(one)]) == 0
+    assert capsys.readouterr().out == plain
+    for p in (png, one):
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 5000

@@ -175,7 +175,7 @@ def run(args: argparse.Namespace) -> int:
     _warn_if_collisions_not_guaranteed(params)
     _warn_if_motion_clearance_fails(params)
     if args.engine == "kernel":
-        return _run_kernel(args, search_map, params, robot_plot, faults)
+        return _run_kernel(args, search_map, params, robot_plot, faults, zoom)
     world = World.build(search_map, params, robots=args.robots,
                         acc=_accessibility(search_map, params, args))
     if not world.starts_generated and args.robots > len(world.starts):
@@ -205,14 +205,12 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run_kernel(args: argparse.Namespace, search_map, params: Params,  # type: ignore
-                robot_plot, faults) -> int:
-    """``--engine kernel``: the compiled engine on the array world (no networkx graph)."""
+                robot_plot, faults, zoom) -> int:
+    """``--engine kernel``: the compiled engine on the array world (no networkx graph); its
+    pictures are drawn from its positions (a kernel trace: no branch is marked)."""
     from trisearch.kernel import KernelWorld, simulate_kernel
-    from trisearch.kernel.trace import write_kernel_trace
+    from trisearch.kernel.trace import kernel_trace_lines, write_kernel_trace
 
-    if args.plot or robot_plot:
-        raise InputError("--plot/--plot-robot need the reference engine's trace; drop "
-                         "--engine kernel, or write --trace and draw it with trisearch replay")
     kworld = KernelWorld.build(search_map, params, robots=args.robots,
                                max_vertices=args.max_vertices)
     result = simulate_kernel(None, kworld=kworld, algorithm=args.algorithm,
@@ -220,6 +218,19 @@ def _run_kernel(args: argparse.Namespace, search_map, params: Params,  # type: i
                              max_loops=args.max_loops, faults=faults)
     if args.trace:
         write_kernel_trace(result, args.trace)
+    if args.plot or robot_plot:
+        from trisearch.plotting.movie import movie_from_trace
+        from trisearch.plotting.routes import plot_movie_routes
+
+        va = sorted(kworld.vertex(v) for v in range(kworld.n))
+        movie = movie_from_trace(kernel_trace_lines(result), search_map, accessible=va)
+        pictures = [(args.plot, None, "--plot")]
+        if robot_plot:
+            pictures.append((robot_plot[1], robot_plot[0], "--plot-robot"))
+        for path, robot, flag in pictures:
+            if path:
+                with atomic_path(path, flag=flag) as tmp:
+                    plot_movie_routes(search_map, movie, tmp, robot=robot, zoom=zoom)
     if args.json:
         print(json.dumps(result.summary(), indent=2))
     else:
