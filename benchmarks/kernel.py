@@ -1,6 +1,7 @@
 """Kernel vs reference: robot-steps per second, scale, growth and JIT compile time.
 
     python benchmarks/kernel.py [--quick] [--skip-scale] [--json OUT.json]
+    python benchmarks/kernel.py --summary-only [--reps N]
 
 Prints, measured in this one process run (CPU time of this process, so that other load on the
 machine does not count), interleaved reference/kernel runs with the same seeds:
@@ -17,6 +18,11 @@ machine does not count), interleaved reference/kernel runs with the same seeds:
 
 A robot-step is one robot in one loop.  Every kernel run of part 1 is also checked equal to its
 reference run (kernel.differential.first_difference).
+
+0. (also alone with ``--summary-only``) the kernel *with its summary* (``run --json``: search
+   time, distances, collisions, clearance, visited count): robot-steps per CPU-second of search
+   plus summary, S1 and S3, 1 / 4 / 16 robots, both r_c, and the summary's share of the CPU
+   time; medians over ``--reps`` seeds.
 """
 
 from __future__ import annotations
@@ -80,6 +86,35 @@ def steps_table(reps: int, robots_list: list[int]) -> list[dict]:
     return rows
 
 
+def summary_table(reps: int, robots_list: list[int]) -> list[dict]:
+    """Part 0: the kernel with its summary (module docstring)."""
+    rows = []
+    for r_c in (1000.0, Params().r_c):
+        params = Params(r_c=r_c)
+        for robots in robots_list:
+            kw = KernelWorld.build(open_map(30.0), params, robots=robots)
+            simulate_kernel(None, kworld=kw, robots=robots, situation=2, seed=0).summary()
+            for alg in ("s1", "s3"):
+                rates, shares = [], []
+                for rep in range(reps):
+                    t0 = time.process_time()
+                    ker = simulate_kernel(None, kworld=kw, algorithm=alg, robots=robots,
+                                          situation=2, seed=rep)
+                    t1 = time.process_time()
+                    ker.summary()
+                    t2 = time.process_time()
+                    rates.append(ker.loops * robots / max(t2 - t0, 1e-9))
+                    shares.append((t2 - t1) / max(t2 - t0, 1e-9))
+                row = {"algorithm": alg, "robots": robots, "r_c": r_c, "V": kw.n,
+                       "steps_per_s_with_summary": statistics.median(rates),
+                       "summary_share": statistics.median(shares)}
+                rows.append(row)
+                print(f"  {alg} {robots:>2} robots r_c={r_c:<6g}: with summary "
+                      f"{row['steps_per_s_with_summary'] / 1e6:>6.2f} M/s, summary "
+                      f"{100 * row['summary_share']:>4.0f} % of the CPU time", flush=True)
+    return rows
+
+
 def kernel_only_rate(side: float, robots: int, alg: str, reps: int, r_c: float) -> float:
     kw = KernelWorld.build(open_map(side), Params(r_c=r_c), robots=robots)
     simulate_kernel(None, kworld=kw, algorithm=alg, robots=robots, situation=2, seed=0)
@@ -140,9 +175,20 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--quick", action="store_true", help="fewer repetitions, smaller scale")
     ap.add_argument("--skip-scale", action="store_true", help="skip the 10^6-vertex run")
     ap.add_argument("--json", metavar="OUT.json", help="also write the figures as JSON")
+    ap.add_argument("--summary-only", action="store_true",
+                    help="only part 0: the kernel with its summary")
+    ap.add_argument("--reps", type=int, default=None, help="repetitions (default 3, 1 quick)")
     args = ap.parse_args(argv)
-    reps = 1 if args.quick else 3
+    reps = args.reps or (1 if args.quick else 3)
     out: dict = {}
+    print(f"0. kernel with its summary, 30 m x 30 m open map, situation II (medians of {reps}, "
+          "CPU time)", flush=True)
+    out["with_summary"] = summary_table(reps, [1, 4, 16])
+    if args.summary_only:
+        if args.json:
+            with open(args.json, "w", encoding="utf-8") as fh:
+                json.dump(out, fh, indent=2)
+        return 0
     print("1. robot-steps/s on a 30 m x 30 m open map, situation II (medians of "
           f"{reps}, CPU time)", flush=True)
     out["steps"] = steps_table(reps, [1, 4, 16])

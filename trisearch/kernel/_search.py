@@ -554,9 +554,12 @@ def _signature(m, pos, flag, loglen, known, rs, bfs, sig, sfound, have):
 @njit(cache=True)
 def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx, n_targets,
                starts, situation, variant, budget, r_c, r_so, seed, max_loops, table, trans,
-               move_rate, fail_loop, fail_mode, fail_rate, rate_mode, loss, fixed_from):
+               move_rate, fail_loop, fail_mode, fail_rate, rate_mode, loss, fixed_from, t_c):
     """loop.Engine.run: run one search; returns (positions per loop [loops+1, m], stop code,
-    found_loop, found_robot, found_vertex, mode, failed_at, messages lost).  ``variant`` =
+    found_loop, found_robot, found_vertex, mode, failed_at, messages lost, search time,
+    distance per robot, vertices stood on).  The search time is loop.Engine's ``time``: t_c
+    + the slowest move, added in loop order; the distances RunResult.distances, added in loop
+    order as kernel/_motion.nb_move_lengths does.  ``variant`` =
     (repulsion, bfs, ordered, head_wait, ties_first, breadth_one_checks) as uint8; ``budget``
     < 0 = unbounded; ``move_rate``: checks per second in the movement phase (0: none;
     Params.move_checks), whose length comes from the rotation ``table`` and the edge times
@@ -623,8 +626,16 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     forced = True
     cap = 1024
     hist = np.empty((cap, m), np.int64)
+    # the summary's sums, kept as the run goes (RunResult.search_time, distances, visited)
+    search_time = 0.0
+    dist = np.zeros(m)
+    stood = np.zeros(n, np.uint8)
+    nstood = 0
     for r in range(m):
         _visit(r, pos[r], visited, bits, log, loglen, fcount, indptr, indices)
+        if not stood[pos[r]]:
+            stood[pos[r]] = 1
+            nstood += 1
     repulsion, use_bfs, ordered = variant[0], variant[1], variant[2]
     head_wait, ties_first, count_first = variant[3], variant[4], variant[5]
     heading = np.zeros(m, np.int64)  # 0: the initial heading; 1 + d: lattice direction d
@@ -797,18 +808,26 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     chosen[i] = pos[i]
         # step 7: move, all at once; unfinished searches go on meanwhile (§3.2)
         longest = _move_phase(pos, chosen, lattice, heading, table, trans, m)
+        search_time += t_c + longest
         if move_rate > 0 and longest > 0:
             extra = np.int64(np.floor(longest * move_rate + 1e-9))
             if extra > 0:
                 _search_on(m, extra, incomplete, count_first, ties_first, visited, indptr,
                            indices, rs, bfs)
         for i in range(m):
-            pos[i] = chosen[i]
-            _visit(i, pos[i], visited, bits, log, loglen, fcount, indptr, indices)
+            u = pos[i]
+            v = chosen[i]
+            if u != v:
+                dist[i] += np.hypot(xs[v] - xs[u], ys[v] - ys[u])
+                if not stood[v]:
+                    stood[v] = 1
+                    nstood += 1
+            pos[i] = v
+            _visit(i, v, visited, bits, log, loglen, fcount, indptr, indices)
         if fixed_from >= 0 and k >= fixed_from:  # loop.Engine._check_fixed_point
             same = _signature(m, pos, flag, loglen, known, rs, bfs, sig, sfound, have_sig)
             have_sig = True
             fixed = forced and same
         k += 1
     return (hist[:k + 1].copy(), stop, found_loop, found_robot, found_vertex, mode, failed_at,
-            lost)
+            lost, search_time, dist, nstood)

@@ -31,7 +31,6 @@ from trisearch.algorithm.world import World, resolve_starts
 from trisearch.draws import check_seed
 from trisearch.errors import InputError
 from trisearch.grid import Vertex
-from trisearch.kernel._motion import edge_translation_times, turn_table
 from trisearch.kernel._search import FAIL_CODES, STOP_CODES, run_search
 from trisearch.kernel.world import KernelWorld
 from trisearch.maps.model import SearchMap
@@ -59,6 +58,8 @@ class KernelResult:
     failed_at: np.ndarray | None = None  # (robots,) loop of each robot's failure, -1: none
     fail_mode: np.ndarray | None = None  # (robots,) FAIL_CODES of each robot, 0: working
     messages_lost: int = 0
+    sums: tuple[float, np.ndarray, int] | None = None  # run_search's search time, distances,
+    #                                                     vertices stood on
     _cache: dict[str, Any] = field(default_factory=dict, repr=False)
 
     @property
@@ -98,6 +99,8 @@ class KernelResult:
     @property
     def visited(self) -> int:
         """Vertices of V_a stood on by some robot."""
+        if self.sums is not None:
+            return int(self.sums[2])
         if "visited" not in self._cache:
             self._cache["visited"] = int(np.unique(self.positions).shape[0])
         return self._cache["visited"]
@@ -117,10 +120,9 @@ class KernelResult:
     def _motion(self) -> tuple[np.ndarray, np.ndarray]:
         """(t_rot, t_trans) of every move (kernel/_motion.py)."""
         if "motion" not in self._cache:
-            from trisearch.kernel._motion import edge_translation_times, nb_move_times, turn_table
+            from trisearch.kernel._motion import nb_move_times
 
-            table = turn_table(self.kworld.grid, self.params)
-            trans = edge_translation_times(self.kworld.grid, self.params)
+            table, trans = self.kworld.motion_tables()
             self._cache["motion"] = nb_move_times(self.positions, self.kworld.lattice, table,
                                                   trans)
         return self._cache["motion"]
@@ -128,6 +130,8 @@ class KernelResult:
     @property
     def search_time(self) -> float:
         """Σ over loops of t_c + the slowest robot's rotation + translation (§3.3)."""
+        if self.sums is not None:
+            return float(self.sums[0])
         t_rot, t_trans = self._motion()
         if t_rot.shape[0] == 0:
             return 0.0
@@ -139,8 +143,10 @@ class KernelResult:
         """Distance travelled by every robot (m), summed in loop order."""
         from trisearch.kernel._motion import nb_move_lengths
 
-        xy = self.kworld.xy
-        return nb_move_lengths(self.positions, xy[:, 0].copy(), xy[:, 1].copy()).tolist()
+        if self.sums is not None:
+            return self.sums[1].tolist()
+        xs, ys = self.kworld.coordinates()
+        return nb_move_lengths(self.positions, xs, ys).tolist()
 
     @property
     def clearance(self) -> Clearance:
@@ -158,8 +164,8 @@ class KernelResult:
         empty = np.zeros((0, self.robots, 2))
         if self.robots < 2 or pos.shape[0] < 2:
             return clearance(empty, empty, params)
-        ks, ps, bs = candidate_pairs(xy[:, 0].copy(), xy[:, 1].copy(), pos,
-                                     2.0 * params.r_rob, _TOUCH)
+        xs, ys = self.kworld.coordinates()
+        ks, ps, bs = candidate_pairs(xs, ys, pos, 2.0 * params.r_rob, _TOUCH)
         loops, local = np.unique(ks, return_inverse=True)
         if len(loops) == 0:
             return clearance(empty, empty, params)
@@ -306,18 +312,20 @@ def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, 
         cap = default_max_loops(kworld.world, robots)
     budget = p.bfs_budget
     fail_loop, fail_mode, fixed_from = _fault_arrays(faults, robots)
-    hist, stop, f_loop, f_robot, f_vertex, mode, failed_at, lost = run_search(
-        kworld.xy[:, 0].copy(), kworld.xy[:, 1].copy(), kworld.lattice, kworld.indptr,
+    table, trans = kworld.motion_tables()
+    xs, ys = kworld.coordinates()
+    hist, stop, f_loop, f_robot, f_vertex, mode, failed_at, lost, t, dist, stood = run_search(
+        xs, ys, kworld.lattice, kworld.indptr,
         kworld.indices, kworld.key_x, kworld.key_y, kworld.det_ptr, kworld.det_idx,
         kworld.n_targets, np.asarray(start_ids, np.int64), situation, _variant_code(variant),
         -1 if budget is None else int(budget), float(p.r_c), float(p.r_so), seed, cap,
-        turn_table(kworld.grid, p), edge_translation_times(kworld.grid, p), _move_rate(p, variant),
-        fail_loop, fail_mode, float(faults.fail_rate), _MODE_CODES[faults.rate_mode],
-        float(faults.message_loss), fixed_from)
+        table, trans, _move_rate(p, variant), fail_loop, fail_mode, float(faults.fail_rate),
+        _MODE_CODES[faults.rate_mode], float(faults.message_loss), fixed_from, float(p.t_c))
     found = np.stack([f_loop, f_robot, f_vertex], axis=1) if kworld.n_targets else \
         np.zeros((0, 3), np.int64)
     return KernelResult(algorithm=variant.name, situation=situation, robots=robots, seed=seed,
                         kworld=kworld, positions=hist, stop=STOP_CODES[int(stop)] or "running",
                         found=found, max_loops=cap, variant=variant,
                         starts_generated=kworld.starts_generated, faults=faults,
-                        failed_at=failed_at, fail_mode=mode, messages_lost=int(lost))
+                        failed_at=failed_at, fail_mode=mode, messages_lost=int(lost),
+                        sums=(float(t), dist, int(stood)))

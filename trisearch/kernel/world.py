@@ -24,7 +24,7 @@ Memory is linear in n (no Python object per vertex once built).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
@@ -62,11 +62,28 @@ class KernelWorld:
     map_source: str
     grid: TriGrid
     world: World | None = None  # the reference World it came from, when it did
+    _derived: dict = field(default_factory=dict, repr=False)  # motion tables, coordinates
 
     @property
     def n(self) -> int:
         """|V_a|."""
         return int(self.lattice.shape[0])
+
+    def motion_tables(self) -> tuple[np.ndarray, np.ndarray]:
+        """(turn table, edge translation times) of kernel/_motion.py for this grid and these
+        parameters, computed once per world."""
+        if "motion" not in self._derived:
+            from trisearch.kernel._motion import edge_translation_times, turn_table
+
+            self._derived["motion"] = (turn_table(self.grid, self.params),
+                                       edge_translation_times(self.grid, self.params))
+        return self._derived["motion"]
+
+    def coordinates(self) -> tuple[np.ndarray, np.ndarray]:
+        """(x, y) of every vertex as contiguous arrays, made once per world."""
+        if "xy" not in self._derived:
+            self._derived["xy"] = (self.xy[:, 0].copy(), self.xy[:, 1].copy())
+        return self._derived["xy"]
 
     @classmethod
     def from_world(cls, world: World) -> KernelWorld:
