@@ -14,7 +14,8 @@ machine does not count), interleaved reference/kernel runs with the same seeds:
 3. the growth exponent of kernel search time against V (4 robots, S3, situation II) over
    10^3 ... 10^6 vertices (least squares on log-log);
 4. JIT compile time: a fresh cache directory (first run) and the cached second run, each in a
-   child process.
+   child process (``trisearch run --engine kernel --json`` on paper-fig1, 3 robots): wall and
+   CPU time of the child.
 
 A robot-step is one robot in one loop.  Every kernel run of part 1 is also checked equal to its
 reference run (kernel.differential.first_difference).
@@ -156,17 +157,22 @@ def growth(sides: list[float]) -> dict:
 
 
 def compile_times() -> dict:
-    code = ("import time; t=time.perf_counter(); from trisearch.kernel import simulate_kernel;"
-            "from trisearch.maps import load_builtin;"
-            "simulate_kernel(load_builtin('paper-fig1'), robots=3, seed=0);"
-            "print(time.perf_counter()-t)")
+    cmd = [sys.executable, "-c", "import sys; from trisearch.cli.main import main; "
+           "sys.exit(main())", "run", "--builtin", "paper-fig1", "--robots",
+           "3", "--engine", "kernel", "--json"]
     out = {}
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
-        for label in ("first_run_s", "cached_run_s"):
-            res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
-                                 text=True, check=True)
-            out[label] = float(res.stdout.strip().splitlines()[-1])
+        for label in ("first_run", "cached_run"):
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            t = time.perf_counter()
+            res = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True)
+            wall = time.perf_counter() - t
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            out[label + "_wall_s"] = round(wall, 2)
+            out[label + "_cpu_s"] = round(after.ru_utime - before.ru_utime
+                                          + after.ru_stime - before.ru_stime, 2)
+            out[label + "_notice"] = res.stderr.strip().splitlines()[-1:] or [""]
     return out
 
 
@@ -178,9 +184,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--summary-only", action="store_true",
                     help="only part 0: the kernel with its summary")
     ap.add_argument("--reps", type=int, default=None, help="repetitions (default 3, 1 quick)")
+    ap.add_argument("--jit-only", action="store_true", help="only part 4: JIT compile time")
     args = ap.parse_args(argv)
     reps = args.reps or (1 if args.quick else 3)
     out: dict = {}
+    if args.jit_only:
+        print("4. JIT compile time (child processes)", flush=True)
+        out["jit"] = compile_times()
+        print("  " + json.dumps(out["jit"]), flush=True)
+        return 0
     print(f"0. kernel with its summary, 30 m x 30 m open map, situation II (medians of {reps}, "
           "CPU time)", flush=True)
     out["with_summary"] = summary_table(reps, [1, 4, 16])

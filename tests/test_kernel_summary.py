@@ -37,3 +37,19 @@ def test_running_sums_equal_the_sums_from_positions(algorithm: str, robots: int,
                    seed=4, faults=faults, max_loops=500)
     assert (ker.search_time, ker.distances, ker.visited) == (ref.search_time, ref.distances,
                                                              ref.visited)
+
+
+def test_the_compile_notice_shows_only_with_a_cold_cache(tmp_path) -> None:  # type: ignore
+    """A fresh numba cache directory: the notice; after a run in this process: none."""
+    import os
+    import subprocess
+    import sys
+
+    from trisearch.kernel import compile_notice
+
+    code = "from trisearch.kernel import compile_notice; print(compile_notice())"
+    cold = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env=dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path)), check=True)
+    assert cold.stdout.startswith("compiling the search kernel, once")
+    simulate_kernel(load_builtin("paper-fig1"), robots=2, seed=0)
+    assert compile_notice() is None

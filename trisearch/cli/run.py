@@ -208,11 +208,14 @@ def _run_kernel(args: argparse.Namespace, search_map, params: Params,  # type: i
                 robot_plot, faults, zoom) -> int:
     """``--engine kernel``: the compiled engine on the array world (no networkx graph); its
     pictures are drawn from its positions (a kernel trace: no branch is marked)."""
-    from trisearch.kernel import KernelWorld, simulate_kernel
+    from trisearch.kernel import KernelWorld, compile_notice, simulate_kernel
     from trisearch.kernel.trace import kernel_trace_lines, write_kernel_trace
 
     kworld = KernelWorld.build(search_map, params, robots=args.robots,
                                max_vertices=args.max_vertices)
+    notice = compile_notice()
+    if notice:
+        print(notice, file=sys.stderr, flush=True)
     result = simulate_kernel(None, kworld=kworld, algorithm=args.algorithm,
                              robots=args.robots, situation=args.situation, seed=args.seed,
                              max_loops=args.max_loops, faults=faults)

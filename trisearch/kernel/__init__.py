@@ -36,4 +36,20 @@ def warm_up() -> None:
         simulate_baseline_kernel(world, alg, robots=2, situation=2, seed=0, paths=False)
 
 
-__all__ += ["warm_up"]
+def compile_notice() -> str | None:
+    """The one line to show before a kernel run whose compiled search is not in numba's cache
+    yet (the first run after an install or a change of the kernel: about a minute of CPU on a
+    2-core machine, benchmarks/kernel.py --jit-only), or None when it is cached or the cache
+    cannot be inspected."""
+    from trisearch.kernel._search import run_search
+
+    try:
+        cached = bool(run_search._cache._cache_file._load_index())
+    except Exception:  # a numba without these internals: say nothing rather than guess
+        return None
+    if cached or run_search.signatures:
+        return None
+    return "compiling the search kernel, once (cached afterwards), ~1 min of CPU ..."
+
+
+__all__ += ["compile_notice", "warm_up"]
