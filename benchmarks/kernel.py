@@ -129,17 +129,19 @@ def kernel_only_rate(side: float, robots: int, alg: str, reps: int, r_c: float) 
 
 
 def scale_run(side: float, robots: int) -> dict:
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     kw = KernelWorld.build(open_map(side), Params(), robots=robots, max_vertices=2_000_000)
-    t1 = time.perf_counter()
+    t1, c1 = time.perf_counter(), time.process_time()
     r = simulate_kernel(None, kworld=kw, algorithm="s3", robots=robots, situation=2, seed=1)
-    t2 = time.perf_counter()
+    t2, c2 = time.perf_counter(), time.process_time()
     s = r.summary()
-    t3 = time.perf_counter()
+    t3, c3 = time.perf_counter(), time.process_time()
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     return {"V": kw.n, "robots": robots, "loops": r.loops, "reason": s["reason"],
             "visited_fraction": s["visited_fraction"], "build_s": t1 - t0,
-            "search_s": t2 - t1, "summary_s": t3 - t2, "total_s": t3 - t0, "peak_rss_mb": rss}
+            "search_s": t2 - t1, "summary_s": t3 - t2, "total_s": t3 - t0,
+            "build_cpu_s": c1 - c0, "search_cpu_s": c2 - c1, "summary_cpu_s": c3 - c2,
+            "total_cpu_s": c3 - c0, "peak_rss_mb": rss}
 
 
 def growth(sides: list[float]) -> dict:
@@ -185,6 +187,8 @@ def main(argv: list[str] | None = None) -> int:
                     help="only part 0: the kernel with its summary")
     ap.add_argument("--reps", type=int, default=None, help="repetitions (default 3, 1 quick)")
     ap.add_argument("--jit-only", action="store_true", help="only part 4: JIT compile time")
+    ap.add_argument("--scale-only", action="store_true",
+                    help="only part 2: the 100-robot run on about 10^6 vertices")
     args = ap.parse_args(argv)
     reps = args.reps or (1 if args.quick else 3)
     out: dict = {}
@@ -192,6 +196,12 @@ def main(argv: list[str] | None = None) -> int:
         print("4. JIT compile time (child processes)", flush=True)
         out["jit"] = compile_times()
         print("  " + json.dumps(out["jit"]), flush=True)
+        return 0
+    if args.scale_only:
+        side = 300.0 if args.quick else 930.0
+        print(f"2. S3, situation II, 100 robots, open {side:g} m x {side:g} m", flush=True)
+        simulate_kernel(open_map(10.0), robots=2, seed=0).summary()  # compile outside the clock
+        print("  " + json.dumps(scale_run(side, 100)), flush=True)
         return 0
     print(f"0. kernel with its summary, 30 m x 30 m open map, situation II (medians of {reps}, "
           "CPU time)", flush=True)

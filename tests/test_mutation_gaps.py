@@ -586,10 +586,10 @@ def test_exact_clearance_of_exactly_2_r_rob_passes(distance: float, fails: bool)
 
 
 @pytest.mark.parametrize("how", ["argument", "environment"])
-def test_a_case_with_faults_runs_on_the_reference_engine(how: str, monkeypatch) -> None:
-    """The kernel has no fault model: a faulty case asked of the kernel (by argument or by
-    $TRISEARCH_ENGINE) runs on the reference engine, faults and all (the same run as asking
-    for the reference); a case without faults stays on the kernel."""
+def test_a_case_with_faults_asked_of_the_kernel_is_the_reference_run(how: str,
+                                                                     monkeypatch) -> None:
+    """A faulty case asked of the kernel (by argument or by $TRISEARCH_ENGINE) runs on the
+    kernel, faults and all: the same run as asking for the reference."""
     from trisearch.algorithm.faults import Faults, RobotFailure
     from trisearch.verify.cases import Case, run_case
 
@@ -603,6 +603,7 @@ def test_a_case_with_faults_runs_on_the_reference_engine(how: str, monkeypatch) 
     got = run_case(case, engine=engine)
     want = simulate(case.search_map, case.params, robots=3, situation=2, seed=7,
                     faults=faults, max_loops=200)
+    assert type(got).__name__ == "KernelRun"
     assert got.fault_report["failed"] == [[1, 5, "vanish"]]
     assert got.paths == want.paths and got.summary() == want.summary()
 

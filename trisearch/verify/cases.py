@@ -79,6 +79,7 @@ class KernelRun:
         self.visited, self.V_a = s["visited_vertices"], s["accessible_vertices"]
         self.reason, self.targets_total = s["reason"], s["targets_total"]
         self.faults, self.fault_report = result.faults, s.get("faults")
+        self.summary = result.summary
 
 
 def _engine_name(engine: str | None) -> str:
