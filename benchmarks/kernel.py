@@ -1,6 +1,7 @@
 """Kernel vs reference: robot-steps per second, scale, growth and JIT compile time.
 
     python benchmarks/kernel.py [--quick] [--skip-scale] [--json OUT.json]
+    python benchmarks/kernel.py --summary-only [--reps N]
 
 Prints, measured in this one process run (CPU time of this process, so that other load on the
 machine does not count), interleaved reference/kernel runs with the same seeds:
@@ -13,10 +14,16 @@ machine does not count), interleaved reference/kernel runs with the same seeds:
 3. the growth exponent of kernel search time against V (4 robots, S3, situation II) over
    10^3 ... 10^6 vertices (least squares on log-log);
 4. JIT compile time: a fresh cache directory (first run) and the cached second run, each in a
-   child process.
+   child process (``trisearch run --engine kernel --json`` on paper-fig1, 3 robots): wall and
+   CPU time of the child.
 
 A robot-step is one robot in one loop.  Every kernel run of part 1 is also checked equal to its
 reference run (kernel.differential.first_difference).
+
+0. (also alone with ``--summary-only``) the kernel *with its summary* (``run --json``: search
+   time, distances, collisions, clearance, visited count): robot-steps per CPU-second of search
+   plus summary, S1 and S3, 1 / 4 / 16 robots, both r_c, and the summary's share of the CPU
+   time; medians over ``--reps`` seeds.
 """
 
 from __future__ import annotations
@@ -80,6 +87,35 @@ def steps_table(reps: int, robots_list: list[int]) -> list[dict]:
     return rows
 
 
+def summary_table(reps: int, robots_list: list[int]) -> list[dict]:
+    """Part 0: the kernel with its summary (module docstring)."""
+    rows = []
+    for r_c in (1000.0, Params().r_c):
+        params = Params(r_c=r_c)
+        for robots in robots_list:
+            kw = KernelWorld.build(open_map(30.0), params, robots=robots)
+            simulate_kernel(None, kworld=kw, robots=robots, situation=2, seed=0).summary()
+            for alg in ("s1", "s3"):
+                rates, shares = [], []
+                for rep in range(reps):
+                    t0 = time.process_time()
+                    ker = simulate_kernel(None, kworld=kw, algorithm=alg, robots=robots,
+                                          situation=2, seed=rep)
+                    t1 = time.process_time()
+                    ker.summary()
+                    t2 = time.process_time()
+                    rates.append(ker.loops * robots / max(t2 - t0, 1e-9))
+                    shares.append((t2 - t1) / max(t2 - t0, 1e-9))
+                row = {"algorithm": alg, "robots": robots, "r_c": r_c, "V": kw.n,
+                       "steps_per_s_with_summary": statistics.median(rates),
+                       "summary_share": statistics.median(shares)}
+                rows.append(row)
+                print(f"  {alg} {robots:>2} robots r_c={r_c:<6g}: with summary "
+                      f"{row['steps_per_s_with_summary'] / 1e6:>6.2f} M/s, summary "
+                      f"{100 * row['summary_share']:>4.0f} % of the CPU time", flush=True)
+    return rows
+
+
 def kernel_only_rate(side: float, robots: int, alg: str, reps: int, r_c: float) -> float:
     kw = KernelWorld.build(open_map(side), Params(r_c=r_c), robots=robots)
     simulate_kernel(None, kworld=kw, algorithm=alg, robots=robots, situation=2, seed=0)
@@ -93,17 +129,19 @@ def kernel_only_rate(side: float, robots: int, alg: str, reps: int, r_c: float) 
 
 
 def scale_run(side: float, robots: int) -> dict:
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     kw = KernelWorld.build(open_map(side), Params(), robots=robots, max_vertices=2_000_000)
-    t1 = time.perf_counter()
+    t1, c1 = time.perf_counter(), time.process_time()
     r = simulate_kernel(None, kworld=kw, algorithm="s3", robots=robots, situation=2, seed=1)
-    t2 = time.perf_counter()
+    t2, c2 = time.perf_counter(), time.process_time()
     s = r.summary()
-    t3 = time.perf_counter()
+    t3, c3 = time.perf_counter(), time.process_time()
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     return {"V": kw.n, "robots": robots, "loops": r.loops, "reason": s["reason"],
             "visited_fraction": s["visited_fraction"], "build_s": t1 - t0,
-            "search_s": t2 - t1, "summary_s": t3 - t2, "total_s": t3 - t0, "peak_rss_mb": rss}
+            "search_s": t2 - t1, "summary_s": t3 - t2, "total_s": t3 - t0,
+            "build_cpu_s": c1 - c0, "search_cpu_s": c2 - c1, "summary_cpu_s": c3 - c2,
+            "total_cpu_s": c3 - c0, "peak_rss_mb": rss}
 
 
 def growth(sides: list[float]) -> dict:
@@ -121,17 +159,22 @@ def growth(sides: list[float]) -> dict:
 
 
 def compile_times() -> dict:
-    code = ("import time; t=time.perf_counter(); from trisearch.kernel import simulate_kernel;"
-            "from trisearch.maps import load_builtin;"
-            "simulate_kernel(load_builtin('paper-fig1'), robots=3, seed=0);"
-            "print(time.perf_counter()-t)")
+    cmd = [sys.executable, "-c", "import sys; from trisearch.cli.main import main; "
+           "sys.exit(main())", "run", "--builtin", "paper-fig1", "--robots",
+           "3", "--engine", "kernel", "--json"]
     out = {}
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
-        for label in ("first_run_s", "cached_run_s"):
-            res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
-                                 text=True, check=True)
-            out[label] = float(res.stdout.strip().splitlines()[-1])
+        for label in ("first_run", "cached_run"):
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            t = time.perf_counter()
+            res = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True)
+            wall = time.perf_counter() - t
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            out[label + "_wall_s"] = round(wall, 2)
+            out[label + "_cpu_s"] = round(after.ru_utime - before.ru_utime
+                                          + after.ru_stime - before.ru_stime, 2)
+            out[label + "_notice"] = res.stderr.strip().splitlines()[-1:] or [""]
     return out
 
 
@@ -140,9 +183,34 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--quick", action="store_true", help="fewer repetitions, smaller scale")
     ap.add_argument("--skip-scale", action="store_true", help="skip the 10^6-vertex run")
     ap.add_argument("--json", metavar="OUT.json", help="also write the figures as JSON")
+    ap.add_argument("--summary-only", action="store_true",
+                    help="only part 0: the kernel with its summary")
+    ap.add_argument("--reps", type=int, default=None, help="repetitions (default 3, 1 quick)")
+    ap.add_argument("--jit-only", action="store_true", help="only part 4: JIT compile time")
+    ap.add_argument("--scale-only", action="store_true",
+                    help="only part 2: the 100-robot run on about 10^6 vertices")
     args = ap.parse_args(argv)
-    reps = 1 if args.quick else 3
+    reps = args.reps or (1 if args.quick else 3)
     out: dict = {}
+    if args.jit_only:
+        print("4. JIT compile time (child processes)", flush=True)
+        out["jit"] = compile_times()
+        print("  " + json.dumps(out["jit"]), flush=True)
+        return 0
+    if args.scale_only:
+        side = 300.0 if args.quick else 930.0
+        print(f"2. S3, situation II, 100 robots, open {side:g} m x {side:g} m", flush=True)
+        simulate_kernel(open_map(10.0), robots=2, seed=0).summary()  # compile outside the clock
+        print("  " + json.dumps(scale_run(side, 100)), flush=True)
+        return 0
+    print(f"0. kernel with its summary, 30 m x 30 m open map, situation II (medians of {reps}, "
+          "CPU time)", flush=True)
+    out["with_summary"] = summary_table(reps, [1, 4, 16])
+    if args.summary_only:
+        if args.json:
+            with open(args.json, "w", encoding="utf-8") as fh:
+                json.dump(out, fh, indent=2)
+        return 0
     print("1. robot-steps/s on a 30 m x 30 m open map, situation II (medians of "
           f"{reps}, CPU time)", flush=True)
     out["steps"] = steps_table(reps, [1, 4, 16])
