@@ -69,3 +69,19 @@ def test_summary_groups_by_cell_and_baseline() -> None:
     assert [e["config"] for e in s] == ["s3", "s3-replan"]
     assert s[1]["relative_loops"]["value"] == pytest.approx(1.0)
     assert s[1]["unterminated"] == 1 and s[0]["unterminated"] == 0
+
+
+def test_a_hostile_map_name_stays_one_code_span() -> None:
+    """A backtick or markup in a map name or command cannot break out of its code span."""
+    from markdown_it import MarkdownIt
+
+    from trisearch.cli.deviations import markdown
+
+    name = "a`b</script><script>alert(1)</script>"
+    text = markdown([], {"map": name, "runs": 2, "seconds": 1.0, "jobs": 1, "engine": "kernel",
+                         "command": "trisearch deviations --map `x`"})
+    html = MarkdownIt().render(text)
+    assert "<script>" not in html and "&lt;script&gt;" in html
+    tokens = [t for t in MarkdownIt().parseInline(text.splitlines()[3])[0].children
+              if t.type == "code_inline"]
+    assert [t.content for t in tokens] == [name, "trisearch deviations --map `x`"]

@@ -45,6 +45,7 @@ from trisearch.cli.common import (
 from trisearch.cli.progress import Progress, add_quiet_argument, show_progress
 from trisearch.errors import InputError
 from trisearch.io import atomic_write, check_output_file
+from trisearch.io.escape import md_code
 from trisearch.kernel import simulate_kernel
 from trisearch.maps import load_builtin
 from trisearch.params import Params
@@ -215,10 +216,11 @@ def _pct(d: dict[str, Any]) -> str:
 def markdown(summary: list[dict[str, Any]], meta: dict[str, Any]) -> str:
     """The table as Markdown (with the command and the reading rule)."""
     lines = [MARK, "# The deviations from the paper's S3, measured", "",
-             f"Map `{meta['map']}`, {meta['runs']} runs per cell (seeds 0..{meta['runs'] - 1}, "
+             f"Map {md_code(meta['map'], table=False)}, {meta['runs']} runs per cell "
+             f"(seeds 0..{meta['runs'] - 1}, "
              f"the same for every configuration), {meta['seconds']:.0f} s with "
              f"{meta['jobs']} job(s) on the {meta.get('engine', 'reference')} engine. "
-             f"Command: `{meta['command']}`.", "",
+             f"Command: {md_code(meta['command'], table=False)}.", "",
              "Mean loops and mean search time (seconds, §3.3 motion model) with 95 % "
              "confidence intervals (Student t); relative difference to `s3` in the same row "
              "group with its 95 % interval (delta method); `*` = the interval excludes 0.", ""]
