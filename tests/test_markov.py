@@ -30,7 +30,7 @@ from trisearch.markov import (
     to_drn,
 )
 from trisearch.markov.analysis import trap_report
-from trisearch.markov.examples import path_map
+from trisearch.markov.examples import head_on_meeting, path_map
 from trisearch.markov.states import template
 from trisearch.params import Params
 
@@ -223,15 +223,7 @@ def test_monte_carlo_mean_within_four_standard_errors(name: str, robots: int, al
 def head_on(variant: str) -> Engine:
     """Robots at 3 and 4 of a 9-vertex corridor, both knowing 1..7 and each on a route through
     the other (tests/test_engine_run.py::_head_on): the hand-made head-on meeting."""
-    world = World.build(path_map(9, starts=(3.0, 4.0)), Params())
-    eng = Engine(world, robots=2, situation=2, variant=variant)
-    for r in eng.robots:
-        for i in range(1, 8):
-            r.knowledge.visit((i, 0), world.adjacency)
-        r.flag = True
-    eng.robots[0].route = ((4, 0), (5, 0), (6, 0), (7, 0), (8, 0))
-    eng.robots[1].route = ((3, 0), (2, 0), (1, 0), (0, 0))
-    return eng
+    return head_on_meeting(variant)
 
 
 def test_literal_head_on_is_a_trap_and_fixed_s3_escapes() -> None:

@@ -7,13 +7,11 @@ from __future__ import annotations
 
 import pytest
 
-from trisearch.algorithm import Engine, World
 from trisearch.cli.main import main
 from trisearch.errors import InputError
 from trisearch.markov import analyse, build_chain, chain_from_engine
-from trisearch.markov.examples import example, path_map
+from trisearch.markov.examples import example, head_on_meeting
 from trisearch.markov.pctl import check_properties, state_labels, write_explicit
-from trisearch.params import Params
 
 pytestmark = pytest.mark.spec("Theorem 3.1")
 
@@ -43,14 +41,7 @@ def test_storm_answers_time_bounded_and_reward_properties(path4) -> None:  # typ
 
 def test_a_trap_is_labelled_and_storm_sees_it() -> None:
     """The hand-made head-on meeting of s3 (tests/test_markov.py): one closed class."""
-    world = World.build(path_map(9, starts=(3.0, 4.0)), Params())
-    eng = Engine(world, robots=2, situation=2, variant="s3")
-    for r in eng.robots:
-        for i in range(1, 8):
-            r.knowledge.visit((i, 0), world.adjacency)
-        r.flag = True
-    eng.robots[0].route = ((4, 0), (5, 0), (6, 0), (7, 0), (8, 0))
-    eng.robots[1].route = ((3, 0), (2, 0), (1, 0), (0, 0))
+    eng = head_on_meeting("s3")
     chain = chain_from_engine(eng)
     assert state_labels(chain)["trap"].tolist() == [True]
     [trap, done] = check_properties(chain, ['P=? [F "trap"]', 'P=? [F "done"]'])

@@ -13,6 +13,7 @@ The hexagon and the strip satisfy the geometry of a tiny room.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 from shapely.geometry import Point, box
 
@@ -20,7 +21,10 @@ from trisearch.errors import InputError
 from trisearch.maps.model import Point2, SearchMap
 from trisearch.params import Params
 
-__all__ = ["EXAMPLES", "example", "path_map", "room_map"]
+if TYPE_CHECKING:
+    from trisearch.algorithm.loop import Engine
+
+__all__ = ["EXAMPLES", "example", "head_on_meeting", "path_map", "room_map"]
 
 
 def path_map(n: int, starts: Sequence[float] = (0.0,), targets: Sequence[Point2] = (),
@@ -95,3 +99,21 @@ def example(name: str) -> tuple[SearchMap, Params]:
         raise InputError(f"unknown example {name!r}; choose one of {', '.join(EXAMPLES)}"
                          ) from None
     return build().validate(), Params()
+
+
+def head_on_meeting(variant: str = "s3") -> Engine:
+    """The hand-made head-on meeting: robots at 3 and 4 of a 9-vertex corridor, both knowing
+    vertices 1..7 and each on a route through the other (flag up).  Under eq. (1)'s wait
+    (``s3``) it is a trap: both wait for ever; ``s3-replan`` escapes."""
+    from trisearch.algorithm.loop import Engine
+    from trisearch.algorithm.world import World
+
+    world = World.build(path_map(9, starts=(3.0, 4.0)), Params())
+    eng = Engine(world, robots=2, situation=2, variant=variant)
+    for r in eng.robots:
+        for i in range(1, 8):
+            r.knowledge.visit((i, 0), world.adjacency)
+        r.flag = True
+    eng.robots[0].route = ((4, 0), (5, 0), (6, 0), (7, 0), (8, 0))
+    eng.robots[1].route = ((3, 0), (2, 0), (1, 0), (0, 0))
+    return eng
