@@ -9,11 +9,10 @@ from pathlib import Path
 
 import pytest
 
-from trisearch.algorithm import Engine, World
+from trisearch.algorithm import World
 from trisearch.grid import NEIGHBOUR_OFFSETS
 from trisearch.markov import chain_from_engine
 from trisearch.markov.analysis import reachability
-from trisearch.markov.examples import path_map
 from trisearch.markov.hunt import (
     FAMILIES,
     HuntCase,
@@ -83,15 +82,9 @@ def test_small_hunt_covers_every_start_and_finds_no_trap() -> None:
 def test_hunt_case_sees_a_trap_when_one_is_there() -> None:
     # The hand-made head-on state (tests/test_markov.py::head_on) as the start of a chain:
     # the hunt's detector (reachability) and the report (trap_details, with Storm) see it.
-    world = World.build(path_map(9, starts=(3.0, 4.0)), Params())
-    eng = Engine(world, robots=2, situation=2, variant="s3")
-    for r in eng.robots:
-        for i in range(1, 8):
-            r.knowledge.visit((i, 0), world.adjacency)
-        r.flag = True
-    eng.robots[0].route = ((4, 0), (5, 0), (6, 0), (7, 0), (8, 0))
-    eng.robots[1].route = ((3, 0), (2, 0), (1, 0), (0, 0))
-    chain = chain_from_engine(eng)
+    from trisearch.markov.examples import head_on_meeting
+
+    chain = chain_from_engine(head_on_meeting("s3"))
     case = HuntCase("path", "path-9", tuple((i, 0) for i in range(9)), 2, ((3, 0), (4, 0)), 2,
                     10, False)
     rec = HuntRecord(case, chain.n_states, chain.n_transitions,
