@@ -152,6 +152,12 @@ def test_the_maps_own_starts_are_snapped_like_start_flags(tmp_path, capsys) -> N
                  "--algorithms", "s3", "--situation", "2", "--out", str(tmp_path / "v")])
     captured = capsys.readouterr()
     assert code in (0, 1) and said in captured.out + captured.err
+    for engine in ("reference", "kernel"):  # run snaps them too, in both engines
+        assert main(["run", str(path), "--robots", "2", "--situation", "2", "--engine", engine,
+                     "--json"]) == 0
+        captured = capsys.readouterr()
+        assert said in captured.err
+        assert json.loads(captured.out)["starts"] == [[0, 0], [1, 0]]  # = --start 2,1's
 
 
 @pytest.mark.parametrize("name", ["paper-fig1", "tb3-sandbox", "corridor", "two_rooms",

@@ -138,6 +138,18 @@ def _warn_if_motion_clearance_fails(params: Params) -> None:
               f"mid-move, and the run's collision count includes such overlaps", file=sys.stderr)
 
 
+def _snapped(args: argparse.Namespace, search_map, params: Params):  # type: ignore[no-untyped-def]
+    """The map's own starts moved to their nearest grid vertices, as check, verify and report
+    do and as --start X,Y does; the move is said on stderr (unless --quiet)."""
+    from trisearch.maps.model import snap_starts, snap_text
+
+    snapped, dists = snap_starts(search_map, params.a)
+    note = snap_text(search_map, snapped, dists)
+    if note and not getattr(args, "quiet", False):
+        print(note, file=sys.stderr)
+    return snapped
+
+
 def run(args: argparse.Namespace) -> int:
     search_map = map_from_args(args)
     params = params_from_args(args)
@@ -147,6 +159,7 @@ def run(args: argparse.Namespace) -> int:
                          f"and the map has none: give --target X,Y (repeatable) or use "
                          f"--situation 2")
     check_scale(search_map, params)
+    search_map = _snapped(args, search_map, params)
     if args.robots < 1:
         raise InputError(f"--robots must be >= 1, got {args.robots}")
     if args.max_loops is not None and args.max_loops < 1:
