@@ -21,7 +21,8 @@ from trisearch.algorithm.motion import edge_vectors, plan_move
 from trisearch.grid import TriGrid
 from trisearch.params import Params
 
-__all__ = ["edge_translation_times", "nb_move_times", "nb_move_lengths", "turn_table"]
+__all__ = ["edge_translation_times", "nb_move_lengths", "nb_move_step", "nb_move_times",
+           "turn_table"]
 
 
 def turn_table(grid: TriGrid, params: Params) -> np.ndarray:
@@ -52,6 +53,15 @@ def _direction(di, dj):
     return 4 if di == 0 else 5
 
 
+@njit(cache=True, inline="always")
+def nb_move_step(u, v, state, lattice, table, trans):
+    """One move u -> v (u != v) from heading ``state`` (0: initial; 1 + d: direction d):
+    (t_rot, t_trans, the new state), as motion.plan_edge_move computes it."""
+    d = _direction(lattice[v, 0] - lattice[u, 0], lattice[v, 1] - lattice[u, 1])
+    t_rot = table[state, d]
+    return t_rot, trans[d], 1 + d if (t_rot > 0 or state == 0) else state
+
+
 @njit(cache=True)
 def nb_move_times(positions, lattice, table, trans):
     """(t_rot, t_trans), shape (loops, robots), of every move of positions[k, i]."""
@@ -66,11 +76,8 @@ def nb_move_times(positions, lattice, table, trans):
             v = positions[k + 1, i]
             if u == v:
                 continue
-            d = _direction(lattice[v, 0] - lattice[u, 0], lattice[v, 1] - lattice[u, 1])
-            t_rot[k, i] = table[state[i], d]
-            t_trans[k, i] = trans[d]
-            if t_rot[k, i] > 0 or state[i] == 0:
-                state[i] = 1 + d
+            t_rot[k, i], t_trans[k, i], state[i] = nb_move_step(u, v, state[i], lattice,
+                                                                table, trans)
     return t_rot, t_trans
 
 

@@ -33,7 +33,7 @@ import numpy as np
 from numba import njit
 
 from trisearch.kernel._draws import nb_draw_index, nb_draw_uniform
-from trisearch.kernel._motion import _direction
+from trisearch.kernel._motion import nb_move_step
 
 __all__ = ["FAIL_CODES", "STOP_CODES", "run_search"]
 
@@ -386,19 +386,16 @@ def _plan(r, p, free, nfree, nvv, budget, head_wait, ties_first, count_first, se
 
 @njit(cache=True)
 def _move_phase(pos, chosen, lattice, heading, table, trans, m):
-    """§3.3, as kernel/_motion.nb_move_times: the movement phase of the loop (the slowest
-    robot's rotation + translation); updates the robots' headings."""
+    """§3.3, each move by kernel/_motion.nb_move_step: the movement phase of the loop (the
+    slowest robot's rotation + translation); updates the robots' headings."""
     longest = 0.0
     for i in range(m):
         u = pos[i]
         v = chosen[i]
         if u == v:
             continue
-        d = _direction(lattice[v, 0] - lattice[u, 0], lattice[v, 1] - lattice[u, 1])
-        t_rot = table[heading[i], d]
-        if t_rot > 0 or heading[i] == 0:
-            heading[i] = 1 + d
-        t = t_rot + trans[d]
+        t_rot, t_trans, heading[i] = nb_move_step(u, v, heading[i], lattice, table, trans)
+        t = t_rot + t_trans
         if t > longest:
             longest = t
     return longest
