@@ -36,6 +36,9 @@ as testing the end of a route being followed costs none (choose.py).  Every chec
 vertex is expanded, also after the nearest breadth has been found, so that the frontier is
 whole when found vertices go stale.
 
+Variant ``s3-robust`` (ours, :mod:`trisearch.algorithm.robust`) passes its *blocked* vertices:
+they are never discovered, so they are neither targets nor on a route.
+
 Example
 -------
 >>> adj = {(0, 0): ((1, 0),), (1, 0): ((0, 0), (2, 0)), (2, 0): ((1, 0),)}
@@ -117,22 +120,25 @@ def _route(father: Mapping[Vertex, Vertex | None], end: Vertex) -> tuple[Vertex,
 
 
 def _recheck(state: BfsProgress, visited: Container[Vertex],
-             adjacency: Mapping[Vertex, Sequence[Vertex]]) -> list[Vertex]:
+             adjacency: Mapping[Vertex, Sequence[Vertex]],
+             blocked: Container[Vertex] = ()) -> list[Vertex]:
     """The found vertices still unvisited; the others are expanded as visited ones (§3.2)."""
     kept = []
     for w in state.found:
         if w in visited:
-            _expand(state, w, adjacency)
+            _expand(state, w, adjacency, blocked)
         else:
             kept.append(w)
     return kept
 
 
-def _expand(state: BfsProgress, w: Vertex, adjacency: Mapping[Vertex, Sequence[Vertex]]) -> None:
-    """Discover w's accessible neighbours (w is visited): father w, breadth one more."""
+def _expand(state: BfsProgress, w: Vertex, adjacency: Mapping[Vertex, Sequence[Vertex]],
+            blocked: Container[Vertex] = ()) -> None:
+    """Discover w's accessible neighbours (w is visited), except blocked ones (s3-robust):
+    father w, breadth one more."""
     father, depth, queue = state.father, state.depth, state.queue
     for x in adjacency[w]:
-        if x not in father:
+        if x not in father and x not in blocked:
             father[x] = w
             depth[x] = depth[w] + 1
             queue.append(x)
@@ -141,18 +147,19 @@ def _expand(state: BfsProgress, w: Vertex, adjacency: Mapping[Vertex, Sequence[V
 def bfs_route(origin: Vertex, first_steps: Sequence[Vertex], visited: Container[Vertex],
               adjacency: Mapping[Vertex, Sequence[Vertex]], *, budget: int | None = None,
               progress: BfsProgress | None = None, ties: str = "random",
-              count_first: bool = False) -> BfsResult:
+              count_first: bool = False, blocked: Container[Vertex] = ()) -> BfsResult:
     """§3.2 bfs_route  # V_r,i(k): shortest routes to the nearest unvisited vertices (Def. 2.4).
 
     One *check* = one vertex of breadth >= 2 taken from the queue and its visitation state
     tested (``count_first``: breadth 1 too, variant ``s3-choose-budget``); at most ``budget``
     checks in this call.  A resumed ``progress`` first drops the
-    found vertices that became visited.  Pure: ``progress`` (from an earlier call) is copied,
-    never changed.
+    found vertices that became visited.  ``blocked`` vertices (s3-robust) are never
+    discovered; the first steps must not hold any.  Pure: ``progress`` (from an earlier
+    call) is copied, never changed.
     """
     state = start_bfs(origin, first_steps) if progress is None else progress.copy()
     father, queue, depth = state.father, state.queue, state.depth
-    found = _recheck(state, visited, adjacency) if state.found else []
+    found = _recheck(state, visited, adjacency, blocked) if state.found else []
     used = 0
     while queue:
         if found and (ties == "first" or depth[queue[0]] > depth[found[0]]):
@@ -166,7 +173,7 @@ def bfs_route(origin: Vertex, first_steps: Sequence[Vertex], visited: Container[
         queue.popleft()
         used += 0 if free else 1
         if free or w in visited:
-            _expand(state, w, adjacency)
+            _expand(state, w, adjacency, blocked)
             continue
         found.append(w)
     state.checks += used
@@ -178,13 +185,13 @@ def bfs_route(origin: Vertex, first_steps: Sequence[Vertex], visited: Container[
 
 def continue_search(progress: BfsProgress, visited: Container[Vertex],
                     adjacency: Mapping[Vertex, Sequence[Vertex]], *, budget: int,
-                    ties: str = "random", count_first: bool = False
-                    ) -> tuple[BfsProgress | None, int]:
+                    ties: str = "random", count_first: bool = False,
+                    blocked: Container[Vertex] = ()) -> tuple[BfsProgress | None, int]:
     """§3.2 "in the movement step it will continue its calculation until the next loop k+1":
     ``budget`` more checks of an unfinished search over the same explored map.  Returns the
     search to resume next loop (finished or not; its found vertices are re-checked then), or
     None when no unvisited vertex is reachable (next loop searches afresh on the new map), and
     the checks used."""
     res = bfs_route(progress.origin, progress.first, visited, adjacency, budget=budget,
-                    progress=progress, ties=ties, count_first=count_first)
+                    progress=progress, ties=ties, count_first=count_first, blocked=blocked)
     return res.progress, res.checks

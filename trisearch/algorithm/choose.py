@@ -21,6 +21,7 @@ branch               condition                                                  
 ``stay``             |N_s| = 0                                                      p_i(k)
 ``v``                |V_u| = 0, |V_v| != 0, no BFS (S1, S2): c_v                    1/|V_v|
 ``route_blocked``    S3: next route vertex not free: wait (keep route, f = 1)        p_i(k)
+                     (s3-robust: after L waits in a row it replans, robust.py)
 ``no_route``         S3: no unvisited vertex reachable via the free neighbours       p_i(k)
 ``v_no_route``       s3-replan: no unvisited vertex reachable: c_v                   1/|V_v|
 ==================== ============================================================== ========
@@ -63,6 +64,8 @@ class ChoiceView:
     route: tuple[Vertex, ...] = ()  # V_r,i(k-1), the part not yet travelled
     progress: BfsProgress | None = None  # unfinished search (Def. 2.4)
     budget: int | None = None  # checks allowed this loop (t_c - t_p); None = unbounded
+    blocked: Container[Vertex] = ()  # s3-robust: vertices never on a route (robust.py)
+    waited: int = 0  # s3-robust: loops waited on the route so far, in a row (robust.py)
 
 
 @dataclass(frozen=True)
@@ -117,7 +120,8 @@ def _plan(view: ChoiceView, variant: Variant, v_v: tuple[Vertex, ...]) -> Choice
     if view.flag and route and route[-1] not in view.visited:
         if route[0] in view.free:
             return Choice((route[0],), "route", True, route[1:])
-        if variant.head_on == "wait":
+        if variant.head_on == "wait" and not (variant.robust
+                                              and view.waited >= variant.silent_loops):
             return _stay(view, "route_blocked", flag=True, route=route)
     progress = _resumable(view)
     budget = view.budget
@@ -129,7 +133,7 @@ def _plan(view: ChoiceView, variant: Variant, v_v: tuple[Vertex, ...]) -> Choice
             return _stay(view, "route_incomplete", flag=True, progress=progress, checks=used)
         res = bfs_route(view.position, view.free, view.visited, view.adjacency, budget=left,
                         progress=progress, ties=variant.ties,
-                        count_first=variant.breadth_one_checks)
+                        count_first=variant.breadth_one_checks, blocked=view.blocked)
         used += res.checks
         if res.status == "incomplete":
             return _stay(view, "route_incomplete", flag=True, progress=res.progress,

@@ -12,6 +12,9 @@ neighbour never counts as an unvisited sensing neighbour of that vertex (it is n
 frontier through that edge), which is what eq. (1) and eq. (3) need.  The vertex itself is not
 marked as stood on: an accessible vertex behind a thin wall can still be reached another way.
 
+Variant ``s3-robust`` (ours, :mod:`trisearch.algorithm.robust`) adds the *blocked* vertices: held
+by a robot that went silent; recorded as visited, and shared with the map (:meth:`block`).
+
 Example
 -------
 >>> adj = {(0, 0): ((1, 0),), (1, 0): ((0, 0),)}
@@ -39,6 +42,7 @@ class Knowledge:
     visited: set[Vertex] = field(default_factory=set)
     frontier: set[Vertex] = field(default_factory=set)
     targets: set[int] = field(default_factory=set)  # T_ki: indices of known targets
+    blocked: set[Vertex] = field(default_factory=set)  # s3-robust: vertices held by silent robots
 
     @classmethod
     def at(cls, start: Vertex, adjacency: Mapping[Vertex, tuple[Vertex, ...]]) -> Knowledge:
@@ -66,10 +70,19 @@ class Knowledge:
             self.visit(v, adjacency)
         return len(new)
 
+    def block(self, v: Vertex, adjacency: Mapping[Vertex, tuple[Vertex, ...]]) -> bool:
+        """s3-robust: record ``v`` as blocked (and visited, for eq. (3)); whether it was new."""
+        if v in self.blocked:
+            return False
+        self.visit(v, adjacency)
+        self.blocked.add(v)
+        return True
+
     def is_unvisited(self, v: Vertex) -> bool:
         """Whether ``v`` is unvisited in this robot's explored map."""
         return v not in self.visited
 
     def copy(self) -> Knowledge:
         """An independent copy."""
-        return Knowledge(set(self.visited), set(self.frontier), set(self.targets))
+        return Knowledge(set(self.visited), set(self.frontier), set(self.targets),
+                         set(self.blocked))

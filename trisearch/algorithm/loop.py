@@ -60,6 +60,7 @@ from trisearch.algorithm.result import (
     default_max_loops,
     run_summary,
 )
+from trisearch.algorithm.robust import note_silence, share_blocked, silent_vertices
 from trisearch.algorithm.stop import stop_rule_2, stop_rule_3
 from trisearch.algorithm.variants import Variant, get_variant
 from trisearch.algorithm.world import World, resolve_starts
@@ -88,6 +89,8 @@ class RobotState:
     progress: BfsProgress | None = None
     path: list[Vertex] = field(default_factory=list)
     distance: float = 0.0
+    silent: dict[Vertex, int] = field(default_factory=dict)  # s3-robust: loops silent in a row
+    waited: int = 0  # s3-robust: loops waited on the route in a row (robust.py)
 
 
 class Engine:
@@ -123,6 +126,7 @@ class Engine:
         self.lost = 0
         self._signature: tuple | None = None
         self._fixed = False  # the last loop was a fixed point (only checked with faults)
+        self._pending = False  # s3-robust: a silence or a wait is being counted (robust.py)
         self.world = world
         self.variant = get_variant(variant)
         self.situation = situation
@@ -167,6 +171,7 @@ class Engine:
         for i in working:
             for j in heard[i]:
                 know[i].visit(P[j], adj)
+        grew = self._silence(working, P, sensed, heard) if self.variant.robust else []
         sub = choosing_order([flags[i] for i in working], [xy[i] for i in working],
                              scale=params.a)
         order = [working[n] for n in sub]
@@ -191,7 +196,10 @@ class Engine:
         # step 3: share explored maps; situation II stop signal
         learnt = [0] * m
         if stop is None:
-            learnt = share_maps(know, self._received(k, "map", comm), adj)
+            mapped = self._received(k, "map", comm)
+            learnt = share_maps(know, mapped, adj)
+            if self.variant.robust:
+                self._replan(grew, share_blocked(know, mapped, adj))
             complete = [stop_rule_3(know[i]) for i in working]
             if self.situation == 2 and any(complete):
                 stop = "explored"
@@ -225,6 +233,29 @@ class Engine:
                 if mode is not None:
                     self.down[i] = mode
                     self.failed_at[i] = k
+
+    def _silence(self, working: list[int], P: list[Vertex], sensed: list[list[int]],
+                 heard: list[list[int]]) -> list[bool]:
+        """s3-robust rule 1 (robust.py), step 1: count the loops each sensed obstacle has been
+        silent; a vertex silent for L loops is blocked.  Whose blocked set grew."""
+        L, adj = self.variant.silent_loops, self.world.adjacency
+        grew = [False] * len(self.robots)
+        self._pending = False
+        for i in working:
+            r = self.robots[i]
+            r.silent = note_silence(r.silent, silent_vertices(P, sensed[i], heard[i]),
+                                    r.knowledge.blocked)
+            self._pending = self._pending or bool(r.silent)
+            for v, n in r.silent.items():
+                if n >= L:
+                    grew[i] = r.knowledge.block(v, adj) or grew[i]
+        return grew
+
+    def _replan(self, *grown: list[bool]) -> None:
+        """s3-robust: a robot whose blocked set grew forgets its route and search."""
+        for i, r in enumerate(self.robots):
+            if any(g[i] for g in grown if g):
+                r.route, r.progress, r.waited = (), None, 0
 
     def _links(self, working: list[int], xy: list) -> tuple[list[list[int]], list[list[int]]]:
         """N_c,i(k) among working robots, and the robots each working robot senses (working
@@ -278,11 +309,14 @@ class Engine:
             else:
                 taken = set()
                 points = tuple(P[j] for j in heard[i])
+            blocked = r.knowledge.blocked
+            if blocked:  # s3-robust: left out of N_s like a blocked sensing neighbour
+                occupied |= blocked
             free = sensing_neighbours(P[i], adj, occupied, taken)
             view = ChoiceView(position=P[i], free=free, visited=r.knowledge.visited,
                               adjacency=adj, repulsion_points=points, flag=r.flag,
                               route=r.route, progress=r.progress,
-                              budget=params.bfs_budget)
+                              budget=params.bfs_budget, blocked=blocked, waited=r.waited)
             c = choose(view, variant)
             n = pick(k, i, c)
             if not 0 <= n < len(c.support):
@@ -292,6 +326,9 @@ class Engine:
             chosen[i] = v
             choices[i] = c
             r.flag, r.route, r.progress = c.flag, route, c.progress
+            r.waited = r.waited + 1 if c.branch == "route_blocked" else 0
+            if c.branch == "route_blocked" and variant.robust:
+                self._pending = True
         for i in self.down:
             chosen[i] = P[i]
         return chosen, choices
@@ -366,7 +403,8 @@ class Engine:
             r.progress, done[i] = continue_search(r.progress, r.knowledge.visited,
                                                   self.world.adjacency, budget=extra,
                                                   ties=self.variant.ties,
-                                                  count_first=self.variant.breadth_one_checks)
+                                                  count_first=self.variant.breadth_one_checks,
+                                                  blocked=r.knowledge.blocked)
         return tuple(done)
 
     def _check_fixed_point(self, rec: LoopRecord) -> None:
@@ -384,7 +422,8 @@ class Engine:
         sig = tuple((r.position, r.flag, r.route, len(r.knowledge.visited),
                      len(r.knowledge.targets), _progress_key(r.progress)) for r in self.robots)
         forced = all(len(s) <= 1 for s in rec.supports)
-        self._fixed = forced and sig == self._signature
+        # s3-robust: a silence or a wait being counted will change the state within L loops
+        self._fixed = forced and sig == self._signature and not self._pending
         self._signature = sig
 
     def run(self, chooser: Chooser | None = None) -> RunResult:

@@ -19,7 +19,16 @@ name                  repulsion  BFS    ordered  head_on   ties    notes
 ``s3-unordered``      Def. 2.3   §3.2   NO       wait      random  broken on purpose: robots
                                                                    choose without seeing earlier
                                                                    choices (suites must catch it)
+``s3-robust``         Def. 2.3   §3.2   yes      wait, L   random  OUR extension for robots that
+                                                                   stop (algorithm/robust.py):
+                                                                   silent obstacles blocked after
+                                                                   L loops, waits end after L
 ====================  =========  =====  =======  ========  ======  ================================
+
+``silent_loops`` (L, 0 = off, the paper) switches on the two rules of :mod:`trisearch.algorithm.
+robust` (``s3-robust``, not the paper's): a vertex held by a robot obstacle that has sent no
+position for L loops is treated as blocked, and a robot that has waited L loops on its route
+replans.  Default :data:`SILENT_LOOPS` (reason there).
 
 ``head_on`` says what a robot on a BFS route does when the next route vertex is not free
 (occupied by a robot it senses, or chosen by a higher-priority neighbour):
@@ -54,10 +63,18 @@ from dataclasses import dataclass
 
 from trisearch.errors import InputError
 
-__all__ = ["HEAD_ON_MODES", "S3_DEVIATIONS", "TIE_MODES", "VARIANTS", "Variant", "get_variant"]
+__all__ = ["HEAD_ON_MODES", "S3_DEVIATIONS", "SILENT_LOOPS", "TIE_MODES", "VARIANTS", "Variant",
+           "get_variant"]
 
 HEAD_ON_MODES = ("wait", "replan")
 TIE_MODES = ("random", "first")
+#: L of ``s3-robust`` (algorithm/robust.py): loops of silence before a sensed robot obstacle's
+#: vertex is treated as blocked, and loops of waiting on a route before a replan.  Why 5: a
+#: working robot within r_so <= r_c is heard every loop, so without message loss no L blocks a
+#: working robot; with message loss P a robot standing still beside another looks silent for L
+#: loops with probability P^L (0.3^5 = 0.24 %), while each stopped robot costs about L loops of
+#: waiting -- small beside the hundreds of loops of a search on the built-in maps.
+SILENT_LOOPS = 5
 
 
 @dataclass(frozen=True)
@@ -72,6 +89,7 @@ class Variant:
     ties: str = "random"
     move_search: bool = True  # §3.2: the BFS goes on through the movement phase
     breadth_one_checks: bool = False  # ours, first versions: breadth 1 counted as checks
+    silent_loops: int = 0  # L of s3-robust (ours, algorithm/robust.py); 0: off (the paper)
 
     def __post_init__(self) -> None:
         if self.head_on not in HEAD_ON_MODES:
@@ -79,6 +97,17 @@ class Variant:
                              f"got {self.head_on!r:.40}")
         if self.ties not in TIE_MODES:
             raise InputError(f"variant ties must be one of {TIE_MODES}, got {self.ties!r:.40}")
+        L = self.silent_loops
+        if isinstance(L, bool) or not isinstance(L, int) or not 0 <= L <= 10_000:
+            raise InputError(f"variant silent_loops must be an integer in [0, 10000], got "
+                             f"{L!r:.40}")
+        if L and (self.head_on != "wait" or not self.bfs):
+            raise InputError("variant silent_loops needs the BFS and head_on 'wait'")
+
+    @property
+    def robust(self) -> bool:
+        """Whether the rules of algorithm/robust.py are on (``silent_loops`` > 0)."""
+        return self.silent_loops > 0
 
 
 VARIANTS: dict[str, Variant] = {
@@ -90,6 +119,7 @@ VARIANTS: dict[str, Variant] = {
     "s3-v1": Variant("s3-v1", head_on="replan", ties="first"),
     "s3-choose-budget": Variant("s3-choose-budget", move_search=False, breadth_one_checks=True),
     "s3-unordered": Variant("s3-unordered", repulsion=True, bfs=True, ordered=False),
+    "s3-robust": Variant("s3-robust", silent_loops=SILENT_LOOPS),
 }
 
 #: The variants that are not deliberately broken (for sweeps and the deviation table).
