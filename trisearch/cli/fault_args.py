@@ -28,9 +28,9 @@ def _probability(text: str) -> float:
     return v
 
 
-def add_fault_arguments(parser: argparse.ArgumentParser) -> None:
-    """``--fail ROBOT@LOOP[:MODE]`` (repeatable), ``--fail-mode``, ``--fail-rate``,
-    ``--message-loss``."""
+def add_fault_arguments(parser: argparse.ArgumentParser, *, drawn: bool = True) -> None:
+    """``--fail ROBOT@LOOP[:MODE]`` (repeatable), ``--fail-mode``, and unless ``drawn`` is
+    False (the exact chain) ``--fail-rate``, ``--message-loss``."""
     g = parser.add_argument_group("faults (none by default: the paper's model)", FAULTS_HELP)
     g.add_argument("--fail", action="append", default=[], metavar="ROBOT@LOOP[:MODE]",
                    help="robot ROBOT (from 0) fails at the start of loop LOOP, e.g. 1@20 or "
@@ -38,6 +38,8 @@ def add_fault_arguments(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--fail-mode", choices=FAIL_MODES, default="stay",
                    help="mode of a --fail without one, and of --fail-rate failures "
                    "(default stay)")
+    if not drawn:
+        return
     g.add_argument("--fail-rate", type=_probability, default=0.0, metavar="P",
                    help="every working robot fails with probability P in each loop (0)")
     g.add_argument("--message-loss", type=_probability, default=0.0, metavar="P",
@@ -47,7 +49,8 @@ def add_fault_arguments(parser: argparse.ArgumentParser) -> None:
 def faults_from_args(args: argparse.Namespace, robots: int | None = None) -> Faults:
     """The :class:`Faults` the options give (``robots``: check the failed robots exist)."""
     failures = tuple(parse_failure(text, mode=args.fail_mode) for text in args.fail)
-    faults = Faults(failures, args.fail_rate, args.fail_mode, args.message_loss)
+    faults = Faults(failures, getattr(args, "fail_rate", 0.0), args.fail_mode,
+                    getattr(args, "message_loss", 0.0))
     if robots is not None:
         faults.check_robots(robots)
     return faults

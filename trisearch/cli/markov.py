@@ -24,6 +24,7 @@ from trisearch.cli.common import (
     param_flags,
     params_from_args,
 )
+from trisearch.cli.fault_args import add_fault_arguments, faults_from_args
 from trisearch.cli.progress import Progress, add_quiet_argument, show_progress
 from trisearch.errors import InputError
 
@@ -48,7 +49,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         epilog="examples:\n  trisearch markov --example path-4 --robots 1 --algorithm s1 "
         "--situation 2\n  trisearch markov --example hexagon --robots 2 --json\n"
         "  trisearch markov --builtin corridor --robots 2 --property 'P=? [F<=60 \"done\"]'\n"
-        "  trisearch markov --example path-4 --export chain --export-format prism\n\n"
+        "  trisearch markov --example path-4 --export chain --export-format prism\n"
+        "  trisearch markov --example hexagon --robots 2 --algorithm s3-robust --situation 2 "
+        "--fail 0@0:stay\n\n"
         "examples (--example): " + ", ".join(EXAMPLES))
     add_map_arguments(p)
     p.add_argument("--example", metavar="NAME", choices=sorted(EXAMPLES),
@@ -89,6 +92,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     add_quiet_argument(p)
     add_param_arguments(p)
+    add_fault_arguments(p, drawn=False)
     p.set_defaults(func=run_markov)
 
 
@@ -133,7 +137,7 @@ def _plot(args: argparse.Namespace, world, chain, analysis) -> dict | None:  # t
     from trisearch.plotting.cdf import dkw_epsilon, outside_band, plot_cdf
 
     loops = [simulate(None, world=world, algorithm=args.algorithm, robots=args.robots,
-                      situation=args.situation, seed=seed).loops
+                      situation=args.situation, seed=seed, faults=faults_from_args(args)).loops
              for seed in range(args.mc_runs)]
     title = (f"{chain.map_name}: {chain.algorithm}, {chain.robots} robot(s), situation "
              f"{chain.situation}")
@@ -180,7 +184,7 @@ def run_markov(args: argparse.Namespace) -> int:
                          f"map has only {len(world.starts)} start places")
     check_output_file(args.drn, "--drn")
     engine = Engine(world, robots=args.robots, situation=args.situation,
-                    variant=args.algorithm)
+                    variant=args.algorithm, faults=faults_from_args(args, args.robots))
     t0 = time.perf_counter()
     if show_progress(args):  # progress (this line too) only on a terminal
         print(f"trisearch markov: exploring the chain (at most {args.max_states} states, "

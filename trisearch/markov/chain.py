@@ -7,6 +7,9 @@ is uniform (eq. (1)).  A depth-first enumeration replays the loop once per combi
 robots' sequential choices (a later robot sees the earlier choices, so its support may depend on
 them); a combination's probability is the product of ``1 / |support|``.  A state whose loop
 stops (eq. (2) or (3), or "undetectable") is absorbing: it gets a self-loop of probability 1.
+Explicit robot failures (faults.py) are part of the state (states.py); a run that cannot go on
+then has recurrent states that never absorb (the ``deadlock`` stop of a run needs its history,
+which a state does not hold).
 
 Probabilities are exact: each row is stored as integer numerators over one common
 denominator, and the row sums are checked to be exactly 1.
@@ -32,6 +35,7 @@ from fractions import Fraction
 import numpy as np
 
 from trisearch.algorithm.choose import Choice
+from trisearch.algorithm.faults import Faults
 from trisearch.algorithm.loop import Engine
 from trisearch.algorithm.variants import Variant, get_variant
 from trisearch.algorithm.world import World
@@ -195,9 +199,11 @@ def chain_from_engine(engine: Engine, *, max_states: int | None = 200_000,
     """
     if max_states is not None and (isinstance(max_states, bool) or max_states < 1):
         raise InputError(f"max_states must be a positive integer or None, got {max_states!r}")
-    if getattr(engine, "faults", None) is not None and engine.faults.active:
-        raise InputError("the exact chain has no fault model (failures and losses are drawn "
-                         "per loop, which its states do not hold): use an engine without faults")
+    faults = getattr(engine, "faults", None)
+    if faults is not None and (faults.fail_rate > 0 or faults.message_loss > 0):
+        raise InputError("the exact chain takes explicit failures only (--fail ROBOT@LOOP:MODE); "
+                         "failure rates and lost messages are drawn per loop, which its states "
+                         "do not hold")
     was_enabled = gc.isenabled()
     gc.disable()
     try:
@@ -280,17 +286,19 @@ def build_chain(search_map: SearchMap | World, params: Params | None = None, *, 
                 algorithm: str | Variant = "s3", situation: int = 1,
                 starts: Sequence[Vertex] | None = None, max_states: int | None = 200_000,
                 max_seconds: float | None = None, symmetry: bool = True,
-                clock: Callable[[], float] = time.perf_counter) -> MarkovChain:
+                clock: Callable[[], float] = time.perf_counter,
+                faults: Faults | None = None) -> MarkovChain:
     """The chain of Theorem 3.1 for a map (or a prebuilt :class:`World`) from its start state.
 
     Parameters are those of :func:`~trisearch.algorithm.loop.simulate`; see
-    :func:`chain_from_engine` for the limits.
+    :func:`chain_from_engine` for the limits.  ``faults``: explicit robot failures only
+    (states.py keeps who is down).
     """
     if isinstance(search_map, World):
         world = search_map
     else:
         world = World.build(search_map, params or Params(), robots=robots)
     engine = Engine(world, robots=robots, situation=situation, variant=get_variant(algorithm),
-                    starts=starts)
+                    starts=starts, faults=faults)
     return chain_from_engine(engine, max_states=max_states, max_seconds=max_seconds,
                              symmetry=symmetry, clock=clock)

@@ -29,6 +29,13 @@ it; the chain runs without a cap, see :func:`template`), distances, paths, recor
 next :meth:`~trisearch.algorithm.loop.Engine.step` stops; absorbing states are found by
 stepping, not by a second copy of the stop rules.
 
+With explicit robot failures (``--fail ROBOT@LOOP:MODE``, faults.py) the key also holds which
+robots are down and, while a failure is still to come, the loop counter k (the chain is then
+time-homogeneous from the last failure on); robots are labelled (no symmetry).  Variant
+``s3-robust`` adds to each robot its blocked vertices, its silence counts and its wait count
+(algorithm/robust.py).  Failure rates and lost messages are drawn per loop, which no state
+holds: refused (chain.chain_from_engine).
+
 In situation II the known targets are left out too: found targets are broadcast but no choice
 and no stop test (eq. (3)) reads them, so states differing only in them are merged (exact).
 
@@ -60,10 +67,11 @@ __all__ = ["ProgressKey", "RobotKey", "StateCodec", "StateKey", "describe_state"
 ProgressKey = tuple[Vertex, tuple[Vertex, ...], tuple[tuple[Vertex, Vertex | None], ...],
                     tuple[Vertex, ...], tuple[tuple[Vertex, int], ...], tuple[Vertex, ...]] | None
 #: (position, flag, route, progress, visited set, known targets, heading) of one robot; the
-#: heading is 0.0 when it cannot change a choice (:func:`headings_matter`).
+#: heading is 0.0 when it cannot change a choice (:func:`headings_matter`); with s3-robust one
+#: more member, (blocked set, silence counts, wait count).
 RobotKey = tuple[Vertex, bool, tuple[Vertex, ...], ProgressKey, frozenset, frozenset, float]
-#: (robot keys, found targets).
-StateKey = tuple[tuple[RobotKey, ...], frozenset]
+#: (robot keys, found targets), and with faults (down robots and their modes, loop or -1).
+StateKey = tuple  # (tuple[RobotKey, ...], frozenset[, tuple[tuple[tuple[int, str], ...], int]])
 
 
 def headings_matter(engine: Engine) -> bool:
@@ -111,6 +119,11 @@ class StateCodec:
 
     def __post_init__(self) -> None:
         self.headings = headings_matter(self.prototype)
+        faults = self.prototype.faults
+        self._faulty = faults.active
+        self._last_failure = max((f.loop for f in faults.failures), default=-1)
+        if self._faulty:
+            self.symmetry = False  # a failure names a robot
 
     def intern(self, s: frozenset) -> frozenset:
         """The canonical object equal to ``s``."""
@@ -130,12 +143,20 @@ class StateCodec:
                 pk = (p.origin, p.first, tuple(sorted(p.father.items())), tuple(p.queue),
                       tuple(sorted((p.depth or {}).items())), p.found)
             kn = r.knowledge
-            robots.append((r.position, r.flag, r.route, pk, intern(frozenset(kn.visited)),
-                           intern(frozenset(kn.targets)) if keep else none,
-                           r.heading if self.headings else 0.0))
+            rk = (r.position, r.flag, r.route, pk, intern(frozenset(kn.visited)),
+                  intern(frozenset(kn.targets)) if keep else none,
+                  r.heading if self.headings else 0.0)
+            if engine.variant.robust:
+                rk += ((intern(frozenset(kn.blocked)), tuple(sorted(r.silent.items())),
+                        r.waited),)
+            robots.append(rk)
         if self.symmetry and len({rk[0] for rk in robots}) == len(robots):
             robots.sort(key=lambda rk: rk[0])
-        return (tuple(robots), intern(frozenset(engine.found)) if keep else none)
+        found = intern(frozenset(engine.found)) if keep else none
+        if not self._faulty:
+            return (tuple(robots), found)
+        loop = engine.loop if engine.loop <= self._last_failure else -1
+        return (tuple(robots), found, (tuple(sorted(engine.down.items())), loop))
 
     # -- key -> engine ----------------------------------------------------------------------
     def knowledge(self, visited: frozenset, targets: frozenset) -> Knowledge:
@@ -158,21 +179,32 @@ class StateCodec:
         """A fresh engine in state ``key`` (shares the world and variant of the prototype)."""
         eng = Engine.__new__(Engine)  # a shallow copy of the prototype, cheaper than copy.copy
         eng.__dict__.update(self.prototype.__dict__)
-        robots_key, found = key
+        robots_key, found = key[0], key[1]
         robots = []
-        for i, (pos, flag, route, pk, visited, targets, heading) in enumerate(robots_key):
+        for i, rk in enumerate(robots_key):
+            pos, flag, route, pk, visited, targets, heading = rk[:7]
             progress = None
             if pk is not None:
                 origin, first, father, queue, depth, found_ = pk
                 progress = BfsProgress(origin, first, dict(father), deque(queue), 0,
                                        dict(depth), found_)
             kn = self.knowledge(visited, targets)
-            robots.append(RobotState(i, pos, kn, heading=heading, flag=flag, route=route,
-                                     progress=progress, path=[pos]))
+            robot = RobotState(i, pos, kn, heading=heading, flag=flag, route=route,
+                               progress=progress, path=[pos])
+            if len(rk) > 7:  # s3-robust
+                blocked, silent, robot.waited = rk[7]
+                kn.blocked = set(blocked)
+                robot.silent = dict(silent)
+            robots.append(robot)
         eng.robots = robots
         eng.found = {t: (0, -1, robots[0].position) for t in found}  # who/when: not state
         eng.records = []
         eng.loop = 0
+        if len(key) > 2:  # faults: who is down, and the loop while a failure is to come
+            down, loop = key[2]
+            eng.down = dict(down)
+            eng.failed_at = {i: 0 for i in eng.down}  # when: not state
+            eng.loop = loop if loop >= 0 else self._last_failure + 1
         eng.time = 0.0
         eng.finished = False
         eng.stop = None
@@ -181,12 +213,18 @@ class StateCodec:
 
 def describe_state(key: Hashable) -> dict[str, object]:
     """A JSON-ready description of a :data:`StateKey` (for reports and counterexamples)."""
-    robots_key, found = key  # type: ignore[misc]
+    robots_key, found = key[0], key[1]  # type: ignore[index]
     robots = []
-    for pos, flag, route, pk, visited, targets, _heading in robots_key:
+    for rk in robots_key:
+        pos, flag, route, pk, visited, targets, _heading = rk[:7]
         robots.append({
             "position": list(pos), "flag": int(flag), "route": [list(v) for v in route],
             "searching": pk is not None, "visited": sorted(list(v) for v in visited),
             "targets": sorted(targets),
         })
-    return {"robots": robots, "found": sorted(found)}
+        if len(rk) > 7:
+            robots[-1]["blocked"] = sorted(list(v) for v in rk[7][0])
+    out: dict[str, object] = {"robots": robots, "found": sorted(found)}
+    if len(key) > 2:  # type: ignore[arg-type]
+        out["down"] = [[i, mode] for i, mode in key[2][0]]  # type: ignore[index]
+    return out
