@@ -278,7 +278,7 @@ def _explore(engine: Engine, max_states: int | None, max_seconds: float | None,
         indices=np.asarray(indices, dtype=np.int64), numer=np.asarray(numer, dtype=np.int64),
         denom=np.asarray(denom, dtype=np.int64), stop=stop, algorithm=eng.variant.name,
         situation=eng.situation, robots=len(eng.robots),
-        map_name=map_name or eng.world.map_name, symmetry=symmetry,
+        map_name=map_name or eng.world.map_name, symmetry=codec.symmetry,
         seconds=clock() - t0, leaves=leaves_run, info={"targets": len(eng.world.targets)})
 
 
