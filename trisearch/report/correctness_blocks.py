@@ -1,7 +1,7 @@
 """The Correctness part of a report page: property runs, exact and statistical results, spec.
 
 Split out of :mod:`trisearch.report.sections` (which assembles the page); each function takes
-the build's :class:`~trisearch.report.sections.Context` and returns its blocks.
+the build's :class:`~trisearch.report.context.Context` and returns its blocks.
 """
 
 from __future__ import annotations
@@ -9,16 +9,14 @@ from __future__ import annotations
 import math
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from trisearch.algorithm.loop import STOP_REASONS
 from trisearch.report import correctness
+from trisearch.report.context import Context
 from trisearch.report.numbers import ci as _ci
 from trisearch.report.numbers import fmt as _fmt
 from trisearch.report.page import Code, CodeBlock, Figure, Heading, Link, Para, Status, Table
-
-if TYPE_CHECKING:
-    from trisearch.report.sections import Context
 
 __all__ = ["exact_blocks", "property_blocks", "spec_blocks"]
 
