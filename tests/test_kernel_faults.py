@@ -19,7 +19,7 @@ from trisearch.algorithm.world import World
 from trisearch.cli.main import main
 from trisearch.draws import draw_uniform
 from trisearch.errors import InputError
-from trisearch.kernel import _search, simulate_kernel
+from trisearch.kernel import _phases, simulate_kernel
 from trisearch.kernel._draws import nb_draw_uniform
 from trisearch.kernel.differential import compare_runs
 from trisearch.kernel.trace import write_kernel_trace
@@ -34,8 +34,8 @@ def fig1() -> World:
 
 
 def test_the_kernel_draws_faults_from_the_reference_streams() -> None:
-    assert _search._FAIL_STREAM == FAIL_STREAM
-    assert (_search._LOSS_POSITION, _search._LOSS_MAP, _search._LOSS_CHOICE) == \
+    assert _phases._FAIL_STREAM == FAIL_STREAM
+    assert (_phases._LOSS_POSITION, _phases._LOSS_MAP, _phases._LOSS_CHOICE) == \
         (LOSS_STREAM["position"], LOSS_STREAM["map"], LOSS_STREAM["choice"])
     rng = random.Random(11)
     for _ in range(2000):
