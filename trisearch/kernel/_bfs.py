@@ -22,7 +22,8 @@ _ORIGIN = 15
 _CHECKS = 16  # checks of the open search over all loops (BfsProgress.checks)
 _RVER = 17  # how many routes robot r has taken (a route's identity, for _signature)
 _SUPP = 18  # |support| of the choice _plan made (Choice.support; forced when <= 1)
-_RS = 19
+_WAIT = 19  # s3-robust: loops waited on the route in a row (RobotState.waited)
+_RS = 20
 # per-robot BFS arrays bfs[r, :, v]
 _FATHER, _DEPTH, _MARK, _QUEUE = range(4)
 
@@ -36,14 +37,18 @@ def _is_free(v, free, nfree):
 
 
 @njit(cache=True)
-def _bfs_start(r, p, free, nfree, rs, bfs):
-    """bfs.start_bfs: a fresh search from p whose breadth 1 is the free sensing neighbours."""
+def _bfs_start(r, p, free, nfree, rs, bfs, blog, blen):
+    """bfs.start_bfs: a fresh search from p whose breadth 1 is the free sensing neighbours.
+    s3-robust: robot r's blocked vertices ``blog[r, :blen[r]]`` are marked discovered, so
+    that no search finds or crosses them (bfs._expand's ``blocked``)."""
     father = bfs[r, _FATHER]
     depth = bfs[r, _DEPTH]
     mark = bfs[r, _MARK]
     queue = bfs[r, _QUEUE]
     rs[r, _SID] += 1
     sid = rs[r, _SID]
+    for q in range(blen[r]):
+        mark[blog[r, q]] = sid
     mark[p] = sid
     father[p] = -1
     depth[p] = 0

@@ -16,6 +16,7 @@ from trisearch.kernel._bfs import (
     _RHEAD,
     _RLEN,
     _SUPP,
+    _WAIT,
     _bfs_run,
     _bfs_start,
     _take_route,
@@ -27,10 +28,13 @@ __all__: list[str] = []
 
 @njit(cache=True)
 def _plan(r, p, free, nfree, nvv, budget, head_wait, ties_first, count_first, seed, k,
-          visited, indptr, indices, flag, route, rs, bfs, found_buf, vv, incomplete):
+          visited, indptr, indices, flag, route, rs, bfs, found_buf, vv, incomplete,
+          silent_loops, waited, blog, blen):
     """choose._plan with bfs.start_bfs / bfs.bfs_route written out: follow, resume or
     generate the BFS route; returns p_i(k+1) and sets flag, route and the search state
-    (``incomplete[r]``: the search ran over the choose phase's budget)."""
+    (``incomplete[r]``: the search ran over the choose phase's budget).  s3-robust
+    (``silent_loops`` L > 0): a robot that has ``waited`` L loops replans instead of waiting
+    (``rs[r, _WAIT]`` counts the waits, reset by the caller)."""
     rlen = rs[r, _RLEN]
     rhead = rs[r, _RHEAD]
     # follow the route while its end is unvisited (branch "route")
@@ -41,8 +45,9 @@ def _plan(r, p, free, nfree, nvv, budget, head_wait, ties_first, count_first, se
                 rs[r, _RHEAD] = rhead + 1
                 rs[r, _ACTIVE] = 0
                 return nxt
-        if head_wait:  # "route_blocked": wait, keep route and flag; the search is dropped
-            rs[r, _ACTIVE] = 0
+        if head_wait and not (silent_loops > 0 and waited >= silent_loops):
+            rs[r, _ACTIVE] = 0  # "route_blocked": wait, keep route and flag; drop the search
+            rs[r, _WAIT] = waited + 1
             return p
     # choose._resumable: same origin, flag up, the same free first steps in the same order
     resume = rs[r, _ACTIVE] == 1 and rs[r, _ORIGIN] == p and flag[r] and rs[r, _NFIRST] == nfree
@@ -56,14 +61,14 @@ def _plan(r, p, free, nfree, nvv, budget, head_wait, ties_first, count_first, se
         left = -1 if budget < 0 else budget - used
         if budget >= 0 and left <= 0:  # "route_incomplete": the search goes on in the move
             if not resume:
-                _bfs_start(r, p, free, nfree, rs, bfs)
+                _bfs_start(r, p, free, nfree, rs, bfs, blog, blen)
             flag[r] = True
             rs[r, _RLEN] = 0
             rs[r, _RHEAD] = 0
             incomplete[r] = True
             return p
         if not resume:
-            _bfs_start(r, p, free, nfree, rs, bfs)
+            _bfs_start(r, p, free, nfree, rs, bfs, blog, blen)
         status, u = _bfs_run(r, left, count_first, ties_first, visited, indptr, indices, rs,
                              bfs)
         used += u

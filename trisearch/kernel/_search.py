@@ -32,7 +32,17 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from trisearch.kernel._bfs import _ACTIVE, _MARK, _RHEAD, _RLEN, _RS, _SUPP, _is_free, _search_on
+from trisearch.kernel._bfs import (
+    _ACTIVE,
+    _MARK,
+    _RHEAD,
+    _RLEN,
+    _RS,
+    _SUPP,
+    _WAIT,
+    _is_free,
+    _search_on,
+)
 from trisearch.kernel._choose import _plan
 from trisearch.kernel._draws import nb_draw_index
 from trisearch.kernel._knowledge import _share, _visit
@@ -48,6 +58,7 @@ from trisearch.kernel._phases import (
     _signature,
     _within,
 )
+from trisearch.kernel._robust import _drop, _share_blocked, _silence
 
 __all__ = ["FAIL_CODES", "STOP_CODES", "run_search"]
 
@@ -61,7 +72,8 @@ FAIL_CODES = {1: "stay", 2: "vanish"}
 @njit(cache=True)
 def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx, n_targets,
                starts, situation, variant, budget, r_c, r_so, seed, max_loops, table, trans,
-               move_rate, fail_loop, fail_mode, fail_rate, rate_mode, loss, fixed_from, t_c):
+               move_rate, fail_loop, fail_mode, fail_rate, rate_mode, loss, fixed_from, t_c,
+               silent_loops):
     """loop.Engine.run: run one search; returns (positions per loop [loops+1, m], stop code,
     found_loop, found_robot, found_vertex, mode, failed_at, messages lost, search time,
     distance per robot, vertices stood on).  The search time is loop.Engine's ``time``: t_c
@@ -74,7 +86,8 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     loop ``fail_loop[r]`` (-1: never) in mode ``fail_mode[r]`` (FAIL_CODES), every working
     robot with probability ``fail_rate`` per loop in mode ``rate_mode``, every ad-hoc message
     is lost with probability ``loss``; from loop ``fixed_from`` on (-1: never) a fixed point
-    of the loop stops the search as ``deadlock``."""
+    of the loop stops the search as ``deadlock``.  ``silent_loops``: L of s3-robust
+    (Variant.silent_loops, kernel/_robust.py; 0: off)."""
     n = xs.shape[0]
     m = starts.shape[0]
     visited = np.zeros((m, n), np.uint8)
@@ -145,6 +158,18 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
             nstood += 1
     repulsion, use_bfs, ordered = variant[0], variant[1], variant[2]
     head_wait, ties_first, count_first = variant[3], variant[4], variant[5]
+    # s3-robust (kernel/_robust.py): blocked vertices, silence counts; sized 0 when off
+    robust = silent_loops > 0
+    mr = m if robust else 0
+    nr = n if robust else 0
+    blocked = np.zeros((mr, nr), np.uint8)
+    blog = np.empty((mr, nr), np.int32)
+    blen = np.zeros(m, np.int64)
+    bsnap = np.zeros(m, np.int64)
+    scount = np.zeros((mr, nr), np.int64)
+    slast = np.full((mr, nr), -2, np.int64)
+    grew = np.zeros(m, np.bool_)
+    pending = False
     heading = np.zeros(m, np.int64)  # 0: the initial heading; 1 + d: lattice direction d
     incomplete = np.zeros(m, np.bool_)
     vmax = np.empty(6, np.int64)
@@ -176,6 +201,15 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     v = pos[comm[i, a]]
                     if not visited[i, v]:
                         _visit(i, v, visited, bits, log, loglen, fcount, indptr, indices)
+        if robust:  # s3-robust rule 1: silent obstacles (loop.Engine._silence)
+            if lossy:
+                pending = _silence(k, m, silent_loops, pos, mode, sens, scnt, heard, hcnt,
+                                   scount, slast, blocked, blog, blen, grew, visited, bits,
+                                   log, loglen, fcount, indptr, indices)
+            else:
+                pending = _silence(k, m, silent_loops, pos, mode, sens, scnt, comm, ccnt,
+                                   scount, slast, blocked, blog, blen, grew, visited, bits,
+                                   log, loglen, fcount, indptr, indices)
         nw = _choosing_order(flag, pos, key_x, key_y, m, mode, order)
         # step 2: detection, broadcast; eq. (2)
         known = _detect(pos, m, k, mode, det_ptr, det_idx, found_loop, found_robot,
@@ -190,9 +224,17 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                 lost += _receive(k, seed, _LOSS_MAP, loss, m, comm, ccnt, m_ok, mapped, mcnt)
                 _share(m, mapped, mcnt, visited, bits, log, loglen, cursor, snap, fcount,
                        indptr, indices, pmark, k * m)
+                if robust:
+                    _share_blocked(m, mapped, mcnt, blocked, blog, blen, bsnap, grew, visited,
+                                   bits, log, loglen, fcount, indptr, indices)
             else:
                 _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount,
                        indptr, indices, pmark, k * m)
+                if robust:
+                    _share_blocked(m, comm, ccnt, blocked, blog, blen, bsnap, grew, visited,
+                                   bits, log, loglen, fcount, indptr, indices)
+            if robust:
+                _drop(m, grew, rs)
             complete = False
             for i in range(m):
                 if fcount[i] == 0 and mode[i] == 0:
@@ -223,6 +265,8 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     if pos[sens[i, b]] == w:
                         ok = False
                         break
+                if ok and robust and blocked[i, w]:  # s3-robust: like a blocked neighbour
+                    ok = False
                 if ok and ordered:
                     for b in range(ccnt[i]):
                         if chosen[comm[i, b]] == w and (not lossy or t_ok[i, b]):
@@ -252,6 +296,8 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     points_j[npts] = lattice[q, 1]
                     npts += 1
             # eq. (1) / Figure 4 (choose.choose), written out here: no call on the common path
+            waited = rs[i, _WAIT]
+            rs[i, _WAIT] = 0  # s3-robust: the waits in a row end unless _plan waits again
             c = p  # |N_s| = 0: stay, keep flag, route and search
             if nfree > 0:
                 nvu = 0
@@ -306,8 +352,10 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     rs[i, _SUPP] = 1
                     c = _plan(i, p, free, nfree, nvv, budget, head_wait, ties_first,
                               count_first, seed, k, visited, indptr, indices, flag, route, rs,
-                              bfs, found_buf, vv, incomplete)
+                              bfs, found_buf, vv, incomplete, silent_loops, waited, blog, blen)
                     forced = forced and rs[i, _SUPP] <= 1
+                    if robust and rs[i, _WAIT] > 0:  # a wait being counted
+                        pending = True
             chosen[i] = c
         if nw < m:  # failed robots stand still (loop.Engine._choose)
             for i in range(m):
@@ -334,7 +382,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
         if fixed_from >= 0 and k >= fixed_from:  # loop.Engine._check_fixed_point
             same = _signature(m, pos, flag, loglen, known, rs, bfs, sig, sfound, have_sig)
             have_sig = True
-            fixed = forced and same
+            fixed = forced and same and not pending
         k += 1
     return (hist[:k + 1].copy(), stop, found_loop, found_robot, found_vertex, mode, failed_at,
             lost, search_time, dist, nstood)

@@ -320,7 +320,8 @@ def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, 
         kworld.n_targets, np.asarray(start_ids, np.int64), situation, _variant_code(variant),
         -1 if budget is None else int(budget), float(p.r_c), float(p.r_so), seed, cap,
         table, trans, _move_rate(p, variant), fail_loop, fail_mode, float(faults.fail_rate),
-        _MODE_CODES[faults.rate_mode], float(faults.message_loss), fixed_from, float(p.t_c))
+        _MODE_CODES[faults.rate_mode], float(faults.message_loss), fixed_from, float(p.t_c),
+        int(variant.silent_loops))
     found = np.stack([f_loop, f_robot, f_vertex], axis=1) if kworld.n_targets else \
         np.zeros((0, 3), np.int64)
     return KernelResult(algorithm=variant.name, situation=situation, robots=robots, seed=seed,
