@@ -189,3 +189,54 @@ def test_a_kernel_with_swapped_failure_modes_is_caught(tmp_path: Path,
 
     with pytest.raises(AssertionError, match="differential fails: (loop|the ref|collisions)"):
         run()
+
+
+ROBUST_ENVS = st.one_of(environments(max_cells=6, robots=(2, 6), targets=(0, 3)),
+                        corridor_environments(rooms=(2, 4), robots=(2, 5)))
+
+
+@st.composite
+def stay_failures(draw: st.DrawFn, robots: int) -> Faults:
+    """s3-robust's case: 1 to robots - 1 robots stay (loops 0-40), sometimes with lost
+    messages (working robots that look silent)."""
+    who = draw(st.lists(st.integers(0, robots - 1), min_size=1, max_size=robots - 1,
+                        unique=True))
+    loss = draw(st.sampled_from([0.0, 0.0, 0.1, 0.5]))
+    return Faults(tuple(RobotFailure(i, draw(st.integers(0, 40)), "stay") for i in who),
+                  message_loss=loss)
+
+
+@pytest.mark.spec("s3-robust")
+@settings(max_examples=n_examples(15), deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(env=ROBUST_ENVS, situation=st.sampled_from([1, 2]), seed=st.integers(0, 2**63 - 1),
+       data=st.data())
+def test_s3_robust_with_robots_that_stay_equals_the_reference(
+        env: Environment, situation: int, seed: int, data: st.DataObject) -> None:
+    _check(env, "s3-robust", situation, seed,
+           faults=data.draw(stay_failures(env.robots), label="faults"))
+
+
+@pytest.mark.spec("s3-robust")
+def test_a_kernel_with_another_L_is_caught(tmp_path: Path,
+                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    """The kernel blocking silent vertices one loop later than the reference must be caught."""
+    import dataclasses
+
+    from trisearch.algorithm.variants import get_variant
+
+    def later(algorithm):  # type: ignore[no-untyped-def]
+        v = get_variant(algorithm)
+        return dataclasses.replace(v, silent_loops=v.silent_loops + 1) if v.robust else v
+
+    monkeypatch.setattr(kernel_engine, "get_variant", later)
+
+    @settings(max_examples=100, database=None, derandomize=True, deadline=None,
+              phases=[Phase.generate], report_multiple_bugs=False,
+              suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+    @given(env=environments(max_cells=4, robots=(2, 4)), seed=st.integers(0, 2**32))
+    def run(env: Environment, seed: int) -> None:
+        _check(env, "s3-robust", 2, seed, root=tmp_path, faults=Faults((RobotFailure(0, 0),)))
+
+    with pytest.raises(AssertionError, match="differential fails"):
+        run()

@@ -116,3 +116,20 @@ def test_markov_cli_fail_and_refused_rates(capsys: pytest.CaptureFixture) -> Non
     smap, params = example("hexagon")
     with pytest.raises(InputError, match="explicit failures only"):
         build_chain(smap, params, robots=2, faults=Faults(message_loss=0.1))
+
+
+@pytest.mark.parametrize("algorithm, complete", [("s3-robust", True), ("s3", False)])
+def test_done_when_both_engines(algorithm: str, complete: bool,
+                                capsys: pytest.CaptureFixture) -> None:
+    """Issue 26's done-when, as the command says it: ``trisearch run --builtin paper-fig1
+    --algorithm s3-robust --fail 0@0:stay --situation 2`` terminates with every vertex visited
+    in both engines (the same JSON); with s3 it does not."""
+    out = []
+    for engine in ("reference", "kernel"):
+        assert main(["run", "--builtin", "paper-fig1", "--algorithm", algorithm, "--fail",
+                     "0@0:stay", "--situation", "2", "--engine", engine, "--json"]) == 0
+        out.append(capsys.readouterr().out)
+    assert out[0] == out[1]
+    s = json.loads(out[0])
+    assert s["terminated"] is complete
+    assert (s["visited_vertices"] == s["accessible_vertices"]) is complete

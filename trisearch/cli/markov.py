@@ -59,7 +59,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    + ", ".join(sorted(EXAMPLES)))
     p.add_argument("--algorithm", default="s3", choices=sorted(VARIANTS),
                    help="s3 (default: the paper's eq. (1)), s1, s2, s3-replan, s3-first-tie, "
-                   "s3-v1, s3-unordered")
+                   "s3-v1, s3-robust, s3-unordered")
     p.add_argument("--robots", type=int, default=1, metavar="N",
                    help="number of robots (1: the chain grows exponentially with the team)")
     p.add_argument("--situation", type=int, default=1, choices=(1, 2),

@@ -47,7 +47,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_start_target_arguments(p)
     p.add_argument("--algorithm", default="s3", choices=sorted(VARIANTS),
                    help="s3 (default: the paper's eq. (1)), s1, s2, our variants s3-replan, "
-                   "s3-first-tie, s3-v1, or s3-unordered (broken on purpose, for tests)")
+                   "s3-first-tie, s3-v1, s3-robust (robots that stop are worked around), or "
+                   "s3-unordered (broken on purpose, for tests)")
     p.add_argument("--robots", type=int, default=3, metavar="N",
                    help="number of robots (3, the team of the paper's Figure 6)")
     p.add_argument("--situation", type=int, default=1, choices=(1, 2),
