@@ -25,6 +25,8 @@ Data layout (m robots, n = |V_a| vertex ids, see kernel/world.py):
   and lost messages take the reference's draws (FAIL_STREAM, LOSS_STREAM + receiver).  With
   explicit failures only, the fixed-point stop (loop.Engine._check_fixed_point) compares each
   loop's state signature (``_signature``) with the one before.
+* s3-robust (algorithm/robust.py): blocked vertices, their log and the silence counts, in
+  kernel/_robust.py; ``rs[r, _WAIT]`` the waits in a row.
 """
 
 from __future__ import annotations
