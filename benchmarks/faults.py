@@ -8,15 +8,17 @@ holds on it), with
 3 robots, for S3 and the variants s3-replan and s3-robust (ours, algorithm/robust.py),
 situations I and II, seeds 0..runs-1: no faults;
 robot 0 vanishes at loop 20; robot 0 stays at loop 20; robot 0 stays at loop 0 (before anybody
-heard where it stood); 10 % and 30 % of messages lost.  Prints, per cell, the share of runs
-that terminated (a stop rule held) with its 95 % Wilson interval, how they ended otherwise,
-the share with a collision (Wilson), and the mean loops of the terminated runs with a 95 %
-percentile-bootstrap interval (report/correctness.py).  Then the cost of robustness without
-faults: s3-robust minus s3, loops per seed (paired), mean with a bootstrap interval, and how
-many runs were identical.  Runs on the compiled kernel by default (the same runs
-as the reference, faults included: properties/test_differential.py), ``--engine reference``
-on the explicit engine; the loop cap is the same for every run and printed, with the wall and
-CPU time (this process and its workers).
+heard where it stood); 10 % and 30 % of messages lost. Prints, per cell, the share of runs that
+terminated (a stop rule held) with its 95 % Wilson interval, how they ended otherwise, the
+share with a collision (Wilson), and the mean loops of the terminated runs with a 95 %
+percentile-bootstrap interval (report/correctness.py); of the runs that did not terminate, how
+many the stopped robots had cut (V_a minus their vertices disconnected, or a target seen only
+from there: *not promised* for any algorithm, trisearch/verify/stop_cut.py). Then the cost of
+robustness without faults: s3-robust minus s3, loops per seed (paired), mean with a bootstrap
+interval, and how many runs were identical. Runs on the compiled kernel by default (the same
+runs as the reference, faults included: properties/test_differential.py), ``--engine
+reference`` on the explicit engine; the loop cap is the same for every run and printed, with
+the wall and CPU time (this process and its workers).
 """
 
 from __future__ import annotations
@@ -55,6 +57,7 @@ def _cell(job: tuple[str, str, str, int, int, int, str]) -> dict:
     from trisearch.kernel import KernelWorld, simulate_kernel
     from trisearch.maps import load_builtin, load_map
     from trisearch.params import Params
+    from trisearch.verify.stop_cut import stop_cut
 
     map_name, scenario, algorithm, situation, runs, cap, engine = job
     src = MAPS[map_name]
@@ -62,7 +65,7 @@ def _cell(job: tuple[str, str, str, int, int, int, str]) -> dict:
     world = World.build(smap, Params(), robots=3)
     kworld = KernelWorld.from_world(world) if engine == "kernel" else None
     ends: Counter = Counter()
-    collided, loops, every = 0, [], []
+    collided, loops, every, cut = 0, [], [], 0
     for seed in range(runs):
         if kworld is not None:
             r = simulate_kernel(None, kworld=kworld, robots=3, situation=situation, seed=seed,
@@ -75,10 +78,12 @@ def _cell(job: tuple[str, str, str, int, int, int, str]) -> dict:
         every.append(r.loops)
         if r.terminated:
             loops.append(r.loops)
+        elif stop_cut(world, r) is not None:
+            cut += 1  # not promised: the stopped robots cut V_a (verify/stop_cut.py)
     return {"map": map_name, "scenario": scenario, "algorithm": algorithm,
             "situation": situation, "runs": runs,
             "terminated": len(loops) / runs, "ci_terminated": wilson(len(loops), runs),
-            "ends": dict(ends),
+            "ends": dict(ends), "unfinished_cut": cut,
             "with_collision": collided / runs, "ci_collision": wilson(collided, runs),
             "mean_loops_terminated": sum(loops) / len(loops) if loops else None,
             "ci_loops_terminated": bootstrap_mean_ci([float(x) for x in loops]),
@@ -96,6 +101,8 @@ def _print_rows(rows: list[dict]) -> None:
         other = {k: v for k, v in r["ends"].items() if not k.startswith(("all targets",
                                                                          "explored map"))}
         short = ", ".join(f"{v} {k.split(' (')[0]}" for k, v in other.items())
+        if other:
+            short += f"; {r['unfinished_cut']} of them cut (not promised)"
         ml = f"{r['mean_loops_terminated']:.0f}" if r["mean_loops_terminated"] else "-"
         cl = r["ci_loops_terminated"]
         ml += f" [{cl[0]:.0f},{cl[1]:.0f}]" if cl else ""

@@ -68,13 +68,15 @@ class StopCut:
 
 
 def stop_cut(world: World, result: RunResult) -> StopCut | None:
-    """The cut the robots that stay make at the end of ``result``, or None when V_a - S is
-    connected and (situation I) every target is detectable from it: then completeness is
-    promised (for s3-robust).  A run with no working robot has no cut (nothing is claimed)."""
+    """The cut the robots that stay make at the end of ``result`` (a reference RunResult or
+    a KernelResult), or None when V_a - S is connected and (situation I) every target is
+    detectable from it: then completeness is promised (for s3-robust).  A run with no working
+    robot has no cut (nothing is claimed)."""
     report = result.fault_report or {}
     down = {int(i): mode for i, _k, mode in report.get("failed", ())}
-    stopped = {result.paths[i][-1] for i, mode in down.items() if mode == "stay"}
-    working = {result.paths[i][-1] for i in range(result.robots) if i not in down}
+    paths = result.paths() if callable(result.paths) else result.paths  # kernel: a method
+    stopped = {paths[i][-1] for i, mode in down.items() if mode == "stay"}
+    working = {paths[i][-1] for i in range(result.robots) if i not in down}
     if not stopped or not working:
         return None
     graph = nx.Graph()
