@@ -242,11 +242,14 @@ def test_compare_with_faults_runs_on_the_reference_and_keeps_its_own_rows(
     assert "params_hash" in capsys.readouterr().err
 
 
-def test_the_exact_chain_refuses_an_engine_with_faults(fig1: World) -> None:
+def test_the_exact_chain_refuses_drawn_faults(fig1: World) -> None:
+    """Failure rates and lost messages are drawn per loop: no chain state holds them (explicit
+    failures are taken: tests/test_robust.py)."""
     from trisearch.markov import chain_from_engine
 
-    with pytest.raises(InputError, match="no fault model"):
-        chain_from_engine(Engine(fig1, robots=2, faults=Faults(message_loss=0.1)))
+    for faults in (Faults(message_loss=0.1), Faults(fail_rate=0.01)):
+        with pytest.raises(InputError, match="explicit failures only"):
+            chain_from_engine(Engine(fig1, robots=2, faults=faults))
 # -- gaps found by mutation testing (benchmarks/README.md, "Mutation score") -----------------
 
 def test_lost_messages_take_robots_out_of_the_repulsion(fig1: World) -> None:

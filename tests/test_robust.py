@@ -133,3 +133,33 @@ def test_done_when_both_engines(algorithm: str, complete: bool,
     s = json.loads(out[0])
     assert s["terminated"] is complete
     assert (s["visited_vertices"] == s["accessible_vertices"]) is complete
+
+
+def test_a_stop_cut_is_named_and_not_promised_in_verify_s_judge() -> None:
+    """path-5-two: robot 0 stops at loop 0 on the second vertex, cutting off the first: no
+    algorithm can visit it.  The verdict is *not promised* with the cut named (stop_cut and
+    verify's judge alike), never *fails*."""
+    from trisearch.verdict import Verdict
+    from trisearch.verify.checks import check_completeness
+    from trisearch.verify.judge import Promises, judge_run
+    from trisearch.verify.stop_cut import judge_completeness, stop_cut
+
+    smap, params = example("path-5-two")
+    world = World.build(smap, params, robots=2)
+    r = simulate(None, world=world, robots=2, situation=2, algorithm="s3-robust",
+                 faults=STAY_0, max_loops=200)
+    assert not r.terminated
+    cut = stop_cut(world, r)
+    assert cut is not None and cut.stopped == ((1, 0),) and cut.behind == {(0, 0)}
+    outcome = judge_completeness(smap, world, r)
+    assert outcome.verdict is Verdict.NOT_PROMISED and "(1, 0)" in outcome.reason()
+    verdicts = judge_run(smap, r, {"completeness": check_completeness(smap, r)},
+                         Promises(smap, params))
+    assert verdicts["completeness"].verdict is Verdict.NOT_PROMISED
+    # in a room nothing is cut: promised, and s3-robust completes (holds)
+    room, rparams = example("room")
+    rworld = World.build(room, rparams, robots=3)
+    r2 = simulate(None, world=rworld, robots=3, situation=2, algorithm="s3-robust",
+                  faults=STAY_0, max_loops=200)
+    assert stop_cut(rworld, r2) is None
+    assert judge_completeness(room, rworld, r2).verdict is Verdict.HOLDS

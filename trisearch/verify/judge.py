@@ -15,6 +15,11 @@ is a *failure* of the algorithm depends on two more things:
   the certificate only bears on the *detection* part of completeness (situation II's "every
   point of A_d within r_st of a visited vertex" and targets that no vertex can sense).
 
+* **the stop cut**: robots that failed and stay where they stopped (faults.py) can cut V_a so
+  that part of it (or a target) is out of every working robot's reach; no algorithm can then
+  finish: completeness and absorption are *not promised*, the cut named
+  (:mod:`trisearch.verify.stop_cut`).
+
 The checks are computed lazily, once per map (2.2 once per start set), and only when a run
 breaks a property: a verification on which everything holds costs no check.
 """
@@ -94,6 +99,18 @@ class Promises:
             self._starts[key] = check_2_2(case_map, self.params, acc=acc)
         return self._starts[key]
 
+    def stop_cut(self, case_map: SearchMap, result: Any) -> tuple[Broken, ...]:
+        """The stop cut of a run with robots that stay, as a broken condition (or none)."""
+        report = getattr(result, "fault_report", None) or {}
+        if not any(mode == "stay" for _i, _k, mode in report.get("failed", ())):
+            return ()
+        from trisearch.algorithm.world import World
+        from trisearch.verify.stop_cut import stop_cut
+
+        world = World.build(case_map, self.params, robots=result.robots)
+        cut = stop_cut(world, result)
+        return () if cut is None else (cut.broken(),)
+
     def broken(self, ids: tuple[str, ...], case_map: SearchMap) -> tuple[Broken, ...]:
         """The checks among ``ids`` that fail on ``case_map`` (this map with a case's starts
         and targets), in the order of ``ids``."""
@@ -125,5 +142,7 @@ def judge_run(case_map: SearchMap, result: Any, failures: dict[str, list[str]],
             continue
         c = cut if name in NEED_THE_END else None
         broken = () if c is not None else promises.broken(_needs(name, msgs), case_map)
+        if c is None and name in NEED_THE_END:
+            broken = (*broken, *promises.stop_cut(case_map, result))
         out[name] = judge(msgs, cut=c, broken=broken)
     return out
