@@ -108,6 +108,7 @@ def test_markov_cli_fail_and_refused_rates(capsys: pytest.CaptureFixture) -> Non
                  "--situation", "2", "--fail", "0@0:stay", "--no-storm", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["ours"]["absorption_probability"] == 1.0 and out["symmetry"] is False
+    assert out["faults"]["failures"] == [[0, 0, "stay"]]
     assert main(["markov", "--example", "hexagon", "--robots", "2", "--situation", "2",
                  "--fail", "0@0:stay", "--no-storm"]) == 1  # s3: a trap
     capsys.readouterr()

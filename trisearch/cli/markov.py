@@ -227,6 +227,7 @@ def run_markov(args: argparse.Namespace) -> int:
         out = {
             "map": chain.map_name, "algorithm": chain.algorithm, "situation": chain.situation,
             "robots": chain.robots, "symmetry": chain.symmetry, "V_a": len(world.V_a),
+            "faults": engine.faults.to_dict() if engine.faults.active else None,
             "ours": analysis.to_dict(), "storm": storm.to_dict() if storm else None,
             "relative_difference": {k: (v if math.isfinite(v) else "inf")
                                     for k, v in diffs.items()},
@@ -241,7 +242,8 @@ def run_markov(args: argparse.Namespace) -> int:
         return 0 if ok else 1
     sit = "I" if chain.situation == 1 else "II"
     lines = [f"map {chain.map_name}: {chain.algorithm.upper()}, {chain.robots} robot(s), "
-             f"situation {sit}, {len(world.V_a)} accessible vertices",
+             f"situation {sit}, {len(world.V_a)} accessible vertices"
+             + (f"; faults: {engine.faults.describe()}" if engine.faults.active else ""),
              f"states: {chain.n_states}   transitions: {chain.n_transitions}   absorbing "
              f"states: {chain.n_absorbing} ("
              + ", ".join(f"{k} {v}" for k, v in sorted(analysis.stop_reasons.items())) + ")",
