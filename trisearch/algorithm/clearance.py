@@ -5,8 +5,9 @@ translates along its edge with a trapezoidal (or triangular) profile for t_trans
 On one loop's time axis its centre is therefore piecewise polynomial of degree <= 2 along a
 straight segment (:func:`translation_pieces`).  For two robots, on every interval between their
 breakpoints the squared distance is a quartic whose minimum is at an end of the interval or at a
-real root of its cubic derivative: :func:`pair_min_distance` evaluates exactly those candidates,
-so the result is the true minimum (up to floating point), not a sample.
+real root of its cubic derivative: :func:`pair_min_distance` evaluates exactly those candidates
+(:func:`trisearch.segments.closest_approach`, the roots by bisection to the last bit), so the
+result is the true minimum (up to floating point), not a sample.
 
 :func:`clearance` scans a run.  Only pairs whose swept segments come closer than the clearance
 already found, or than 2 r_rob, can matter: the exact distance between two segments is a lower
@@ -16,7 +17,9 @@ intersect: closest approach < 2 r_rob (touching, = 2 r_rob up to 1e-9, is not an
 motion-clearance assumption (spec "M.1", not the paper's) sqrt(3)/2 a >= 2 r_rob is what rules
 overlaps out on the T grid.
 
-Both engines (the reference and the compiled kernel) call :func:`clearance` on the same arrays.
+Both engines (the reference and the compiled kernel) call :func:`clearance` on the same arrays;
+the scan is :func:`trisearch.segments.scan_pairs`, interpreted here and compiled by the kernel
+(the same code, the same floats).
 
 >>> import numpy as np
 >>> from trisearch.params import Params
@@ -31,12 +34,14 @@ Both engines (the reference and the compiled kernel) call :func:`clearance` on t
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from trisearch.algorithm.motion import plan_move
 from trisearch.params import Params
+from trisearch.segments import closest_approach, pieces, scan_pairs
 
 __all__ = ["Clearance", "candidate_pairs", "clearance", "move_times", "pair_min_distance",
            "translation_pieces"]
@@ -87,74 +92,24 @@ def translation_pieces(t0: float, length: float, v_max: float, acc: float
                        ) -> list[tuple[float, float, float, float, float]]:
     """Arc length s(tau) of one translation starting at loop time ``t0``, as pieces
     ``(tau_a, tau_b, s0, s1, s2)`` with ``s = s0 + s1 u + s2 u^2``, ``u = tau - tau_a``
-    (before the first piece s = 0, after the last s = length)."""
-    if length <= 0.0:
-        return []
-    if length >= v_max * v_max / acc:  # trapezoidal
-        t1 = v_max / acc
-        total = length / v_max + t1
-        d1 = 0.5 * acc * t1 * t1
-        return [(t0, t0 + t1, 0.0, 0.0, 0.5 * acc),
-                (t0 + t1, t0 + total - t1, d1, v_max, 0.0),
-                (t0 + total - t1, t0 + total, length - d1, v_max, -0.5 * acc)]
-    half = math.sqrt(length / acc)
-    return [(t0, t0 + half, 0.0, 0.0, 0.5 * acc),
-            (t0 + half, t0 + 2.0 * half, 0.5 * acc * half * half, acc * half, -0.5 * acc)]
-
-
-def _coefficients(pieces: list, length: float, tau: float) -> tuple[float, float, float]:
-    """(s0, s1, s2) of s in powers of (t - tau) on the piece that contains [tau, next break)."""
-    if not pieces or tau < pieces[0][0]:
-        return 0.0, 0.0, 0.0
-    for a, b, s0, s1, s2 in pieces:
-        if a <= tau < b:
-            u = tau - a
-            return s0 + s1 * u + s2 * u * u, s1 + 2.0 * s2 * u, s2
-    return length, 0.0, 0.0
+    (before the first piece s = 0, after the last s = length): :func:`trisearch.segments.pieces`."""
+    n, ps = pieces(t0, length, v_max, acc)
+    return list(ps[:n])
 
 
 def pair_min_distance(start_i: np.ndarray, end_i: np.ndarray, t0_i: float,
                       start_j: np.ndarray, end_j: np.ndarray, t0_j: float,
                       params: Params, duration: float) -> tuple[float, float]:
-    """Exact closest approach (distance, loop time) of two robots in one loop (module doc).
+    """Exact closest approach (distance, loop time) of two robots in one loop (module doc):
+    :func:`trisearch.segments.closest_approach`.
 
     ``t0`` is when each robot's translation begins (t_c + t_rot); ``duration`` the loop's.
     """
-    robots = []
-    for s, e, t0 in ((start_i, end_i, t0_i), (start_j, end_j, t0_j)):
-        d = np.asarray(e, float) - np.asarray(s, float)
-        length = float(math.hypot(d[0], d[1]))
-        unit = d / length if length > 0 else np.zeros(2)
-        robots.append((np.asarray(s, float), unit, length,
-                       translation_pieces(t0, length, params.v_max, params.acc_max)))
-    cuts = {0.0, duration}
-    for _s, _u, _l, pieces in robots:
-        for a, b, *_ in pieces:
-            cuts.update((a, b))
-    times = sorted(t for t in cuts if 0.0 <= t <= duration)
-    best, when = math.inf, 0.0
-    for lo, hi in zip(times[:-1], times[1:], strict=True):
-        coef = []
-        for s, unit, length, pieces in robots:
-            c0, c1, c2 = _coefficients(pieces, length, lo)
-            coef.append((s + c0 * unit, c1 * unit, c2 * unit))
-        dp = coef[0][0] - coef[1][0]
-        dq = coef[0][1] - coef[1][1]
-        dr = coef[0][2] - coef[1][2]
-        cands = [0.0, hi - lo]
-        cubic = [2.0 * dr @ dr, 3.0 * dq @ dr, dq @ dq + 2.0 * dp @ dr, dp @ dq]
-        if any(abs(c) > 1e-15 for c in cubic[:3]):
-            for root in np.roots(np.trim_zeros(np.array(cubic), "f")):
-                if abs(root.imag) < 1e-9 and 0.0 < root.real < hi - lo:
-                    cands.append(float(root.real))
-        for w in sorted(cands):
-            diff = dp + dq * w + dr * w * w
-            d = float(math.hypot(diff[0], diff[1]))
-            if d < best - _TOUCH:  # near-equal distances: the earliest instant is kept
-                best, when = d, lo + w
-            elif d < best:
-                best = d
-    return best, when
+    return closest_approach(float(start_i[0]), float(start_i[1]), float(end_i[0]),
+                            float(end_i[1]), float(t0_i), float(start_j[0]),
+                            float(start_j[1]), float(end_j[0]), float(end_j[1]), float(t0_j),
+                            float(params.v_max), float(params.acc_max), float(duration),
+                            _TOUCH)
 
 
 def _segment_distances(s: np.ndarray, e: np.ndarray, ii: np.ndarray, jj: np.ndarray
@@ -168,8 +123,8 @@ def _segment_distances(s: np.ndarray, e: np.ndarray, ii: np.ndarray, jj: np.ndar
         t = np.where(L2 > 0, np.einsum("...k,...k->...", p - q0, d) / np.where(L2 > 0, L2, 1),
                      0.0)
         t = np.clip(t, 0.0, 1.0)
-        r = p - q0 - t[..., None] * d
-        return np.hypot(r[..., 0], r[..., 1])
+        r = p - q0 - t[..., None] * d  # as segments.point_segment_distance, to the last bit
+        return np.sqrt(r[..., 0] * r[..., 0] + r[..., 1] * r[..., 1])
 
     def cross(o: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         return (a[..., 0] - o[..., 0]) * (b[..., 1] - o[..., 1]) - \
@@ -210,7 +165,8 @@ def candidate_pairs(starts: np.ndarray, ends: np.ndarray, threshold: float
 def clearance(starts: np.ndarray, ends: np.ndarray, params: Params, *,
               t_rot: np.ndarray | None = None, t_trans: np.ndarray | None = None,
               candidates: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
-              present: np.ndarray | None = None) -> Clearance:
+              present: np.ndarray | None = None,
+              scan: Callable[..., tuple] | None = None) -> Clearance:
     """Closest approach and overlapping pair-loops over a run (module docstring).
 
     ``starts``/``ends``: (loops, robots, 2) centre positions at the start and end of every
@@ -218,6 +174,7 @@ def clearance(starts: np.ndarray, ends: np.ndarray, params: Params, *,
     omitted).  ``candidates`` = (loops, pair indices, bounds) of :func:`candidate_pairs`, or
     the kernel's compiled twin of it.  ``present`` (loops, robots) bool leaves a robot out of
     the loops where it is False (it has vanished: :mod:`trisearch.algorithm.faults`).
+    ``scan``: :func:`trisearch.segments.scan_pairs` (default) or the kernel's compiled form.
     """
     starts = np.asarray(starts, float)
     ends = np.asarray(ends, float)
@@ -236,24 +193,13 @@ def clearance(starts: np.ndarray, ends: np.ndarray, params: Params, *,
         keep = present[ks, ii[ps]] & present[ks, jj[ps]]
         ks, ps, bs = ks[keep], ps[keep], bs[keep]
     order = np.lexsort((ps, ks, bs))
-    best = math.inf
-    seen: list[tuple[float, int, int, int, float]] = []
-    overlaps = 0
-    for n in order:
-        k, p, bound = int(ks[n]), int(ps[n]), float(bs[n])
-        if bound >= best - _TOUCH and bound >= threshold - _TOUCH:
-            break
-        i, j = int(ii[p]), int(jj[p])
-        d, tau = pair_min_distance(starts[k, i], ends[k, i], params.t_c + t_rot[k, i],
-                                   starts[k, j], ends[k, j], params.t_c + t_rot[k, j],
-                                   params, float(durations[k]))
-        if d < threshold - _TOUCH:
-            overlaps += 1
-        best = min(best, d)
-        seen.append((d, k, i, j, tau))
-    if not seen:
+    t0 = params.t_c + np.asarray(t_rot, float)
+    best, k, i, j, tau, overlaps = (scan or scan_pairs)(
+        order, ks, ps, bs, ii, jj, np.ascontiguousarray(starts[..., 0]),
+        np.ascontiguousarray(starts[..., 1]), np.ascontiguousarray(ends[..., 0]),
+        np.ascontiguousarray(ends[..., 1]), t0, durations, float(params.v_max),
+        float(params.acc_max), threshold, _TOUCH)
+    if k < 0:
         return Clearance(math.inf, -1, 0.0, (-1, -1), overlaps, threshold)
-    # near-equal minima: the first (loop, robot pair) is reported, whatever the scan order
-    _d, k, i, j, tau = min((e for e in seen if e[0] <= best + _TOUCH),
-                           key=lambda e: (e[1], e[2], e[3]))
-    return Clearance(best, k, tau, (i, j), overlaps, threshold)
+    return Clearance(float(best), int(k), float(tau), (int(i), int(j)), int(overlaps),
+                     threshold)

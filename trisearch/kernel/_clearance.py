@@ -4,48 +4,26 @@ For every loop and pair of robots the exact distance between their two swept seg
 their distance at every instant; only pairs whose bound is below the larger of 2 r_rob and an
 attained distance (every pair at every loop start) can matter.  This is the numpy prefilter of
 clearance.py as a numba loop that first rejects a pair by its start distance minus both move
-lengths, so that runs of 100 robots and 10^5 loops stay cheap.  The exact closest approach of
-the candidates is computed by clearance.py itself, for both engines.
+lengths, so that runs of 100 robots and 10^5 loops stay cheap.  The segment distance and the
+exact closest approach of the candidates are :mod:`trisearch.segments`' (one home, the same code
+as the reference's, compiled here: ``nb_scan_pairs``).
 """
 
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
+from numba.extending import register_jitable
 
-__all__ = ["candidate_pairs"]
+from trisearch import segments
 
+__all__ = ["candidate_pairs", "nb_scan_pairs"]
 
-@njit(cache=True)
-def _point_seg(px, py, ax, ay, bx, by):
-    dx = bx - ax
-    dy = by - ay
-    L2 = dx * dx + dy * dy
-    t = 0.0
-    if L2 > 0:
-        t = ((px - ax) * dx + (py - ay) * dy) / L2
-        t = min(1.0, max(0.0, t))
-    return np.hypot(px - ax - t * dx, py - ay - t * dy)
+for _f in segments.JITABLE:  # the same code, compiled where a kernel function calls it
+    register_jitable(_f)
 
-
-@njit(cache=True)
-def _cross(ox, oy, ax, ay, bx, by):
-    return (ax - ox) * (by - oy) - (ay - oy) * (bx - ox)
-
-
-@njit(cache=True)
-def _seg(a0x, a0y, a1x, a1y, b0x, b0y, b1x, b1y):
-    d1 = _cross(b0x, b0y, b1x, b1y, a0x, a0y)
-    d2 = _cross(b0x, b0y, b1x, b1y, a1x, a1y)
-    d3 = _cross(a0x, a0y, a1x, a1y, b0x, b0y)
-    d4 = _cross(a0x, a0y, a1x, a1y, b1x, b1y)
-    if ((d1 > 0) != (d2 > 0)) and ((d3 > 0) != (d4 > 0)) and d1 != 0 and d2 != 0 \
-            and d3 != 0 and d4 != 0:
-        return 0.0
-    return min(min(_point_seg(a0x, a0y, b0x, b0y, b1x, b1y),
-                   _point_seg(a1x, a1y, b0x, b0y, b1x, b1y)),
-               min(_point_seg(b0x, b0y, a0x, a0y, a1x, a1y),
-                   _point_seg(b1x, b1y, a0x, a0y, a1x, a1y)))
+#: segments.scan_pairs compiled: the clearance scan of both engines (algorithm/clearance.py)
+nb_scan_pairs = njit(cache=True)(segments.scan_pairs)
 
 
 @njit(cache=True)
@@ -156,8 +134,9 @@ def candidate_pairs(xs, ys, P, threshold, touch):
             reach = limit + length[i] + length[j] + 1e-9
             if dx * dx + dy * dy >= reach * reach:
                 continue  # too far apart to come within the limit this loop
-            b = _seg(xs[P[k, i]], ys[P[k, i]], xs[P[k + 1, i]], ys[P[k + 1, i]],
-                     xs[P[k, j]], ys[P[k, j]], xs[P[k + 1, j]], ys[P[k + 1, j]])
+            b = segments.segment_distance(xs[P[k, i]], ys[P[k, i]], xs[P[k + 1, i]],
+                                          ys[P[k + 1, i]], xs[P[k, j]], ys[P[k, j]],
+                                          xs[P[k + 1, j]], ys[P[k + 1, j]])
             if b < limit:
                 if n == cap:
                     cap *= 2

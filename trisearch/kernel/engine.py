@@ -158,7 +158,7 @@ class KernelResult:
 
     def _clearance(self) -> Clearance:
         from trisearch.algorithm.clearance import _TOUCH
-        from trisearch.kernel._clearance import candidate_pairs
+        from trisearch.kernel._clearance import candidate_pairs, nb_scan_pairs
 
         xy, pos, params = self.kworld.xy, self.positions, self.params
         empty = np.zeros((0, self.robots, 2))
@@ -174,7 +174,7 @@ class KernelResult:
         present = None if gone is None else loops[:, None] < gone[None, :]
         c = clearance(xy[pos[loops]], xy[pos[loops + 1]], params, t_rot=t_rot[loops],
                       t_trans=t_trans[loops], candidates=(local.astype(np.int64), ps, bs),
-                      present=present)
+                      present=present, scan=nb_scan_pairs)
         return replace(c, loop=int(loops[c.loop])) if c.loop >= 0 else c
 
     def _gone(self) -> np.ndarray | None:

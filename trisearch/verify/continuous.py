@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 from trisearch.algorithm.loop import RunResult
 from trisearch.maps.model import Point2
+from trisearch.segments import segment_distance as _segment_distance
 
 __all__ = ["Separation", "min_separation", "segment_distance"]
 
@@ -37,26 +38,10 @@ class Separation:
     dt: float
 
 
-def _point_segment(p: Point2, a: Point2, b: Point2) -> float:
-    ax, ay = a
-    dx, dy = b[0] - ax, b[1] - ay
-    L2 = dx * dx + dy * dy
-    t = 0.0 if L2 == 0 else max(0.0, min(1.0, ((p[0] - ax) * dx + (p[1] - ay) * dy) / L2))
-    return math.hypot(p[0] - ax - t * dx, p[1] - ay - t * dy)
-
-
-def _cross(o: Point2, a: Point2, b: Point2) -> float:
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-
-
 def segment_distance(a0: Point2, a1: Point2, b0: Point2, b1: Point2) -> float:
-    """Exact Euclidean distance between segments a0a1 and b0b1 (0 when they cross)."""
-    d1, d2 = _cross(b0, b1, a0), _cross(b0, b1, a1)
-    d3, d4 = _cross(a0, a1, b0), _cross(a0, a1, b1)
-    if ((d1 > 0) != (d2 > 0)) and ((d3 > 0) != (d4 > 0)) and d1 and d2 and d3 and d4:
-        return 0.0
-    return min(_point_segment(a0, b0, b1), _point_segment(a1, b0, b1),
-               _point_segment(b0, a0, a1), _point_segment(b1, a0, a1))
+    """Exact Euclidean distance between segments a0a1 and b0b1 (0 when they cross):
+    :func:`trisearch.segments.segment_distance`."""
+    return _segment_distance(a0[0], a0[1], a1[0], a1[1], b0[0], b0[1], b1[0], b1[1])
 
 
 def min_separation(result: RunResult, *, threshold: float | None = None,
