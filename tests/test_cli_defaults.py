@@ -29,9 +29,10 @@ EXCEPTIONS: dict[str, tuple[dict[str, object], str]] = {
     "situation": ({"run": 1, "markov": 1, "compare": "1", "report": 2, "verify": "1,2",
                    "deviations": "1,2"},
                   "report covers maps without targets; verify and deviations judge both rules"),
-    "engine": ({"run": "reference", "verify": None, "compare": None, "paper": "kernel",
+    "engine": ({"run": "auto", "verify": None, "compare": None, "paper": "kernel",
                 "deviations": "kernel"},
-               "run's trace records every choice only with the reference engine; sweeps need "
+               "run picks by the map's size (the reference on small maps, where it is faster "
+               "than the kernel's start); sweeps need "
                "the compiled one; verify follows $TRISEARCH_ENGINE; compare's None is kernel, "
                "faults included"),
     "algorithms": ({"compare": "all", "verify": "s1,s2,s3", "report": "s1,s2,s3"},

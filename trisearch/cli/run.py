@@ -20,6 +20,7 @@ from trisearch.cli.common import (
     params_from_args,
     starts_targets_from_args,
 )
+from trisearch.cli.engine_choice import ENGINE_HELP, choose_engine
 from trisearch.cli.fault_args import (
     add_fault_arguments,
     faults_from_args,
@@ -55,11 +56,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=0, metavar="N", help="random seed (0)")
     p.add_argument("--max-loops", type=int, default=None, metavar="N",
                    help="safety cap on loops (default 100 |V_a|, at least 1000)")
-    p.add_argument("--engine", choices=("reference", "kernel"), default="reference",
-                   help="reference (default: the explicit engine, whose trace records every "
-                   "choice, branch and support) or kernel (compiled, the same run, for big "
-                   "maps, faults included; its trace holds positions and replays against the "
-                   "reference)")
+    p.add_argument("--engine", choices=("auto", "reference", "kernel"), default="auto",
+                   help=ENGINE_HELP)
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     add_quiet_argument(p, help="accepted by every command; run draws no progress")
     p.add_argument("--trace", type=Path, metavar="FILE", help="write a JSON Lines trace")
@@ -187,7 +185,7 @@ def run(args: argparse.Namespace) -> int:
     faults = faults_from_args(args, args.robots)
     _warn_if_collisions_not_guaranteed(params)
     _warn_if_motion_clearance_fails(params)
-    if args.engine == "kernel":
+    if choose_engine(args.engine, search_map, params, args.robots) == "kernel":
         return _run_kernel(args, search_map, params, robot_plot, faults, zoom)
     world = World.build(search_map, params, robots=args.robots,
                         acc=_accessibility(search_map, params, args))
