@@ -96,22 +96,27 @@ def summary_table(reps: int, robots_list: list[int]) -> list[dict]:
             kw = KernelWorld.build(open_map(30.0), params, robots=robots)
             simulate_kernel(None, kworld=kw, robots=robots, situation=2, seed=0).summary()
             for alg in ("s1", "s3"):
-                rates, shares = [], []
+                rates, shares, walls = [], [], []
                 for rep in range(reps):
+                    w0 = time.perf_counter()
                     t0 = time.process_time()
                     ker = simulate_kernel(None, kworld=kw, algorithm=alg, robots=robots,
                                           situation=2, seed=rep)
                     t1 = time.process_time()
                     ker.summary()
                     t2 = time.process_time()
+                    w2 = time.perf_counter()
                     rates.append(ker.loops * robots / max(t2 - t0, 1e-9))
+                    walls.append(ker.loops * robots / max(w2 - w0, 1e-9))
                     shares.append((t2 - t1) / max(t2 - t0, 1e-9))
                 row = {"algorithm": alg, "robots": robots, "r_c": r_c, "V": kw.n,
                        "steps_per_s_with_summary": statistics.median(rates),
+                       "steps_per_wall_s_with_summary": statistics.median(walls),
                        "summary_share": statistics.median(shares)}
                 rows.append(row)
                 print(f"  {alg} {robots:>2} robots r_c={r_c:<6g}: with summary "
-                      f"{row['steps_per_s_with_summary'] / 1e6:>6.2f} M/s, summary "
+                      f"{row['steps_per_s_with_summary'] / 1e6:>6.2f} M/CPU-s "
+                      f"({row['steps_per_wall_s_with_summary'] / 1e6:.2f} M/wall-s), summary "
                       f"{100 * row['summary_share']:>4.0f} % of the CPU time", flush=True)
     return rows
 
@@ -178,6 +183,12 @@ def compile_times() -> dict:
     return out
 
 
+def load() -> str:
+    """The machine's load (1, 5, 15 min), printed with every part: other load slows the wall
+    time, and the CPU time less."""
+    return "load " + ", ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="fewer repetitions, smaller scale")
@@ -192,6 +203,14 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     reps = args.reps or (1 if args.quick else 3)
     out: dict = {}
+    print(f"{load()} at the start ({os.cpu_count()} CPUs)", flush=True)
+    try:
+        return _parts(args, reps, out)
+    finally:
+        print(f"{load()} at the end", flush=True)
+
+
+def _parts(args: argparse.Namespace, reps: int, out: dict) -> int:
     if args.jit_only:
         print("4. JIT compile time (child processes)", flush=True)
         out["jit"] = compile_times()

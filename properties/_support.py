@@ -36,14 +36,12 @@ def report_root() -> Path:
 
 def run_env(env: Environment, algorithm: str, situation: int, seed: int,
             max_loops: int | None = None, faults: Faults | None = None) -> RunResult:
-    """One run on the engine named by ``$TRISEARCH_ENGINE`` (default: the reference; runs with
-    faults always on the reference, the only engine that simulates them)."""
-    if faults is not None and faults.active:
-        return simulate(env.search_map, env.params, algorithm=algorithm, robots=env.robots,
-                        situation=situation, seed=seed, max_loops=max_loops, faults=faults)
+    """One run on the engine named by ``$TRISEARCH_ENGINE`` (default: the reference), faults
+    included: both engines simulate them alike (the kernel's faults are proven equal by
+    properties/test_differential.py)."""
     run = simulate if not os.environ.get("TRISEARCH_ENGINE") else simulator()
     return run(env.search_map, env.params, algorithm=algorithm, robots=env.robots,
-               situation=situation, seed=seed, max_loops=max_loops)
+               situation=situation, seed=seed, max_loops=max_loops, faults=faults)
 
 
 def check_property(prop: str, env: Environment, algorithm: str, situation: int, seed: int, *,

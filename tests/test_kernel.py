@@ -155,7 +155,7 @@ def test_compiled_clearance_candidates_equal_the_numpy_ones() -> None:
         # loop k moves from P[2k] to P[2k + 1]; keep only the even rows' candidates
         P = np.empty((2 * n_loops, m), np.int64)
         P[0::2], P[1::2] = ids[0], ids[1]
-        ks, ps, bs = compiled(xs, ys, P, 0.5, _TOUCH)
+        ks, ps, bs = compiled(xs, ys, P, 0.5, _TOUCH, np.full(m, 2 * n_loops + 1, np.int64))
         even = ks % 2 == 0
         b = (ks[even] // 2, ps[even], bs[even])
         key = lambda c: sorted(zip(c[0].tolist(), c[1].tolist(), strict=True))  # noqa: E731

@@ -53,3 +53,24 @@ def test_the_compile_notice_shows_only_with_a_cold_cache(tmp_path) -> None:  # t
     assert cold.stdout.startswith("compiling the search kernel, once")
     simulate_kernel(load_builtin("paper-fig1"), robots=2, seed=0)
     assert compile_notice() is None
+
+
+def test_a_vanished_robots_left_behind_position_bounds_no_clearance() -> None:
+    """Robots 0 and 1 stand 5 m apart; robot 2, vanished from the start, was left 1 m from
+    robot 0.  The prefilter's attained distance must come from present pairs only (it was 1 m,
+    which filtered out the pair 0-1 and left the clearance empty), in both engines."""
+    import numpy as np
+
+    from trisearch.algorithm.clearance import _TOUCH, clearance
+    from trisearch.kernel._clearance import candidate_pairs
+
+    params = Params()
+    still = np.array([[[0.0, 0.0], [5.0, 0.0], [1.0, 0.0]]] * 2)
+    present = np.array([[True, True, False]] * 2)
+    c = clearance(still, still, params, present=present)
+    assert c.min_distance == 5.0 and c.robots == (0, 1) and c.loop == 0
+    xs, ys = still[0, :, 0].copy(), still[0, :, 1].copy()
+    P = np.array([[0, 1, 2]] * 3, np.int64)
+    ks, ps, _bs = candidate_pairs(xs, ys, P, 2.0 * params.r_rob, _TOUCH,
+                                  np.array([9, 9, 0], np.int64))
+    assert 0 in ps.tolist()  # the pair (0, 1), triu index 0

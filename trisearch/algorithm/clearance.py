@@ -139,18 +139,27 @@ def _segment_distances(s: np.ndarray, e: np.ndarray, ii: np.ndarray, jj: np.ndar
     return np.where(crossing, 0.0, dist)
 
 
-def candidate_pairs(starts: np.ndarray, ends: np.ndarray, threshold: float
+def candidate_pairs(starts: np.ndarray, ends: np.ndarray, threshold: float,
+                    present: np.ndarray | None = None
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(loops, pair indices in ``np.triu_indices`` order, bounds) of the pairs whose swept
     segments come closer than max(2 r_rob, an attained distance): the only ones that can
-    hold the closest approach or an overlap (module docstring)."""
+    hold the closest approach or an overlap (module docstring).  The attained distance is
+    taken over the pairs ``present`` (loops, robots) at a loop's start only: a vanished
+    robot's left-behind position bounds nothing."""
     n_loops, m = starts.shape[:2]
     ii, jj = np.triu_indices(m, 1)
     step = max(1, 1_000_000 // max(1, len(ii)))
     chunks = range(0, n_loops, step)
-    # an attained distance (every pair at every loop start) bounds the minimum from above
-    upper = min(float(np.min(np.hypot(*(starts[k0:k0 + step, ii] - starts[k0:k0 + step, jj]).T)))
-                for k0 in chunks)
+
+    def attained(k0: int) -> float:
+        d = np.hypot(*(starts[k0:k0 + step, ii] - starts[k0:k0 + step, jj]).T).T
+        if present is not None:
+            d = np.where(present[k0:k0 + step, ii] & present[k0:k0 + step, jj], d, np.inf)
+        return float(np.min(d))
+
+    # an attained distance (every present pair at every loop start) bounds the minimum
+    upper = min(attained(k0) for k0 in chunks)
     limit = max(upper, threshold) + _TOUCH
     cand_k, cand_p, cand_b = [], [], []
     for k0 in chunks:
@@ -188,7 +197,7 @@ def clearance(starts: np.ndarray, ends: np.ndarray, params: Params, *,
     durations = params.t_c + np.max(t_rot + t_trans, axis=1)
     ii, jj = np.triu_indices(m, 1)
     ks, ps, bs = candidates if candidates is not None else candidate_pairs(starts, ends,
-                                                                           threshold)
+                                                                           threshold, present)
     if present is not None:
         keep = present[ks, ii[ps]] & present[ks, jj[ps]]
         ks, ps, bs = ks[keep], ps[keep], bs[keep]

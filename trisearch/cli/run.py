@@ -185,8 +185,9 @@ def run(args: argparse.Namespace) -> int:
     faults = faults_from_args(args, args.robots)
     _warn_if_collisions_not_guaranteed(params)
     _warn_if_motion_clearance_fails(params)
-    if choose_engine(args.engine, search_map, params, args.robots) == "kernel":
-        return _run_kernel(args, search_map, params, robot_plot, faults, zoom)
+    engine, said = choose_engine(args.engine, search_map, params, args.robots)
+    if engine == "kernel":
+        return _run_kernel(args, search_map, params, robot_plot, faults, zoom, said)
     world = World.build(search_map, params, robots=args.robots,
                         acc=_accessibility(search_map, params, args))
     if not world.starts_generated and args.robots > len(world.starts):
@@ -216,7 +217,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run_kernel(args: argparse.Namespace, search_map, params: Params,  # type: ignore
-                robot_plot, faults, zoom) -> int:
+                robot_plot, faults, zoom, said: str | None = None) -> int:
     """``--engine kernel``: the compiled engine on the array world (no networkx graph); its
     pictures are drawn from its positions (a kernel trace: no branch is marked)."""
     from trisearch.kernel import KernelWorld, compile_notice, simulate_kernel
@@ -224,6 +225,8 @@ def _run_kernel(args: argparse.Namespace, search_map, params: Params,  # type: i
 
     kworld = KernelWorld.build(search_map, params, robots=args.robots,
                                max_vertices=args.max_vertices)
+    if said:  # --engine auto picked the kernel
+        print(f"trisearch run: {said}", file=sys.stderr, flush=True)
     notice = compile_notice()
     if notice:
         print(notice, file=sys.stderr, flush=True)

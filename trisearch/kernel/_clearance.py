@@ -63,9 +63,11 @@ def _near_pairs(k, m, cx, cy, order, out_i, out_j):
 
 
 @njit(cache=True)
-def candidate_pairs(xs, ys, P, threshold, touch):
+def candidate_pairs(xs, ys, P, threshold, touch, gone):
     """(loops, pair indices in triu order, bounds) of the pairs worth an exact look, for
-    the moves from P[k] to P[k + 1] (vertex ids; coordinates xs, ys).
+    the moves from P[k] to P[k + 1] (vertex ids; coordinates xs, ys); robot i is present in
+    the loops k < gone[i] (a vanished robot's left-behind position bounds nothing, as in
+    clearance.candidate_pairs).
 
     Robots are binned per loop in cells of side 3 a_max + threshold + 1 (a_max: the longest
     move), so only pairs in the same or adjacent cells are examined; when a run has no such
@@ -89,6 +91,8 @@ def candidate_pairs(xs, ys, P, threshold, touch):
         _cells(xs, ys, P, k, m, cs, cx, cy, order)
         c = _near_pairs(k, m, cx, cy, order, pi, pj)
         for q in range(c):
+            if k >= gone[pi[q]] or k >= gone[pj[q]]:
+                continue
             dx = xs[P[k, pj[q]]] - xs[P[k, pi[q]]]
             dy = ys[P[k, pj[q]]] - ys[P[k, pi[q]]]
             d2 = dx * dx + dy * dy
@@ -100,6 +104,8 @@ def candidate_pairs(xs, ys, P, threshold, touch):
         for k in range(n_loops):
             for i in range(m):
                 for j in range(i + 1, m):
+                    if k >= gone[i] or k >= gone[j]:
+                        continue
                     dx = xs[P[k, j]] - xs[P[k, i]]
                     dy = ys[P[k, j]] - ys[P[k, i]]
                     d2 = dx * dx + dy * dy

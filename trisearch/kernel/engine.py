@@ -165,12 +165,14 @@ class KernelResult:
         if self.robots < 2 or pos.shape[0] < 2:
             return clearance(empty, empty, params)
         xs, ys = self.kworld.coordinates()
-        ks, ps, bs = candidate_pairs(xs, ys, pos, 2.0 * params.r_rob, _TOUCH)
+        gone = self._gone()  # a robot that vanishes at the start of loop k is absent from k on
+        never = np.full(self.robots, pos.shape[0] + 1, np.int64)
+        ks, ps, bs = candidate_pairs(xs, ys, pos, 2.0 * params.r_rob, _TOUCH,
+                                     never if gone is None else gone.astype(np.int64))
         loops, local = np.unique(ks, return_inverse=True)
         if len(loops) == 0:
             return clearance(empty, empty, params)
         t_rot, t_trans = self._motion()
-        gone = self._gone()  # a robot that vanishes at the start of loop k is absent from k on
         present = None if gone is None else loops[:, None] < gone[None, :]
         c = clearance(xy[pos[loops]], xy[pos[loops + 1]], params, t_rot=t_rot[loops],
                       t_trans=t_trans[loops], candidates=(local.astype(np.int64), ps, bs),
