@@ -59,6 +59,11 @@ def check_property(prop: str, env: Environment, algorithm: str, situation: int, 
         where = root or report_root()
         key = (str(where), prop)
         previous = _LAST.get(key)
+        if getattr(result, "records", None) is None:  # a kernel run: its trace is the
+            # reference's, the same run (properties/test_differential.py)
+            result = simulate(env.search_map, env.params, algorithm=algorithm,
+                              robots=env.robots, situation=situation, seed=seed,
+                              max_loops=max_loops, faults=faults)
         path = write_counterexample(where, prop, env.search_map, env.params, result, failures,
                                     algorithm=algorithm, seed=seed)
         if previous is not None and previous != path and previous.exists():

@@ -143,3 +143,13 @@ def test_segment_distance_compiled_interpreted_and_vectorised_agree() -> None:
     for q, (i, j) in enumerate(zip(ii, jj, strict=True)):
         args = (*s[0, i], *e[0, i], *s[0, j], *e[0, j])
         assert segment_distance(*args) == _nb_segment(*args) == vec[q]
+
+
+def test_the_kernels_candidate_order_is_np_lexsort() -> None:
+    from trisearch.kernel._clearance import _order
+
+    rng = np.random.default_rng(9)
+    for n in (0, 1, 2, 7, 64, 1000):
+        b = rng.choice([0.5, 0.8660254037844386, 1.0, 1.5], size=n) + 0.0
+        key = rng.permutation(3 * n + 1)[:n].astype(np.int64)
+        assert _order(b, key).tolist() == np.lexsort((key, b)).tolist()

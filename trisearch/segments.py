@@ -15,16 +15,19 @@
 
 Every function here is plain Python on floats and integers with only ``+ - * /``, ``sqrt``
 and comparisons (no ``hypot``: CPython's and the C library's differ in the last bit), and
-calls only functions of this module, so that the very same code runs interpreted (the
-reference engine) and compiled by numba (the kernel registers :data:`JITABLE`,
-``kernel/_clearance.py``): both compute the same floats in the same order, which keeps the
-kernel's summary equal to the reference's bit for bit.  No numba import here.
+calls only functions of this module (and ``np.empty``), so that the very same code runs
+interpreted (the reference engine) and compiled by numba (the kernel registers
+:data:`JITABLE`, ``kernel/_clearance.py``): both compute the same floats in the same order,
+which keeps the kernel's summary equal to the reference's bit for bit.  No lists, sorts or
+tuple comparisons: they would cost numba seconds to compile.  No numba import here.
 """
 
 
 from __future__ import annotations
 
 import math
+
+import numpy as np
 
 __all__ = ["JITABLE", "closest_approach", "pieces", "point_segment_distance", "scan_pairs",
            "segment_distance"]
@@ -121,40 +124,82 @@ def _bisect(a: float, b: float, c: float, d: float, lo: float, hi: float) -> flo
     return lo if abs(glo) <= abs(_cubic(a, b, c, d, hi)) else hi
 
 
-def _stationary(a: float, b: float, c: float, d: float, h: float) -> list[float]:
-    """The points of (0, h) where the cubic a w^3 + b w^2 + c w + d changes sign (or is 0 at
-    a turning point), in increasing order."""
-    qa, qb = 3.0 * a, 2.0 * b  # the derivative qa w^2 + qb w + c: its roots split (0, h)
-    cuts = [0.0]
+def _turning_points(a: float, b: float, c: float) -> tuple[float, float]:
+    """The real roots (r1 <= r2) of the cubic's derivative 3a w^2 + 2b w + c, both -1 when
+    there are none (-1 lies outside every interval (0, h))."""
+    qa, qb = 3.0 * a, 2.0 * b
     if qa == 0.0:
         if qb != 0.0:
-            cuts.append(-c / qb)
-    else:
-        disc = qb * qb - 4.0 * qa * c
-        if disc >= 0.0:
-            root = math.sqrt(disc)
-            q = -0.5 * (qb + root) if qb >= 0.0 else -0.5 * (qb - root)
-            if q != 0.0:
-                cuts.append(q / qa)
-                cuts.append(c / q)
-            else:
-                cuts.append(0.0)
-    cuts.append(h)
-    cuts.sort()
-    out = [0.0]
-    out.pop()
-    for q in range(len(cuts) - 1):
-        lo = max(cuts[q], 0.0)
-        hi = min(cuts[q + 1], h)
-        if not lo < hi:
-            continue
-        glo = _cubic(a, b, c, d, lo)
-        ghi = _cubic(a, b, c, d, hi)
-        if glo == 0.0 and lo > 0.0:
-            out.append(lo)
-        elif glo != 0.0 and ghi != 0.0 and (glo < 0.0) != (ghi < 0.0):
-            out.append(_bisect(a, b, c, d, lo, hi))
-    return out
+            r = -c / qb
+            return r, r
+        return -1.0, -1.0
+    disc = qb * qb - 4.0 * qa * c
+    if disc < 0.0:
+        return -1.0, -1.0
+    root = math.sqrt(disc)
+    q = -0.5 * (qb + root) if qb >= 0.0 else -0.5 * (qb - root)
+    if q == 0.0:
+        return 0.0, 0.0
+    r1, r2 = q / qa, c / q
+    return (r1, r2) if r1 <= r2 else (r2, r1)
+
+
+def _sign_change(a: float, b: float, c: float, d: float, lo: float, hi: float,
+                 h: float) -> float:
+    """The point of (lo, hi) clipped to [0, h] where the cubic changes sign (or is 0 at lo
+    > 0), else -1."""
+    lo = max(lo, 0.0)
+    hi = min(hi, h)
+    if not lo < hi:
+        return -1.0
+    glo = _cubic(a, b, c, d, lo)
+    ghi = _cubic(a, b, c, d, hi)
+    if glo == 0.0 and lo > 0.0:
+        return lo
+    if glo != 0.0 and ghi != 0.0 and (glo < 0.0) != (ghi < 0.0):
+        return _bisect(a, b, c, d, lo, hi)
+    return -1.0
+
+
+def _stationary(a: float, b: float, c: float, d: float, h: float
+                ) -> tuple[float, float, float]:
+    """The points of (0, h) where the cubic a w^3 + b w^2 + c w + d changes sign (or is 0 at
+    a turning point), in increasing order, on its monotone stretches (0, r1), (r1, r2),
+    (r2, h) split at its turning points; -1 for none."""
+    r1, r2 = _turning_points(a, b, c)
+    r1 = min(max(r1, 0.0), h)
+    r2 = min(max(r2, 0.0), h)
+    return (_sign_change(a, b, c, d, 0.0, r1, h), _sign_change(a, b, c, d, r1, r2, h),
+            _sign_change(a, b, c, d, r2, h, h))
+
+
+def _next_cut(lo: float, duration: float, n_i: int, p_i: tuple, n_j: int, p_j: tuple
+              ) -> float:
+    """The smallest breakpoint of either robot's pieces (or ``duration``) after ``lo``."""
+    hi = duration
+    for q in range(n_i):
+        for t in (p_i[q][0], p_i[q][1]):
+            if lo < t < hi:
+                hi = t
+    for q in range(n_j):
+        for t in (p_j[q][0], p_j[q][1]):
+            if lo < t < hi:
+                hi = t
+    return hi
+
+
+def _closer(w: float, lo: float, dpx: float, dpy: float, dqx: float, dqy: float, drx: float,
+            dry: float, best: float, when: float, touch: float) -> tuple[float, float]:
+    """(best, when) after the candidate instant lo + w: near-equal distances (within
+    ``touch``) keep the earlier instant."""
+    gx = dpx + dqx * w + drx * w * w
+    gy = dpy + dqy * w + dry * w * w
+    dist = math.sqrt(gx * gx + gy * gy)
+    if dist < best - touch:
+        return dist, lo + w
+    if dist < best:
+        return dist, when
+    return best, when
 
 
 def closest_approach(ax: float, ay: float, bx: float, by: float, t0_i: float, cx: float,
@@ -172,23 +217,10 @@ def closest_approach(ax: float, ay: float, bx: float, by: float, t0_i: float, cx
     vx, vy = (fx / len_j, fy / len_j) if len_j > 0 else (0.0, 0.0)
     n_i, p_i = pieces(t0_i, len_i, v_max, acc)
     n_j, p_j = pieces(t0_j, len_j, v_max, acc)
-    cuts = [0.0, duration]
-    for q in range(n_i):
-        cuts.append(p_i[q][0])
-        cuts.append(p_i[q][1])
-    for q in range(n_j):
-        cuts.append(p_j[q][0])
-        cuts.append(p_j[q][1])
-    cuts.sort()
     best, when = math.inf, 0.0
-    lo = -1.0
-    for t in cuts:
-        if t < 0.0 or t > duration or t == lo:
-            continue
-        if lo < 0.0:
-            lo = t
-            continue
-        hi = t
+    lo = 0.0
+    while lo < duration:  # the intervals between the sorted breakpoints in [0, duration]
+        hi = _next_cut(lo, duration, n_i, p_i, n_j, p_j)
         i0, i1, i2 = _coefficients(n_i, p_i, len_i, lo)
         j0, j1, j2 = _coefficients(n_j, p_j, len_j, lo)
         dpx = (ax + i0 * ux) - (cx + j0 * vx)
@@ -201,25 +233,26 @@ def closest_approach(ax: float, ay: float, bx: float, by: float, t0_i: float, cx
         a1 = (dqx * dqx + dqy * dqy) + 2.0 * (dpx * drx + dpy * dry)
         a0 = dpx * dqx + dpy * dqy
         h = hi - lo
-        cands = [0.0]
+        best, when = _closer(0.0, lo, dpx, dpy, dqx, dqy, drx, dry, best, when, touch)
         if abs(a3) > 1e-15 or abs(a2) > 1e-15 or abs(a1) > 1e-15:
             for w in _stationary(a3, a2, a1, a0, h):
-                cands.append(w)
-        cands.append(h)
-        for w in cands:
-            gx = dpx + dqx * w + drx * w * w
-            gy = dpy + dqy * w + dry * w * w
-            dist = math.sqrt(gx * gx + gy * gy)
-            if dist < best - touch:
-                best, when = dist, lo + w
-            elif dist < best:
-                best = dist
+                if w > 0.0:
+                    best, when = _closer(w, lo, dpx, dpy, dqx, dqy, drx, dry, best, when,
+                                         touch)
+        best, when = _closer(h, lo, dpx, dpy, dqx, dqy, drx, dry, best, when, touch)
         lo = hi
     return best, when
 
 
-def scan_pairs(order, ks, ps, bs, ii, jj, sx, sy, ex, ey, t0, durations, v_max: float,
-               acc: float, threshold: float, touch: float
+def _earlier(k: int, i: int, j: int, k2: int, i2: int, j2: int) -> bool:
+    """(k, i, j) < (k2, i2, j2)."""
+    return k < k2 or (k == k2 and (i < i2 or (i == i2 and j < j2)))
+
+
+def scan_pairs(order: np.ndarray, ks: np.ndarray, ps: np.ndarray, bs: np.ndarray,
+               ii: np.ndarray, jj: np.ndarray, sx: np.ndarray, sy: np.ndarray,
+               ex: np.ndarray, ey: np.ndarray, t0: np.ndarray, durations: np.ndarray,
+               v_max: float, acc: float, threshold: float, touch: float
                ) -> tuple[float, int, int, int, float, int]:
     """The clearance scan (``algorithm/clearance.clearance``): the candidate pair-loops
     ``(ks, ps, bs)`` (loop, pair index into ``ii``/``jj``, bound) in the given ``order`` of
@@ -229,15 +262,10 @@ def scan_pairs(order, ks, ps, bs, ii, jj, sx, sy, ex, ey, t0, durations, v_max: 
     overlaps); near-equal minima: the first (loop, robot pair)."""
     best = math.inf
     overlaps = 0
-    seen_d = [0.0]
-    seen_tau = [0.0]
-    seen_k = [0]
-    seen_i = [0]
-    seen_j = [0]
-    for lst in (seen_k, seen_i, seen_j):
-        lst.pop()
-    seen_d.pop()
-    seen_tau.pop()
+    seen_d = np.empty(len(order))
+    seen_tau = np.empty(len(order))
+    seen = np.empty(len(order), np.int64)  # the candidate examined
+    n_seen = 0
     for n in order:
         k, p, bound = ks[n], ps[n], bs[n]
         if bound >= best - touch and bound >= threshold - touch:
@@ -249,22 +277,23 @@ def scan_pairs(order, ks, ps, bs, ii, jj, sx, sy, ex, ey, t0, durations, v_max: 
         if d < threshold - touch:
             overlaps += 1
         best = min(best, d)
-        seen_d.append(d)
-        seen_tau.append(tau)
-        seen_k.append(k)
-        seen_i.append(i)
-        seen_j.append(j)
+        seen_d[n_seen] = d
+        seen_tau[n_seen] = tau
+        seen[n_seen] = n
+        n_seen += 1
     pick = -1
-    for q in range(len(seen_d)):
-        if seen_d[q] <= best + touch and (
-                pick < 0 or (seen_k[q], seen_i[q], seen_j[q])
-                < (seen_k[pick], seen_i[pick], seen_j[pick])):
-            pick = q
+    for q in range(n_seen):
+        if seen_d[q] <= best + touch:
+            c, a = seen[q], seen[pick]
+            if pick < 0 or _earlier(ks[c], ii[ps[c]], jj[ps[c]], ks[a], ii[ps[a]], jj[ps[a]]):
+                pick = q
     if pick < 0:
         return math.inf, -1, -1, -1, 0.0, overlaps
-    return best, seen_k[pick], seen_i[pick], seen_j[pick], seen_tau[pick], overlaps
+    c = seen[pick]
+    return best, ks[c], ii[ps[c]], jj[ps[c]], seen_tau[pick], overlaps
 
 
 #: every function above, for ``numba.extending.register_jitable`` (kernel/_clearance.py)
 JITABLE = (point_segment_distance, _cross, segment_distance, pieces, _coefficients, _cubic,
-           _bisect, _stationary, closest_approach, scan_pairs)
+           _bisect, _turning_points, _sign_change, _stationary, _next_cut, _closer,
+           closest_approach, _earlier, scan_pairs)

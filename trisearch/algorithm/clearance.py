@@ -17,9 +17,9 @@ intersect: closest approach < 2 r_rob (touching, = 2 r_rob up to 1e-9, is not an
 motion-clearance assumption (spec "M.1", not the paper's) sqrt(3)/2 a >= 2 r_rob is what rules
 overlaps out on the T grid.
 
-Both engines (the reference and the compiled kernel) call :func:`clearance` on the same arrays;
+Both engines (the reference and the compiled kernel) compute it from the same floats;
 the scan is :func:`trisearch.segments.scan_pairs`, interpreted here and compiled by the kernel
-(the same code, the same floats).
+(``kernel/_clearance.nb_clearance_scan``: the same code, the same floats).
 
 >>> import numpy as np
 >>> from trisearch.params import Params
@@ -34,7 +34,6 @@ the scan is :func:`trisearch.segments.scan_pairs`, interpreted here and compiled
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -174,8 +173,7 @@ def candidate_pairs(starts: np.ndarray, ends: np.ndarray, threshold: float,
 def clearance(starts: np.ndarray, ends: np.ndarray, params: Params, *,
               t_rot: np.ndarray | None = None, t_trans: np.ndarray | None = None,
               candidates: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
-              present: np.ndarray | None = None,
-              scan: Callable[..., tuple] | None = None) -> Clearance:
+              present: np.ndarray | None = None) -> Clearance:
     """Closest approach and overlapping pair-loops over a run (module docstring).
 
     ``starts``/``ends``: (loops, robots, 2) centre positions at the start and end of every
@@ -183,7 +181,6 @@ def clearance(starts: np.ndarray, ends: np.ndarray, params: Params, *,
     omitted).  ``candidates`` = (loops, pair indices, bounds) of :func:`candidate_pairs`, or
     the kernel's compiled twin of it.  ``present`` (loops, robots) bool leaves a robot out of
     the loops where it is False (it has vanished: :mod:`trisearch.algorithm.faults`).
-    ``scan``: :func:`trisearch.segments.scan_pairs` (default) or the kernel's compiled form.
     """
     starts = np.asarray(starts, float)
     ends = np.asarray(ends, float)
@@ -203,7 +200,7 @@ def clearance(starts: np.ndarray, ends: np.ndarray, params: Params, *,
         ks, ps, bs = ks[keep], ps[keep], bs[keep]
     order = np.lexsort((ps, ks, bs))
     t0 = params.t_c + np.asarray(t_rot, float)
-    best, k, i, j, tau, overlaps = (scan or scan_pairs)(
+    best, k, i, j, tau, overlaps = scan_pairs(
         order, ks, ps, bs, ii, jj, np.ascontiguousarray(starts[..., 0]),
         np.ascontiguousarray(starts[..., 1]), np.ascontiguousarray(ends[..., 0]),
         np.ascontiguousarray(ends[..., 1]), t0, durations, float(params.v_max),

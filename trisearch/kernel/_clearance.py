@@ -6,7 +6,7 @@ attained distance (every pair at every loop start) can matter.  This is the nump
 clearance.py as a numba loop that first rejects a pair by its start distance minus both move
 lengths, so that runs of 100 robots and 10^5 loops stay cheap.  The segment distance and the
 exact closest approach of the candidates are :mod:`trisearch.segments`' (one home, the same code
-as the reference's, compiled here: ``nb_scan_pairs``).
+as the reference's, compiled here: ``nb_clearance_scan``).
 """
 
 from __future__ import annotations
@@ -17,13 +17,10 @@ from numba.extending import register_jitable
 
 from trisearch import segments
 
-__all__ = ["candidate_pairs", "nb_scan_pairs"]
+__all__ = ["candidate_pairs", "nb_clearance_scan"]
 
 for _f in segments.JITABLE:  # the same code, compiled where a kernel function calls it
     register_jitable(_f)
-
-#: segments.scan_pairs compiled: the clearance scan of both engines (algorithm/clearance.py)
-nb_scan_pairs = njit(cache=True)(segments.scan_pairs)
 
 
 @njit(cache=True)
@@ -63,6 +60,58 @@ def _near_pairs(k, m, cx, cy, order, out_i, out_j):
 
 
 @njit(cache=True)
+def _collect(xs, ys, P, k, m, c, pi, pj, limit, length, ks, ps, bs, n):
+    """Append loop k's pairs (pi, pj)[:c] whose swept segments come closer than ``limit``
+    to (ks, ps, bs)[:n]; returns the (maybe grown) arrays and the new count."""
+    for q in range(c):
+        i = pi[q]
+        j = pj[q]
+        dx = xs[P[k, j]] - xs[P[k, i]]
+        dy = ys[P[k, j]] - ys[P[k, i]]
+        reach = limit + length[i] + length[j] + 1e-9
+        if dx * dx + dy * dy >= reach * reach:
+            continue  # too far apart to come within the limit this loop
+        b = segments.segment_distance(xs[P[k, i]], ys[P[k, i]], xs[P[k + 1, i]],
+                                      ys[P[k + 1, i]], xs[P[k, j]], ys[P[k, j]],
+                                      xs[P[k + 1, j]], ys[P[k + 1, j]])
+        if b < limit:
+            if n == ks.shape[0]:
+                ks2 = np.empty(2 * n, np.int64)
+                ps2 = np.empty(2 * n, np.int64)
+                bs2 = np.empty(2 * n, np.float64)
+                ks2[:n] = ks[:n]
+                ps2[:n] = ps[:n]
+                bs2[:n] = bs[:n]
+                ks, ps, bs = ks2, ps2, bs2
+            ks[n] = k
+            ps[n] = i * m - (i * (i + 1)) // 2 + (j - i - 1)
+            bs[n] = b
+            n += 1
+    return ks, ps, bs, n
+
+
+@njit(cache=True)
+def _attained2(xs, ys, P, k, c, pi, pj, gone, upper2):
+    """The smallest squared start distance of loop k's present pairs (pi, pj)[:c] and
+    ``upper2``."""
+    for q in range(c):
+        if k >= gone[pi[q]] or k >= gone[pj[q]]:
+            continue
+        dx = xs[P[k, pj[q]]] - xs[P[k, pi[q]]]
+        dy = ys[P[k, pj[q]]] - ys[P[k, pi[q]]]
+        d2 = dx * dx + dy * dy
+        if d2 < upper2:
+            upper2 = d2
+    return upper2
+
+
+@njit(cache=True)
+def _lengths(xs, ys, P, k, m, length):
+    for i in range(m):
+        length[i] = np.hypot(xs[P[k + 1, i]] - xs[P[k, i]], ys[P[k + 1, i]] - ys[P[k, i]])
+
+
+@njit(cache=True)
 def candidate_pairs(xs, ys, P, threshold, touch, gone):
     """(loops, pair indices in triu order, bounds) of the pairs worth an exact look, for
     the moves from P[k] to P[k + 1] (vertex ids; coordinates xs, ys); robot i is present in
@@ -71,7 +120,9 @@ def candidate_pairs(xs, ys, P, threshold, touch, gone):
 
     Robots are binned per loop in cells of side 3 a_max + threshold + 1 (a_max: the longest
     move), so only pairs in the same or adjacent cells are examined; when a run has no such
-    pair at all, every pair is (the attained distance must then come from far apart)."""
+    pair at all, every pair is (the attained distance must then come from far apart).  One
+    pass: a loop's pairs are kept under the limit of the attained distance so far (never
+    below the final one), and cut to the final limit at the end."""
     n_loops, m = P.shape[0] - 1, P.shape[1]
     amax = 0.0
     for k in range(n_loops):
@@ -86,75 +137,144 @@ def candidate_pairs(xs, ys, P, threshold, touch, gone):
     npairs = m * (m - 1) // 2
     pi = np.empty(npairs, np.int64)
     pj = np.empty(npairs, np.int64)
+    length = np.empty(m)
+    ks = np.empty(1024, np.int64)
+    ps = np.empty(1024, np.int64)
+    bs = np.empty(1024, np.float64)
+    n = 0
     upper2 = np.inf
     for k in range(n_loops):
         _cells(xs, ys, P, k, m, cs, cx, cy, order)
         c = _near_pairs(k, m, cx, cy, order, pi, pj)
-        for q in range(c):
-            if k >= gone[pi[q]] or k >= gone[pj[q]]:
-                continue
-            dx = xs[P[k, pj[q]]] - xs[P[k, pi[q]]]
-            dy = ys[P[k, pj[q]]] - ys[P[k, pi[q]]]
-            d2 = dx * dx + dy * dy
-            if d2 < upper2:
-                upper2 = d2
+        upper2 = _attained2(xs, ys, P, k, c, pi, pj, gone, upper2)
+        _lengths(xs, ys, P, k, m, length)
+        limit = max(np.sqrt(upper2), threshold) + touch
+        ks, ps, bs, n = _collect(xs, ys, P, k, m, c, pi, pj, limit, length, ks, ps, bs, n)
     upper = np.sqrt(upper2)
-    full = not (upper + 2.0 * amax + touch + 1e-9 < cs)  # else every candidate is near
-    if full:
-        for k in range(n_loops):
-            for i in range(m):
-                for j in range(i + 1, m):
-                    if k >= gone[i] or k >= gone[j]:
-                        continue
-                    dx = xs[P[k, j]] - xs[P[k, i]]
-                    dy = ys[P[k, j]] - ys[P[k, i]]
-                    d2 = dx * dx + dy * dy
-                    if d2 < upper2:
-                        upper2 = d2
-        upper = np.sqrt(upper2)
-    limit = max(upper, threshold) + touch
-    cap = 1024
-    ks = np.empty(cap, np.int64)
-    ps = np.empty(cap, np.int64)
-    bs = np.empty(cap, np.float64)
-    n = 0
-    length = np.empty(m)
-    for k in range(n_loops):
+    if not (upper + 2.0 * amax + touch + 1e-9 < cs):  # far apart: every pair is a candidate
+        c = 0
         for i in range(m):
-            length[i] = np.hypot(xs[P[k + 1, i]] - xs[P[k, i]], ys[P[k + 1, i]] - ys[P[k, i]])
-        if full:
-            c = 0
-            for i in range(m):
-                for j in range(i + 1, m):
-                    pi[c] = i
-                    pj[c] = j
-                    c += 1
-        else:
-            _cells(xs, ys, P, k, m, cs, cx, cy, order)
-            c = _near_pairs(k, m, cx, cy, order, pi, pj)
-        for q in range(c):
-            i = pi[q]
-            j = pj[q]
-            dx = xs[P[k, j]] - xs[P[k, i]]
-            dy = ys[P[k, j]] - ys[P[k, i]]
-            reach = limit + length[i] + length[j] + 1e-9
-            if dx * dx + dy * dy >= reach * reach:
-                continue  # too far apart to come within the limit this loop
-            b = segments.segment_distance(xs[P[k, i]], ys[P[k, i]], xs[P[k + 1, i]],
-                                          ys[P[k + 1, i]], xs[P[k, j]], ys[P[k, j]],
-                                          xs[P[k + 1, j]], ys[P[k + 1, j]])
-            if b < limit:
-                if n == cap:
-                    cap *= 2
-                    ks2 = np.empty(cap, np.int64)
-                    ps2 = np.empty(cap, np.int64)
-                    bs2 = np.empty(cap, np.float64)
-                    ks2[:n] = ks[:n]
-                    ps2[:n] = ps[:n]
-                    bs2[:n] = bs[:n]
-                    ks, ps, bs = ks2, ps2, bs2
-                ks[n] = k
-                ps[n] = i * m - (i * (i + 1)) // 2 + (j - i - 1)
-                bs[n] = b
-                n += 1
-    return ks[:n].copy(), ps[:n].copy(), bs[:n].copy()
+            for j in range(i + 1, m):
+                pi[c] = i
+                pj[c] = j
+                c += 1
+        for k in range(n_loops):
+            upper2 = _attained2(xs, ys, P, k, c, pi, pj, gone, upper2)
+        upper = np.sqrt(upper2)
+        limit = max(upper, threshold) + touch
+        n = 0
+        for k in range(n_loops):
+            _lengths(xs, ys, P, k, m, length)
+            ks, ps, bs, n = _collect(xs, ys, P, k, m, c, pi, pj, limit, length, ks, ps, bs, n)
+    limit = max(upper, threshold) + touch
+    keep = 0
+    for q in range(n):
+        if bs[q] < limit:
+            ks[keep] = ks[q]
+            ps[keep] = ps[q]
+            bs[keep] = bs[q]
+            keep += 1
+    return ks[:keep].copy(), ps[:keep].copy(), bs[:keep].copy()
+
+
+@njit(cache=True)
+def _order(b, key):
+    """The indices sorted by (b, key) (np.lexsort((key, b)); ``key`` unique): a bottom-up
+    merge sort (numba's own argsort kinds cost seconds to compile)."""
+    n = b.shape[0]
+    src = np.arange(n)
+    dst = np.empty(n, np.int64)
+    width = 1
+    while width < n:
+        for lo in range(0, n, 2 * width):
+            mid = min(lo + width, n)
+            hi = min(lo + 2 * width, n)
+            x, y, o = lo, mid, lo
+            while x < mid and y < hi:
+                p, q = src[x], src[y]
+                if b[q] < b[p] or (b[q] == b[p] and key[q] < key[p]):
+                    dst[o] = q
+                    y += 1
+                else:
+                    dst[o] = p
+                    x += 1
+                o += 1
+            while x < mid:
+                dst[o] = src[x]
+                x += 1
+                o += 1
+            while y < hi:
+                dst[o] = src[y]
+                y += 1
+                o += 1
+        src, dst = dst, src
+        width *= 2
+    return src
+
+
+@njit(cache=True)
+def nb_clearance_scan(ks, ps, bs, xs, ys, P, t_rot, t_trans, gone, t_c, v_max, acc,
+                      threshold, touch):
+    """algorithm/clearance.clearance on the candidates of :func:`candidate_pairs`, compiled:
+    the present pairs only (k < gone[i], gone[j]), the loops with candidates renumbered in
+    increasing order (np.unique), ordered by (bound, loop, pair) (np.lexsort), then
+    segments.scan_pairs on those loops' starts, ends, translation starts (t_c + t_rot) and
+    durations (t_c + the slowest move).  Returns scan_pairs' tuple with the loop's own
+    number."""
+    m = P.shape[1]
+    npairs = m * (m - 1) // 2
+    ii = np.empty(npairs, np.int64)
+    jj = np.empty(npairs, np.int64)
+    c = 0
+    for i in range(m):
+        for j in range(i + 1, m):
+            ii[c] = i
+            jj[c] = j
+            c += 1
+    n_loops = P.shape[0] - 1
+    local = np.full(n_loops, -1, np.int64)
+    keep = np.zeros(ks.shape[0], np.bool_)
+    for q in range(ks.shape[0]):
+        k = ks[q]
+        if k < gone[ii[ps[q]]] and k < gone[jj[ps[q]]]:
+            keep[q] = True
+            local[k] = 0
+    loops = np.empty(n_loops, np.int64)
+    nl = 0
+    for k in range(n_loops):
+        if local[k] == 0:
+            local[k] = nl
+            loops[nl] = k
+            nl += 1
+    sel = np.nonzero(keep)[0]
+    kk = np.empty(sel.shape[0], np.int64)
+    pp = ps[sel]
+    bb = bs[sel]
+    key = np.empty(sel.shape[0], np.int64)
+    for q in range(sel.shape[0]):
+        kk[q] = local[ks[sel[q]]]
+        key[q] = kk[q] * npairs + pp[q]
+    order = _order(bb, key)
+    sx = np.empty((nl, m))
+    sy = np.empty((nl, m))
+    ex = np.empty((nl, m))
+    ey = np.empty((nl, m))
+    t0 = np.empty((nl, m))
+    durations = np.empty(nl)
+    for a in range(nl):
+        k = loops[a]
+        longest = -np.inf
+        for i in range(m):
+            sx[a, i] = xs[P[k, i]]
+            sy[a, i] = ys[P[k, i]]
+            ex[a, i] = xs[P[k + 1, i]]
+            ey[a, i] = ys[P[k + 1, i]]
+            t0[a, i] = t_c + t_rot[k, i]
+            t = t_rot[k, i] + t_trans[k, i]
+            if t > longest:
+                longest = t
+        durations[a] = t_c + longest
+    best, k, i, j, tau, overlaps = segments.scan_pairs(order, kk, pp, bb, ii, jj, sx, sy, ex,
+                                                       ey, t0, durations, v_max, acc,
+                                                       threshold, touch)
+    return best, (loops[k] if k >= 0 else -1), i, j, tau, overlaps

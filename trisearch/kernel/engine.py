@@ -3,7 +3,7 @@
 The kernel returns the robots' positions at every loop, the stop and the detections; everything
 a summary reports that follows from positions (search time and distances from the motion model,
 discrete collisions, continuous-time clearance) is computed here from those arrays, with the
-same formulas as the reference (clearance.py is shared by both engines).  ``KernelResult.summary``
+same formulas as the reference (trisearch.segments serves both engines).  ``KernelResult.summary``
 is the JSON of ``trisearch run --json``, equal to the reference's
 (``properties/test_differential.py``).  Faults (:class:`~trisearch.algorithm.faults.Faults`:
 failures that vanish or stay, a fail rate, message loss) run in the kernel with the reference's
@@ -18,12 +18,13 @@ draws; a vanished robot leaves the collision counts and the clearance from its f
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+import math
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from trisearch.algorithm.clearance import Clearance, clearance
+from trisearch.algorithm.clearance import Clearance
 from trisearch.algorithm.faults import NO_FAULTS, Faults
 from trisearch.algorithm.loop import STOP_REASONS, default_max_loops, run_summary
 from trisearch.algorithm.variants import Variant, get_variant
@@ -157,27 +158,29 @@ class KernelResult:
         return self._cache["clearance"]
 
     def _clearance(self) -> Clearance:
+        """clearance.clearance compiled (kernel/_clearance.py), on the same floats."""
         from trisearch.algorithm.clearance import _TOUCH
-        from trisearch.kernel._clearance import candidate_pairs, nb_scan_pairs
+        from trisearch.kernel._clearance import candidate_pairs, nb_clearance_scan
 
-        xy, pos, params = self.kworld.xy, self.positions, self.params
-        empty = np.zeros((0, self.robots, 2))
+        pos, params = self.positions, self.params
+        threshold = 2.0 * params.r_rob
         if self.robots < 2 or pos.shape[0] < 2:
-            return clearance(empty, empty, params)
+            return Clearance(math.inf, -1, 0.0, (-1, -1), 0, threshold)
         xs, ys = self.kworld.coordinates()
         gone = self._gone()  # a robot that vanishes at the start of loop k is absent from k on
-        never = np.full(self.robots, pos.shape[0] + 1, np.int64)
-        ks, ps, bs = candidate_pairs(xs, ys, pos, 2.0 * params.r_rob, _TOUCH,
-                                     never if gone is None else gone.astype(np.int64))
-        loops, local = np.unique(ks, return_inverse=True)
-        if len(loops) == 0:
-            return clearance(empty, empty, params)
+        gone = (np.full(self.robots, pos.shape[0] + 1, np.int64) if gone is None
+                else gone.astype(np.int64))
+        ks, ps, bs = candidate_pairs(xs, ys, pos, threshold, _TOUCH, gone)
+        if len(ks) == 0:
+            return Clearance(math.inf, -1, 0.0, (-1, -1), 0, threshold)
         t_rot, t_trans = self._motion()
-        present = None if gone is None else loops[:, None] < gone[None, :]
-        c = clearance(xy[pos[loops]], xy[pos[loops + 1]], params, t_rot=t_rot[loops],
-                      t_trans=t_trans[loops], candidates=(local.astype(np.int64), ps, bs),
-                      present=present, scan=nb_scan_pairs)
-        return replace(c, loop=int(loops[c.loop])) if c.loop >= 0 else c
+        best, k, i, j, tau, overlaps = nb_clearance_scan(
+            ks, ps, bs, xs, ys, pos, t_rot, t_trans, gone, float(params.t_c),
+            float(params.v_max), float(params.acc_max), threshold, _TOUCH)
+        if k < 0:
+            return Clearance(math.inf, -1, 0.0, (-1, -1), int(overlaps), threshold)
+        return Clearance(float(best), int(k), float(tau), (int(i), int(j)), int(overlaps),
+                         threshold)
 
     def _gone(self) -> np.ndarray | None:
         """loop.Engine._vanished: the loop at whose start each robot vanished (a number past
