@@ -20,6 +20,7 @@ from trisearch.cli.common import (
     params_from_args,
     starts_targets_from_args,
 )
+from trisearch.cli.engine_choice import ENGINE_HELP, choose_engine
 from trisearch.cli.fault_args import (
     add_fault_arguments,
     faults_from_args,
@@ -56,11 +57,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=0, metavar="N", help="random seed (0)")
     p.add_argument("--max-loops", type=int, default=None, metavar="N",
                    help="safety cap on loops (default 100 |V_a|, at least 1000)")
-    p.add_argument("--engine", choices=("reference", "kernel"), default="reference",
-                   help="reference (default: the explicit engine, whose trace records every "
-                   "choice, branch and support) or kernel (compiled, the same run, for big "
-                   "maps, faults included; its trace holds positions and replays against the "
-                   "reference)")
+    p.add_argument("--engine", choices=("auto", "reference", "kernel"), default="auto",
+                   help=ENGINE_HELP)
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     add_quiet_argument(p, help="accepted by every command; run draws no progress")
     p.add_argument("--trace", type=Path, metavar="FILE", help="write a JSON Lines trace")
@@ -188,8 +186,9 @@ def run(args: argparse.Namespace) -> int:
     faults = faults_from_args(args, args.robots)
     _warn_if_collisions_not_guaranteed(params)
     _warn_if_motion_clearance_fails(params)
-    if args.engine == "kernel":
-        return _run_kernel(args, search_map, params, robot_plot, faults, zoom)
+    engine, said = choose_engine(args.engine, search_map, params, args.robots)
+    if engine == "kernel":
+        return _run_kernel(args, search_map, params, robot_plot, faults, zoom, said)
     world = World.build(search_map, params, robots=args.robots,
                         acc=_accessibility(search_map, params, args))
     if not world.starts_generated and args.robots > len(world.starts):
@@ -219,7 +218,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run_kernel(args: argparse.Namespace, search_map, params: Params,  # type: ignore
-                robot_plot, faults, zoom) -> int:
+                robot_plot, faults, zoom, said: str | None = None) -> int:
     """``--engine kernel``: the compiled engine on the array world (no networkx graph); its
     pictures are drawn from its positions (a kernel trace: no branch is marked)."""
     from trisearch.kernel import KernelWorld, compile_notice, simulate_kernel
@@ -227,6 +226,8 @@ def _run_kernel(args: argparse.Namespace, search_map, params: Params,  # type: i
 
     kworld = KernelWorld.build(search_map, params, robots=args.robots,
                                max_vertices=args.max_vertices)
+    if said:  # --engine auto picked the kernel
+        print(f"trisearch run: {said}", file=sys.stderr, flush=True)
     notice = compile_notice()
     if notice:
         print(notice, file=sys.stderr, flush=True)
