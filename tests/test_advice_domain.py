@@ -123,8 +123,9 @@ def test_check_with_a_suggest_result_holds(map_args, config, capsys) -> None:
 
 @pytest.mark.parametrize("name", ["builtin:tb3-sandbox", "examples/two_rooms.geojson"])
 def test_the_early_exit_2_8_test_of_the_bisection_is_the_full_one(name) -> None:
-    """max_r_st_2_8's probe (_fails: cached rings, stops at the first failing ring) answers
-    exactly as the full measurement (_measure's failing places) at every r_st."""
+    """max_r_st_2_8's probe (_fails: cached rings, radius profiles kept per scale across the
+    r_st tried, stops at the first failing ring) answers exactly as the full measurement
+    (_measure's failing places) at every r_st."""
     import numpy as np
 
     from trisearch.assumptions.curvature import _convex_lines, _fails, _measure
@@ -132,11 +133,13 @@ def test_the_early_exit_2_8_test_of_the_bisection_is_the_full_one(name) -> None:
 
     m = load_builtin(name.split(":")[1]) if name.startswith("builtin:") else load_map(ROOT / name)
     fs, res = free_space(m), m.raster_resolution
-    lines, first = _convex_lines(fs, res), []
+    lines, first, profiles = _convex_lines(fs, res), [], {}
     answers = []
     for r in np.geomspace(0.05, 2.0, 10):
         p = Params().replace(r_st=float(r))
         full = bool(_measure(fs, p, res)[2])
-        assert _fails(lines, p, res, first) == full, r
+        assert _fails(lines, p, res, first, profiles) == full, r
         answers.append(full)
     assert True in answers and (False in answers or name.endswith("two_rooms.geojson"))
+    if res is not None:  # below 16 pixels the scale stays: profiles are reused, not re-read
+        assert len(profiles) < len(lines) * 10

@@ -62,16 +62,18 @@ def rows_of_boxes(tmp_path: Path) -> Path:
     return write_map(tmp_path, img, 0.05)
 
 
-def test_two_rows_of_boxes_give_one_passage_of_0_9_m(tmp_path: Path) -> None:
+def test_two_rows_of_boxes_give_a_passage_per_facing_pair(tmp_path: Path) -> None:
+    """A passage is a gap between two boundary parts (issue 20): the corridor between the
+    rows is one 0.9 m gap per pair of facing boxes, each slot in a row one 0.3 m gap."""
     m = load_rosmap(rows_of_boxes(tmp_path), simplify_tolerance=0.0)
     assert len(m.obstacles) == 12
     p = Params(a=0.6, r_rob=0.15, e=0.05, r_safe=0.2, r_st=0.8, r_so=0.8, r_c=1.25)
     r = check_2_4(m, p)  # w = 1.0 m
     corridor = [pl for pl in r.places if abs(pl["width"] - 0.9) < 1e-9]
-    assert len(corridor) == 1  # the corridor between the rows, once
-    assert len(corridor[0]["between"]) == 12 and corridor[0]["length"] > 6.0
+    assert len(corridor) == 6  # the corridor between the rows, once per facing pair
+    assert all(len(pl["between"]) == 2 and pl["length"] < 1.0 for pl in corridor)
     gaps = [pl for pl in r.places if abs(pl["width"] - 0.3) < 1e-9]
-    assert len(gaps) == len(r.places) - 1 >= 5  # the slots between neighbouring boxes
+    assert len(gaps) == len(r.places) - 6 == 10  # the slots between neighbouring boxes
     widths = [pl["width"] for pl in r.places]
     assert widths == sorted(widths, reverse=True)  # widest first
     assert len(r.witnesses) == len(r.places)

@@ -212,16 +212,20 @@ def _convex_lines(fs: object, res: float | None) -> list[np.ndarray]:
 
 
 def _fails(lines: list[np.ndarray], params: Params, res: float | None,
-           first: list[int]) -> bool:
+           first: list[int], profiles: dict[tuple[int, float], np.ndarray]) -> bool:
     """Whether 2.8 fails on ``lines`` (:func:`_convex_lines`): ``bool(_measure(...)[2])``, the
     same test, stopped at the first ring that fails, trying the rings of ``first`` first (and
-    recording there the one that failed)."""
+    recording there the one that failed).  ``profiles`` keeps each ring's radius profile per
+    scale: on a raster map the scale stays at 8 pixels for every r_st below 16 pixels, so a
+    bisection there reads each ring once and only compares it with each threshold."""
     s0 = curvature_scale(params, res)
     threshold = _threshold(params, res, s0)
     noise = RASTER_TOLERANCE * float(res) if res is not None else 0.0
     order = first + [k for k in range(len(lines)) if k not in first]
     for k in order:
-        _, radius, _ = radius_profile(lines[k], s0, noise=noise)
+        if (k, s0) not in profiles:
+            profiles[(k, s0)] = radius_profile(lines[k], s0, noise=noise)[1]
+        radius = profiles[(k, s0)]
         if len(radius) and bool((radius < threshold).any()):
             first[:] = [k]
             return True
@@ -270,9 +274,10 @@ def max_r_st_2_8(fs: object, params: Params, res: float | None, *, steps: int = 
     """
     lines = _convex_lines(fs, res)
     first: list[int] = []  # the ring that failed last: tried first next time
+    profiles: dict[tuple[int, float], np.ndarray] = {}
 
     def holds(r: float) -> bool:
-        return not _fails(lines, params.replace(r_st=r), res, first)
+        return not _fails(lines, params.replace(r_st=r), res, first, profiles)
 
     hi = params.r_st
     if not fails_at_r_st and holds(hi):

@@ -12,7 +12,8 @@ from shapely.geometry.polygon import orient
 
 from trisearch.maps.model import SearchMap
 
-__all__ = ["free_space", "merged", "polygons_of", "repaired", "rings_left_inside"]
+__all__ = ["drawn_free_space", "free_space", "merged", "outer_rings", "polygons_of", "repaired",
+           "rings_left_inside"]
 
 
 def polygons_of(geom: BaseGeometry) -> list[Polygon]:
@@ -42,6 +43,14 @@ def free_space(search_map: SearchMap) -> BaseGeometry:
     if obs:
         area = area.difference(shapely.union_all(obs))
     return shapely.MultiPolygon(polygons_of(area)) if not isinstance(area, Polygon) else area
+
+
+def drawn_free_space(search_map: SearchMap) -> BaseGeometry:
+    """A_d as drawn: the exact pixel outline of a raster map (``pixel_free_space``, where two
+    obstacles that do not touch in the image are at least one pixel apart), else
+    :func:`free_space`."""
+    drawn = search_map.pixel_free_space
+    return drawn if drawn is not None else free_space(search_map)
 
 
 def repaired(search_map: SearchMap) -> SearchMap:
@@ -82,11 +91,20 @@ def merged(search_map: SearchMap) -> tuple[SearchMap, list[list[int]]]:
 def rings_left_inside(geom: BaseGeometry) -> list[np.ndarray]:
     """Every boundary ring of ``geom`` as an ``(n, 2)`` closed coordinate array, oriented so
     that the inside of ``geom`` lies to the left of the direction of travel."""
-    out: list[np.ndarray] = []
+    return [c for c, _ in _rings(geom)]
+
+
+def outer_rings(geom: BaseGeometry) -> list[bool]:
+    """For each ring of :func:`rings_left_inside`, whether it is the outer ring of its polygon."""
+    return [outer for _, outer in _rings(geom)]
+
+
+def _rings(geom: BaseGeometry) -> list[tuple[np.ndarray, bool]]:
+    out: list[tuple[np.ndarray, bool]] = []
     for poly in polygons_of(geom):
         p = orient(poly, 1.0)
-        for ring in (p.exterior, *p.interiors):
+        for k, ring in enumerate((p.exterior, *p.interiors)):
             c = np.asarray(ring.coords, dtype=float)[:, :2]
             if len(c) >= 4 and math.isfinite(float(c.sum())):
-                out.append(c)
+                out.append((c, k == 0))
     return out

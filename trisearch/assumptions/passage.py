@@ -24,13 +24,21 @@ erosion of a component of A_d falls apart, or vanishes, a disc of diameter w can
 somewhere, which is a neck narrower than w.  Such a place is reported too if the facing-pair test
 has not already found it.
 
-Passages, not pixels: the narrow chords are grouped into passages, and every passage is one
-witness: its narrowest chord, with its width, centre, length, the boundary parts it separates
-and whether a robot of radius r_safe can pass at all (chords whose both ends lie within w of
-each other and whose directions differ by less than 30 degrees are one passage, so a side slot
-stays apart from the corridor it opens into).  All are kept, widest first.  On raster maps a
-gap narrower than one pixel between two parts of *one* ring (one
-obstacle, or the wall) is a drawing artefact, not a passage.
+Passages as a roboticist sees them: the narrow chords are grouped into passages, and every
+passage is one witness: its narrowest chord, with its width, centre, length, the two boundary
+parts it separates and whether a robot of radius r_safe can pass at all.  A passage is a gap
+between two boundary parts: chords that join the same two rings (or one ring to itself), whose
+ends lie within w of each other and whose directions differ by less than 30 degrees are one
+passage; so the gaps on either side of an obstacle, or between neighbouring obstacles, are
+separate passages, each with its own width, and a side slot stays apart from the corridor it
+opens into.  All are kept, widest first; an erosion neck is listed only when no narrow chord
+lies within w of it, and once.
+
+Raster maps are measured on the pixels as drawn (``SearchMap.pixel_free_space``, the exact
+outline before simplification): two obstacles that do not touch in the image are at least one
+pixel apart there, so no passage between them is narrower than a pixel.  A gap narrower than one
+pixel between two parts of *one* ring (one obstacle, or the wall) is a drawing artefact, not a
+passage.
 
 ``measured`` is W_pass (null when no facing pair is closer than 2 w), ``required`` is w.
 """
@@ -45,7 +53,13 @@ from shapely.geometry import LineString
 from shapely.geometry.base import BaseGeometry
 
 from trisearch.accessibility import Accessibility
-from trisearch.assumptions.geometry import free_space, polygons_of, rings_left_inside
+from trisearch.assumptions.gaps import passages
+from trisearch.assumptions.geometry import (
+    drawn_free_space,
+    outer_rings,
+    polygons_of,
+    rings_left_inside,
+)
 from trisearch.assumptions.result import AssumptionResult, Highlight, fmt_len, fmt_xy
 from trisearch.maps.model import SearchMap
 from trisearch.params import Params
@@ -56,8 +70,6 @@ __all__ = ["KAPPA", "MIN_DETOUR", "check_2_4", "facing_chords", "grid_bound_2_4"
 KAPPA = 2.0
 #: ... and exceeds the distance by at least MIN_DETOUR x w (so a notch must be >= w/2 deep).
 MIN_DETOUR = 1.0
-#: Chords of one passage: both ends within w of each other, directions within this angle.
-PASSAGE_TURN_DEG = 30.0
 #: A stretch of one ring turning by at most this much holds no facing pair (facing_chords).
 _PRUNE_TURN = 2.0 * math.acos((1.0 + 1e-6) / KAPPA)
 #: Pieces of ring queried as one: at most _PIECE_LEN x w of arc, _PIECE_TURN of turning.
@@ -68,8 +80,6 @@ _ROUNDS = tuple(2.0 ** -k for k in range(7, -1, -1))  # 1/128, 1/64, ..., 1
 _TRIES = 4
 #: Above this many holes, A_d is eroded piecewise (see _eroded).
 _ERODE_HOLES = 100
-#: Chords whose neighbours _passages finds at once.
-_PAIR_CHUNK = 512
 
 
 def passage_width(params: Params) -> float:
@@ -314,65 +324,19 @@ def _facing_chords_reference(
     return p[ok], q[best[ok]], rings
 
 
-def _passages(p: np.ndarray, q: np.ndarray, radius: float) -> list[np.ndarray]:
-    """Indices of chords grouped into passages.
-
-    Two chords belong to one passage when both their ends are within ``radius`` of each other
-    (in either order, maximum norm) and they cross in nearly the same direction (within
-    ``PASSAGE_TURN_DEG``): the chord slides along both sides of one passage.  A chord across
-    the mouth of a side slot runs across the chords of the corridor it opens into, so a slot
-    and its corridor stay two passages.  Passages are numbered by their first chord.
-
-    The pairs are found ``_PAIR_CHUNK`` chords at a time (sorted by x, so a chunk is a strip of
-    the map) and folded into component labels at once: memory stays bounded on a speckled map,
-    where every chord has thousands of neighbours.  Links shorter than ``radius / 8`` are
-    followed first; when they already join every chord into one passage, that is the answer
-    (more links cannot split it) and the long ones are never enumerated.
-    """
-    n = len(p)
-    if n == 0:
-        return []
-    from scipy.sparse import coo_matrix  # scipy is a slow import: only when there are chords
-    from scipy.sparse.csgraph import connected_components
-    from scipy.spatial import cKDTree
-
-    fwd = np.hstack([p, q])
-    tree = cKDTree(np.vstack([fwd, np.hstack([q, p])]))
-    u = q - p
-    u /= np.maximum(np.hypot(u[:, 0], u[:, 1]), 1e-300)[:, None]
-    cos_turn = math.cos(math.radians(PASSAGE_TURN_DEG))
-    label = np.arange(n)
-    order = np.lexsort((fwd[:, 1], fwd[:, 0]))
-    for r in (radius / 8.0, radius):  # a subset of the links first: one passage is then final
-        for chunk in np.array_split(order, -(-n // _PAIR_CHUNK)):
-            pairs = cKDTree(fwd[chunk]).sparse_distance_matrix(tree, r, p=np.inf,
-                                                               output_type="ndarray")
-            i, j = chunk[pairs["i"]], pairs["j"] % n
-            same_way = np.abs(np.einsum("ij,ij->i", u[i], u[j])) >= cos_turn
-            a, b = label[i[same_way]], label[j[same_way]]
-            graph = coo_matrix((np.ones(len(a)), (a, b)), shape=(n, n))
-            label = connected_components(graph, directed=False)[1][label]
-        if not label.any():
-            break
-    first = np.full(label.max() + 1, n)
-    np.minimum.at(first, label, np.arange(n))
-    rank = np.argsort(np.argsort(first))  # component number in the order of its first chord
-    comp = rank[label]
-    return [np.flatnonzero(comp == c) for c in range(int(comp.max()) + 1)]
-
-
 def _ring_names(fs: BaseGeometry, search_map: SearchMap) -> list[str]:
-    """A name for each ring of ``rings_left_inside(fs)``: the obstacles it bounds, or the wall."""
+    """A name for each ring of ``rings_left_inside(fs)``: the obstacles it bounds, and the wall
+    for an outer ring (a ring that bounds no obstacle is a hole of A: the wall too)."""
     rings = [LineString(c) for c in rings_left_inside(fs)]
     obs = list(search_map.obstacles)
     tree = shapely.STRtree(obs) if obs else None
     out = []
-    for ring in rings:
+    for ring, outer in zip(rings, outer_rings(fs), strict=True):
         hit = [] if tree is None else sorted(
             int(k) for k in tree.query(ring, predicate="intersects"))
         hit = [k for k in hit if obs[k].boundary.distance(ring) < 1e-9 * max(1.0, ring.length)]
-        out.append(" + ".join(search_map.obstacle_label(k) for k in hit) if hit
-                   else "the wall (boundary of A)")
+        parts = [search_map.obstacle_label(k) for k in hit]
+        out.append(" + ".join((["the wall (boundary of A)"] if outer or not hit else []) + parts))
     return out
 
 
@@ -456,8 +420,12 @@ def _erosion_necks(fs: BaseGeometry, w: float) -> list[tuple[BaseGeometry, str]]
             continue
         mine.sort(key=lambda e: -e.area)
         tree = shapely.STRtree(mine)
+        cuts: set[tuple[int, int]] = set()  # two pieces nearest each other: one cut, not two
         for j in range(1, len(mine)):
             near = [int(i) for i in tree.query_nearest(mine[j], exclusive=True, all_matches=False)]
+            if (min(j, near[0]), max(j, near[0])) in cuts:
+                continue
+            cuts.add((min(j, near[0]), max(j, near[0])))
             line = shapely.shortest_line(mine[j], mine[near[0]])
             c = line.centroid
             out.append((line, f"eroding A_d by w/2 cuts it near {fmt_xy(c.x, c.y)} (a neck "
@@ -485,14 +453,14 @@ def check_2_4(
         length, the boundary parts it separates and whether a robot of radius r_safe fits.
     """
     w = passage_width(params)
-    fs = free_space(search_map)
+    fs = drawn_free_space(search_map)
     res = search_map.raster_resolution
     p, q, rings, d = _chords(fs, w, res)
     measured = float(d.min()) if len(d) else None
     names = _ring_names(fs, search_map)
     bad = np.flatnonzero(d <= w * (1.0 + 1e-12))
     found: list[tuple[float, LineString, dict]] = []
-    for g in _passages(p[bad], q[bad], w):
+    for g in passages(p[bad], q[bad], rings[bad], w):
         idx = bad[g]
         k = idx[np.argmin(d[idx])]
         chord = LineString([tuple(p[k]), tuple(q[k])])
@@ -511,11 +479,17 @@ def check_2_4(
     witnesses: list[BaseGeometry] = [f[1] for f in found]
     places = [f[2] for f in found]
     necks = _erosion_necks(fs, w)
-    if necks:
-        tree = shapely.STRtree(witnesses) if witnesses else None
+    if necks:  # a neck at a narrow chord is that passage; one neck is listed once
+        chords = shapely.linestrings(np.stack([p[bad], q[bad]], axis=1)) if len(bad) else []
+        tree = shapely.STRtree(chords) if len(chords) else None
+        seen: set[bytes] = set()
         for geom, why in necks:
             if tree is not None and len(tree.query(geom, predicate="dwithin", distance=w)):
                 continue
+            key = shapely.to_wkb(shapely.normalize(geom))
+            if key in seen:
+                continue
+            seen.add(key)
             witnesses.append(geom)
             c = geom.centroid
             places.append({"kind": "neck", "width": None, "centre": [c.x, c.y], "text": why})

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from trisearch.assumptions.curvature import max_r_st_2_8
-from trisearch.assumptions.geometry import free_space, merged, repaired
+from trisearch.assumptions.geometry import drawn_free_space, merged, repaired
 from trisearch.assumptions.passage import grid_bound_2_4
 from trisearch.assumptions.result import AssumptionResult, fmt_len
 from trisearch.maps.model import SearchMap
@@ -158,7 +158,7 @@ def suggest(search_map: SearchMap, params: Params) -> Suggestion:
         return Suggestion(None, False, 0.0, None, why_none=f"2.1 fails and no parameter fixes "
                           f"it ({r21.detail[:160]})")
     usable, _ = merged(repaired(search_map))
-    fs = free_space(usable)
+    fs = drawn_free_space(usable)  # 2.4 measures passages on the pixels as drawn
     res = usable.raster_resolution
     minx, miny, maxx, maxy = usable.area.bounds
     cap = min(min(maxx - minx, maxy - miny) / 2.0, CAP_FACTOR * params.a)

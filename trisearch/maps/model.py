@@ -65,6 +65,10 @@ class SearchMap:
     raster_resolution : float or None
         For maps traced from an occupancy grid: metres per pixel.  The curvature check of
         Ass. 2.8 measures at a scale above it so that the pixel staircase does not count.
+    pixel_free_space : Polygon or None
+        For maps traced from an occupancy grid: A_d as drawn, the exact pixel outline before
+        simplification (8-connected obstacles bridged as in ``area``).  Ass. 2.4 measures
+        passages on it.  ``with_`` drops it when ``area`` or ``obstacles`` change.
     """
 
     area: Polygon
@@ -78,6 +82,7 @@ class SearchMap:
     grid_orientation: float = 0.0
     raster_resolution: float | None = None
     obstacle_names: tuple[str, ...] = field(default=())
+    pixel_free_space: BaseGeometry | None = field(default=None, compare=False, repr=False)
 
     # -- derived sets -----------------------------------------------------------------------
     @cached_property
@@ -111,7 +116,10 @@ class SearchMap:
         return f"obstacle {index}"
 
     def with_(self, **changes: object) -> SearchMap:
-        """A copy with some fields replaced."""
+        """A copy with some fields replaced (a changed ``area`` or ``obstacles`` drops
+        ``pixel_free_space``, which would no longer be this map's A_d)."""
+        if ("area" in changes or "obstacles" in changes) and "pixel_free_space" not in changes:
+            changes["pixel_free_space"] = None
         return replace(self, **changes)
 
     # -- validation -------------------------------------------------------------------------

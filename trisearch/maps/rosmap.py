@@ -40,7 +40,9 @@ covers ``x`` in ``[ox + col res, ox + (col + 1) res]`` and ``y`` in
 ``start`` is kept, else the largest.  Its exact pixel outline is the union of its runs (merged
 into rectangles), computed in integer pixel coordinates.  The outline is then simplified with a
 topology-preserving Douglas-Peucker of tolerance ``resolution / 2`` by default (every vertex
-stays a pixel corner; every dropped corner lies within the tolerance of the result).
+stays a pixel corner; every dropped corner lies within the tolerance of the result).  The exact
+outline (bridged alike) is kept as ``SearchMap.pixel_free_space``: Ass. 2.4 measures passages
+on the pixels as drawn, where two obstacles that do not touch are at least one pixel apart.
 
 Obstacles as drawn: occupied (and unknown) pixels that touch, even only at a corner
 (8-connected), are *one* obstacle.  The free outline touches itself at such a corner; every
@@ -526,8 +528,9 @@ def load_rosmap(
     -------
     SearchMap
         ``area`` = outer ring of the component, one obstacle per hole (``hole k near (x,
-        y)``), ``raster_resolution`` = the map's resolution, ``name`` = the YAML stem,
-        ``source`` = the YAML path.
+        y)``), ``raster_resolution`` = the map's resolution, ``pixel_free_space`` = the
+        exact pixel outline of the component, ``name`` = the YAML stem, ``source`` = the YAML
+        path.
 
     Raises
     ------
@@ -578,10 +581,12 @@ def load_rosmap(
     else:
         chosen = int(np.argmax(sizes))
     mine = labels == chosen
-    poly_px = _component_polygon(row[mine], c0[mine], c1[mine], height)
-    poly_px = _simplified(poly_px, simplify_tolerance / meta.resolution, start_px)
+    exact_px = _component_polygon(row[mine], c0[mine], c1[mine], height)
+    poly_px = _simplified(exact_px, simplify_tolerance / meta.resolution, start_px)
     poly_px = bridge_pinches(poly_px, BRIDGE_FRACTION)  # 8-connected obstacles are one
     poly = _to_world(poly_px, meta)
+    drawn = poly if simplify_tolerance == 0 else _to_world(
+        bridge_pinches(_simplified(exact_px, 0.0, None), BRIDGE_FRACTION), meta)
     if start is not None and not poly.intersects(Point(start)):
         # Only a start exactly on a pixel edge of a rotated map can get here (rounding).
         raise MapError(f"{src}: start ({start[0]:.6g}, {start[1]:.6g}) lies on the edge of the "
@@ -602,4 +607,5 @@ def load_rosmap(
         name=file_stem(meta.yaml_path),
         source=src,
         raster_resolution=meta.resolution,
+        pixel_free_space=drawn,
     ).validate()
