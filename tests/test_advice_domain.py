@@ -128,18 +128,18 @@ def test_the_early_exit_2_8_test_of_the_bisection_is_the_full_one(name) -> None:
     (_measure's failing places) at every r_st."""
     import numpy as np
 
-    from trisearch.assumptions.curvature import _convex_lines, _fails, _measure
+    from trisearch.assumptions.curvature import _Convex, _fails, _measure
     from trisearch.assumptions.geometry import free_space
 
     m = load_builtin(name.split(":")[1]) if name.startswith("builtin:") else load_map(ROOT / name)
     fs, res = free_space(m), m.raster_resolution
-    lines, first, profiles = _convex_lines(fs, res), [], {}
+    convex, first = _Convex(fs, res), []
     answers = []
     for r in np.geomspace(0.05, 2.0, 10):
         p = Params().replace(r_st=float(r))
         full = bool(_measure(fs, p, res)[2])
-        assert _fails(lines, p, res, first, profiles) == full, r
+        assert _fails(convex, p, first) == full, r
         answers.append(full)
     assert True in answers and (False in answers or name.endswith("two_rooms.geojson"))
     if res is not None:  # below 16 pixels the scale stays: profiles are reused, not re-read
-        assert len(profiles) < len(lines) * 10
+        assert len(convex._profiles) < len(convex.lines) * 10

@@ -202,50 +202,53 @@ def _threshold(params: Params, res: float | None, s0: float) -> float:
     return params.r_st * (1.0 - VECTOR_TOLERANCE)
 
 
-def _convex_lines(fs: object, res: float | None) -> list[np.ndarray]:
-    """The rings of ``fs`` that turn left somewhere, as :func:`_measure` reads them (smoothed
-    on a raster map); they do not depend on r_st, so a bisection computes them once."""
-    rings = [r for r in rings_left_inside(fs) if _turns_left_somewhere(r)]
-    if res is None:
-        return rings
-    return [smooth_ring(r, RASTER_SMOOTHING * float(res)) for r in rings]
+class _Convex:
+    """The rings of ``fs`` that turn left somewhere, their lines as 2.8 reads them (smoothed on
+    a raster map) and their radius profiles per scale.  None depends on r_st (only the scale
+    does, and on a raster map it stays at 8 pixels for every r_st below 16 pixels), so
+    check_2_8, its bisection and ``suggest`` read each ring once per scale."""
+
+    def __init__(self, fs: object, res: float | None) -> None:
+        self.res = res
+        self.rings = [r for r in rings_left_inside(fs) if _turns_left_somewhere(r)]
+        self.lines = self.rings if res is None else [
+            smooth_ring(r, RASTER_SMOOTHING * float(res)) for r in self.rings]
+        self._profiles: dict[tuple[int, float], tuple[np.ndarray, np.ndarray, float]] = {}
+
+    def profile(self, k: int, s0: float) -> tuple[np.ndarray, np.ndarray, float]:
+        """:func:`radius_profile` of line ``k`` at scale ``s0`` (computed once)."""
+        if (k, s0) not in self._profiles:
+            noise = RASTER_TOLERANCE * float(self.res) if self.res is not None else 0.0
+            self._profiles[(k, s0)] = radius_profile(self.lines[k], s0, noise=noise)
+        return self._profiles[(k, s0)]
 
 
-def _fails(lines: list[np.ndarray], params: Params, res: float | None,
-           first: list[int], profiles: dict[tuple[int, float], np.ndarray]) -> bool:
-    """Whether 2.8 fails on ``lines`` (:func:`_convex_lines`): ``bool(_measure(...)[2])``, the
-    same test, stopped at the first ring that fails, trying the rings of ``first`` first (and
-    recording there the one that failed).  ``profiles`` keeps each ring's radius profile per
-    scale: on a raster map the scale stays at 8 pixels for every r_st below 16 pixels, so a
-    bisection there reads each ring once and only compares it with each threshold."""
+def _fails(convex: _Convex, params: Params, first: list[int]) -> bool:
+    """Whether 2.8 fails (``bool(_measure(...)[2])``, the same test), stopped at the first
+    ring that fails, trying the rings of ``first`` first (and recording there the one that
+    failed)."""
+    res = convex.res
     s0 = curvature_scale(params, res)
     threshold = _threshold(params, res, s0)
-    noise = RASTER_TOLERANCE * float(res) if res is not None else 0.0
-    order = first + [k for k in range(len(lines)) if k not in first]
+    order = first + [k for k in range(len(convex.lines)) if k not in first]
     for k in order:
-        if (k, s0) not in profiles:
-            profiles[(k, s0)] = radius_profile(lines[k], s0, noise=noise)[1]
-        radius = profiles[(k, s0)]
+        radius = convex.profile(k, s0)[1]
         if len(radius) and bool((radius < threshold).any()):
             first[:] = [k]
             return True
     return False
 
 
-def _measure(fs: object, params: Params, res: float | None
+def _measure(fs: object, params: Params, res: float | None, convex: _Convex | None = None
              ) -> tuple[float, tuple[float, float] | None, list[tuple[float, float, float]]]:
     """``(smallest convex radius, where, failing places (radius, x, y) sorted)``."""
-    raster = res is not None
+    convex = convex if convex is not None else _Convex(fs, res)
     s0 = curvature_scale(params, res)
     threshold = _threshold(params, res, s0)
     smallest, where = math.inf, None
     places: list[tuple[float, float, float]] = []
-    for ring in rings_left_inside(fs):
-        if not _turns_left_somewhere(ring):
-            continue
-        noise = RASTER_TOLERANCE * float(res) if raster else 0.0
-        line = smooth_ring(ring, RASTER_SMOOTHING * float(res)) if raster else ring
-        pts, radius, dl = radius_profile(line, s0, noise=noise)
+    for k, ring in enumerate(convex.rings):
+        pts, radius, dl = convex.profile(k, s0)
         if len(radius) and float(radius.min()) < smallest:
             smallest = float(radius.min())
             where = (float(pts[int(np.argmin(radius))][0]), float(pts[int(np.argmin(radius))][1]))
@@ -263,7 +266,7 @@ def _measure(fs: object, params: Params, res: float | None
 
 
 def max_r_st_2_8(fs: object, params: Params, res: float | None, *, steps: int = 8,
-                 fails_at_r_st: bool = False) -> float | None:
+                 fails_at_r_st: bool = False, convex: _Convex | None = None) -> float | None:
     """The largest r_st (<= ``params.r_st``) at which 2.8 holds on ``fs``, by bisection on a
     log scale; ``None`` when it fails even at the bottom of the range.
 
@@ -272,12 +275,11 @@ def max_r_st_2_8(fs: object, params: Params, res: float | None, *, steps: int = 
     with r_st (the scale is r_st/4), so a corner that fails at r_st/4 fails at every r_st: the
     range is [r_st/4, r_st].
     """
-    lines = _convex_lines(fs, res)
+    convex = convex if convex is not None else _Convex(fs, res)
     first: list[int] = []  # the ring that failed last: tried first next time
-    profiles: dict[tuple[int, float], np.ndarray] = {}
 
     def holds(r: float) -> bool:
-        return not _fails(lines, params.replace(r_st=r), res, first, profiles)
+        return not _fails(convex, params.replace(r_st=r), first)
 
     hi = params.r_st
     if not fails_at_r_st and holds(hi):
@@ -317,7 +319,8 @@ def check_2_8(
     r_st = params.r_st
     threshold = _threshold(params, res, s0)
     fs = free_space(search_map)
-    smallest, where, places = _measure(fs, params, res)
+    convex = _Convex(fs, res)  # read once: the advice's bisection reuses it
+    smallest, where, places = _measure(fs, params, res, convex)
     ok = not places
     if raster:
         seen = math.degrees(0.98 * s0 / threshold)
@@ -351,12 +354,13 @@ def check_2_8(
         places=[{"radius": r, "at": [x, y], "text": f"radius {fmt_len(r)} m at {fmt_xy(x, y)}"}
                 for r, x, y in places],
         highlights=highlights, extra={"scale": s0, "smallest_visible_turn_deg": seen},
-        to_change="" if ok else _to_change_2_8(fs, params, res, smallest),
+        to_change="" if ok else _to_change_2_8(fs, params, res, smallest, convex),
     )
 
 
-def _to_change_2_8(fs: object, params: Params, res: float | None, smallest: float) -> str:
-    best = max_r_st_2_8(fs, params, res, fails_at_r_st=True)
+def _to_change_2_8(fs: object, params: Params, res: float | None, smallest: float,
+                   convex: _Convex) -> str:
+    best = max_r_st_2_8(fs, params, res, fails_at_r_st=True, convex=convex)
     if best is None:
         low = res if res is not None else params.r_st / 4
         return (f"no r_st down to {fmt_len(low)} m helps: the boundary has sharp "
@@ -365,7 +369,7 @@ def _to_change_2_8(fs: object, params: Params, res: float | None, smallest: floa
     from trisearch.assumptions.domain import advise
 
     at = params.replace(r_st=best)
-    seen = _measure(fs, at, res)[0]
+    seen = _measure(fs, at, res, convex)[0]
     floor = _threshold(at, res, curvature_scale(at, res))
     scale = (f"; the radius is read at a scale that shrinks with r_st: the measured "
              f"{fmt_len(smallest)} m is at r_st = {fmt_len(params.r_st)} m, "

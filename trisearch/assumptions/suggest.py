@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from trisearch.assumptions.curvature import max_r_st_2_8
-from trisearch.assumptions.geometry import drawn_free_space, merged, repaired
+from trisearch.assumptions.geometry import drawn_free_space, free_space, merged, repaired
 from trisearch.assumptions.passage import grid_bound_2_4
 from trisearch.assumptions.result import AssumptionResult, fmt_len
 from trisearch.maps.model import SearchMap
@@ -158,12 +158,12 @@ def suggest(search_map: SearchMap, params: Params) -> Suggestion:
         return Suggestion(None, False, 0.0, None, why_none=f"2.1 fails and no parameter fixes "
                           f"it ({r21.detail[:160]})")
     usable, _ = merged(repaired(search_map))
-    fs = drawn_free_space(usable)  # 2.4 measures passages on the pixels as drawn
+    fs = free_space(usable)
     res = usable.raster_resolution
     minx, miny, maxx, maxy = usable.area.bounds
     cap = min(min(maxx - minx, maxy - miny) / 2.0, CAP_FACTOR * params.a)
     bounds: list[str] = []
-    a24 = grid_bound_2_4(fs, params, res, a_start=cap)
+    a24 = grid_bound_2_4(drawn_free_space(usable), params, res, a_start=cap)  # as 2.4 measures
     if a24 is None:
         r24 = usable  # the narrowest passage, for the message
         from trisearch.assumptions import check_2_4
