@@ -84,15 +84,41 @@ def curvature_scale(params: Params, raster_resolution: float | None) -> float:
 
 def smooth_ring(ring: np.ndarray, sigma: float) -> np.ndarray:
     """The closed ring resampled every sigma/6 and smoothed with a Gaussian of ``sigma`` (m)."""
-    pts, dl, _ = _resample(ring, sigma / 6.0)
-    sig = sigma / dl
-    m = int(math.ceil(3.0 * sig))
-    weights = np.exp(-0.5 * (np.arange(-m, m + 1) / sig) ** 2)
-    weights /= weights.sum()
-    out = np.zeros_like(pts)
-    for off, wgt in zip(range(-m, m + 1), weights, strict=True):
-        out += wgt * np.roll(pts, -off, axis=0)
-    return np.vstack([out, out[:1]])
+    return smooth_rings([ring], sigma)[0]
+
+
+def smooth_rings(rings: list[np.ndarray], sigma: float) -> list[np.ndarray]:
+    """:func:`smooth_ring` of every ring, computed together: each ring's Gaussian (``m`` samples
+    either side, weights normalised per ring) is added offset by offset over all rings at once,
+    in the same order for every point, so each result is the one ring's alone, bit for bit
+    (an offset beyond a ring's ``m`` adds an exact zero)."""
+    if not rings:
+        return []
+    pts, weights = [], []
+    for ring in rings:
+        p, dl, _ = _resample(ring, sigma / 6.0)
+        sig = sigma / dl
+        m = int(math.ceil(3.0 * sig))
+        wgt = np.exp(-0.5 * (np.arange(-m, m + 1) / sig) ** 2)
+        weights.append(wgt / wgt.sum())
+        pts.append(p)
+    sizes = np.array([len(p) for p in pts])
+    starts = np.repeat(np.cumsum(sizes) - sizes, sizes)
+    local = np.arange(int(sizes.sum())) - starts
+    n = np.repeat(sizes, sizes)
+    half = np.array([(len(w) - 1) // 2 for w in weights])
+    big = int(half.max())
+    table = np.zeros((len(rings), 2 * big + 1))  # ring k's weight at offset o: table[k, big + o]
+    for k, wgt in enumerate(weights):
+        table[k, big - half[k]:big + half[k] + 1] = wgt
+    owner = np.repeat(np.arange(len(rings)), sizes)
+    allp = np.vstack(pts)
+    out = np.zeros_like(allp)
+    for off in range(-big, big + 1):
+        out += table[owner, big + off][:, None] * allp[starts + (local + off) % n]
+    ends = np.cumsum(sizes)
+    return [np.vstack([out[e - k:e], out[e - k:e - k + 1]]) for e, k in zip(ends, sizes,
+                                                                           strict=True)]
 
 
 def _resample(ring: np.ndarray, delta: float) -> tuple[np.ndarray, float, np.ndarray]:
@@ -211,8 +237,8 @@ class _Convex:
     def __init__(self, fs: object, res: float | None) -> None:
         self.res = res
         self.rings = [r for r in rings_left_inside(fs) if _turns_left_somewhere(r)]
-        self.lines = self.rings if res is None else [
-            smooth_ring(r, RASTER_SMOOTHING * float(res)) for r in self.rings]
+        self.lines = self.rings if res is None else smooth_rings(
+            self.rings, RASTER_SMOOTHING * float(res))
         self._profiles: dict[tuple[int, float], tuple[np.ndarray, np.ndarray, float]] = {}
 
     def profile(self, k: int, s0: float) -> tuple[np.ndarray, np.ndarray, float]:
