@@ -1,8 +1,15 @@
 """Benchmark: load and check ROS maps of buildings; prints seconds per phase (wall), the CPU
 seconds of each map and the peak RSS.
 
-    python benchmarks/check_maps.py            # tb3-sandbox and two synthetic floor plans
-    python benchmarks/check_maps.py MAP.yaml   # your own maps
+    python benchmarks/check_maps.py            # tb3-sandbox and three synthetic floor plans
+    python benchmarks/check_maps.py MAP.yaml   # your own maps (default parameters)
+
+Issue 20's goals: a ~1000 x 1700 px warehouse <= 10 s CPU (navigation2's
+``nav2_bringup/maps/warehouse.yaml`` + ``.pgm``, Apache-2.0, not shipped here: pass its path),
+a ~550 x 600 px building with ~23 000 accessible vertices <= 20 s CPU (a stand-in, the map
+the issue timed not being at hand: the synthetic ``building`` below, a 25 x 27 m office floor,
+540 x 587 px, with 1 % of its free pixels occupied at random (seed 0) like a SLAM map's clutter,
+on a 0.16 m grid: |V_a| 22 884, 2 375 obstacles), peak RSS <= 1 GB.
 
 The synthetic floor plans are ROS map_server maps (PGM, 0.05 m/pixel) of an office floor:
 rooms on both sides of corridors, 0.2 m walls, doors 1.0 m (narrower than a + 2 r_safe, so
@@ -26,6 +33,8 @@ from trisearch.maps import load_builtin, load_map
 from trisearch.params import Params
 
 RES = 0.05
+#: A small robot on a fine grid for the building (M.1 holds: sqrt(3)/2 a >= 2 r_rob).
+BUILDING = Params(a=0.16, r_rob=0.06, e=0.02, r_safe=0.08, r_st=0.24, r_so=0.24, r_c=0.34)
 
 
 def floor_plan(width_m: float, height_m: float, room: float, seed: int = 0) -> np.ndarray:
@@ -70,6 +79,14 @@ def floor_plan(width_m: float, height_m: float, room: float, seed: int = 0) -> n
         img[20 + int((y + 0.2) / RES):20 + int((y + corridor) / RES), 20 + wall:-20 - wall] = 254
         y += corridor + room
     return img
+
+
+def cluttered(img: np.ndarray, fraction: float, seed: int = 0) -> np.ndarray:
+    """``img`` with ``fraction`` of its free pixels occupied at random (a SLAM map's clutter)."""
+    rng = np.random.default_rng(seed)
+    out = img.copy()
+    out[(img == 254) & (rng.random(img.shape) < fraction)] = 0
+    return out
 
 
 def write_map(img: np.ndarray, folder: Path, name: str) -> Path:
@@ -123,6 +140,10 @@ def main(argv: list[str]) -> int:
             path = write_map(img, folder, f"floor_{int(w)}x{int(h)}")
             bench(f"floor {int(w)} x {int(h)} m ({img.shape[1]} x {img.shape[0]} px)",
                   lambda p=path: load_map(p))
+        img = cluttered(floor_plan(25.0, 27.35, 5.0), 0.01)
+        path = write_map(img, folder, "building")
+        bench(f"building ({img.shape[1]} x {img.shape[0]} px), a 0.16", lambda: load_map(path),
+              BUILDING)
     return 0
 
 
