@@ -81,7 +81,8 @@ def _numbered(label: np.ndarray) -> list[np.ndarray]:
     np.minimum.at(first, label, np.arange(n))
     rank = np.argsort(np.argsort(first))  # component number in the order of its first chord
     comp = rank[label]
-    return [np.flatnonzero(comp == c) for c in range(int(comp.max()) + 1)]
+    order = np.argsort(comp, kind="stable")  # each component's chords in ascending order
+    return np.split(order, np.cumsum(np.bincount(comp))[:-1])
 
 
 def passages_reference(p: np.ndarray, q: np.ndarray, rings: np.ndarray, radius: float

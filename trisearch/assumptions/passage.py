@@ -433,6 +433,26 @@ def _erosion_necks(fs: BaseGeometry, w: float) -> list[tuple[BaseGeometry, str]]
     return out
 
 
+def _narrowest(p: np.ndarray, q: np.ndarray, d: np.ndarray, bad: np.ndarray,
+               groups: list[np.ndarray]) -> tuple[np.ndarray, list[LineString], np.ndarray]:
+    """Per passage (chords ``bad[g]``): its narrowest chord (the first of the narrowest, in
+    chord order), that chord as a LineString, and how far the chords' midpoints spread (the
+    passage's length), for all passages at once."""
+    if not groups:
+        return np.zeros(0, dtype=int), [], np.zeros(0)
+    sizes = np.array([len(g) for g in groups])
+    starts = np.cumsum(sizes) - sizes
+    idx = bad[np.concatenate(groups)]
+    grp = np.repeat(np.arange(len(groups)), sizes)
+    low = np.minimum.reduceat(d[idx], starts)
+    at_low = np.flatnonzero(d[idx] == low[grp])
+    k = idx[at_low[np.unique(grp[at_low], return_index=True)[1]]]
+    mids = (p[idx] + q[idx]) / 2.0
+    spread = np.maximum.reduceat(mids, starts, axis=0) - np.minimum.reduceat(mids, starts, axis=0)
+    chords = list(shapely.linestrings(np.stack([p[k], q[k]], axis=1)))
+    return k, chords, np.hypot(spread[:, 0], spread[:, 1])
+
+
 def check_2_4(
     search_map: SearchMap, params: Params, *, acc: Accessibility | None = None
 ) -> AssumptionResult:
@@ -460,17 +480,13 @@ def check_2_4(
     names = _ring_names(fs, search_map)
     bad = np.flatnonzero(d <= w * (1.0 + 1e-12))
     found: list[tuple[float, LineString, dict]] = []
-    for g in passages(p[bad], q[bad], rings[bad], w):
-        idx = bad[g]
-        k = idx[np.argmin(d[idx])]
-        chord = LineString([tuple(p[k]), tuple(q[k])])
-        mids = (p[idx] + q[idx]) / 2.0
-        span = float(np.hypot(*(mids.max(axis=0) - mids.min(axis=0))))
-        parts = sorted({names[r] for r in np.unique(rings[idx])})
+    groups = passages(p[bad], q[bad], rings[bad], w)
+    for k, chord, span in zip(*_narrowest(p, q, d, bad, groups), strict=True):
+        parts = sorted({names[r] for r in rings[k]})  # one ring pair per passage
         c = chord.centroid
         found.append((float(d[k]), chord, {
             "kind": "passage", "width": float(d[k]), "centre": [c.x, c.y],
-            "chord": [list(map(float, p[k])), list(map(float, q[k]))], "length": span,
+            "chord": [list(map(float, p[k])), list(map(float, q[k]))], "length": float(span),
             "between": parts, "passable": bool(d[k] >= 2.0 * params.r_safe),
             "text": f"{fmt_len(d[k])} m at {fmt_xy(c.x, c.y)} between {' and '.join(parts)}"
                     + ("" if d[k] >= 2.0 * params.r_safe else " (a robot cannot pass at all)"),
