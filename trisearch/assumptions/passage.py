@@ -263,13 +263,42 @@ def _candidates(fs: BaseGeometry, s: dict[str, np.ndarray], pc: dict[str, np.nda
     if final:  # at the edge of the reach, the tree's own distance decides, as in the oracle
         edge = np.flatnonzero(cand & (d > radius * (1.0 - 1e-9)))
         cand[edge] = shapely.dwithin(shapely.points(p[pi[edge]]), s["segs"][sj[edge]], radius)
-    for t_in in (0.5, 0.01, 0.99):  # the chord crosses A_d, it does not run along its boundary
-        idx = np.flatnonzero(cand)
-        inner = p[pi[idx]] + (q[idx] - p[pi[idx]]) * t_in
-        cand[idx] = shapely.contains_xy(fs, inner[:, 0], inner[:, 1])
-    pi, sj, q, d = pi[cand], sj[cand], q[cand], d[cand]
-    order = np.lexsort((s["rank"][sj], d, pi))
-    return pi[order], q[order], d[order], s["ring"][sj][order]
+    idx = np.flatnonzero(cand)
+    idx = idx[np.lexsort((s["rank"][sj[idx]], d[idx], pi[idx]))]  # the order they are tried in
+    idx = idx[_crossing(fs, p, pi, q, idx)]
+    return pi[idx], q[idx], d[idx], s["ring"][sj[idx]]
+
+
+def _crossing(fs: BaseGeometry, p: np.ndarray, pi: np.ndarray, q: np.ndarray,
+              idx: np.ndarray) -> np.ndarray:
+    """Which of the candidates ``idx`` (sorted by sample, then in the order they are tried)
+    cross A_d: the chord's points at 0.5, 0.01 and 0.99 lie inside (it does not run along the
+    boundary).  Tested only as far as the search looks: per sample, until ``_TRIES`` of its
+    candidates cross (later ones are never tried; :func:`_first_visible` stops there, and a
+    sample with ``_TRIES`` crossing candidates is settled whatever follows)."""
+    ok = np.zeros(len(idx), dtype=bool)
+    if not len(idx):
+        return ok
+    smp = pi[idx]
+    first = np.r_[True, smp[1:] != smp[:-1]]
+    pos = np.arange(len(idx)) - np.maximum.accumulate(np.where(first, np.arange(len(idx)), 0))
+    _, owner = np.unique(smp, return_inverse=True)
+    owner = owner.reshape(-1)
+    nxt = np.zeros(int(owner.max()) + 1, dtype=int)  # per sample: first position not tested
+    passed = np.zeros_like(nxt)
+    while True:
+        room = _TRIES - passed[owner]
+        wave = np.flatnonzero((room > 0) & (pos >= nxt[owner]) & (pos < nxt[owner] + room))
+        if not len(wave):
+            return ok
+        live = wave
+        for t_in in (0.5, 0.01, 0.99):
+            c = idx[live]
+            inner = p[pi[c]] + (q[c] - p[pi[c]]) * t_in
+            live = live[shapely.contains_xy(fs, inner[:, 0], inner[:, 1])]
+        ok[live] = True
+        nxt += np.maximum(_TRIES - passed, 0)
+        passed += np.bincount(owner[live], minlength=len(passed))
 
 
 def _first_visible(fs: BaseGeometry, p: np.ndarray, pi: np.ndarray, q: np.ndarray,
