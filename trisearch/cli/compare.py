@@ -16,10 +16,18 @@ from trisearch.cli.common import (
     starts_targets_from_args,
 )
 from trisearch.cli.fault_args import add_fault_arguments, faults_from_args
+from trisearch.cli.options import (
+    add_algorithms,
+    add_engine,
+    add_json,
+    add_out,
+    add_robots,
+    add_runs,
+    add_situations,
+)
 from trisearch.cli.progress import add_quiet_argument, show_progress
 from trisearch.errors import InputError
 from trisearch.io import build_dir, check_scale, install_tree, prepare_out_dir
-from trisearch.sweep.plan import parse_robot_range
 from trisearch.sweep.runner import ALGORITHMS, ENGINE_ALGORITHMS
 
 __all__ = ["register", "run", "parse_algorithms"]
@@ -50,14 +58,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_map_arguments(p)
     add_start_target_arguments(p)
     add_param_arguments(p)
-    p.add_argument("--algorithms", default="all", metavar="LIST",
+    add_algorithms(p, default="all", many=True, command="compare", choices=ALGORITHMS,
                    help="comma-separated list or 'all' (default all: S1-S3 and the "
                    "baselines, as the paper's Figures 7-9)")
-    p.add_argument("--robots", default="1-13", metavar="RANGE",
-                   help="robot counts: 1-13, 3, 1,3,5 (default 1-13, the paper's §4.2)")
-    p.add_argument("--runs", type=int, default=100, metavar="N",
-                   help="runs per point (default 100, as the paper)")
-    p.add_argument("--situation", default="1", choices=["1", "2", "1,2"], metavar="1|2|1,2",
+    add_robots(p, default="1-13", many=True, command="compare",
+               help="robot counts: 1-13, 3, 1,3,5 (default 1-13, the paper's §4.2)")
+    add_runs(p, default=100, help="runs per point, seeds derived per run (default 100, as the "
+             "paper)")
+    add_situations(p, default="1", many=True, command="compare",
                    help="1: known number of targets, 2: unknown (cover everything), or 1,2 "
                    "for both (default 1, as the paper's Figures 7 and 8)")
     p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (1)")
@@ -65,19 +73,18 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="run on a Dask distributed cluster at ADDRESS instead of locally")
     p.add_argument("--db", type=Path, default=Path("compare.sqlite"), metavar="FILE",
                    help="SQLite database of runs (default compare.sqlite)")
-    p.add_argument("--out", type=Path, metavar="DIR",
-                   help="write figures, the ranking and the verdicts to DIR (a directory "
-                   "holding other files is refused)")
-    p.add_argument("--force", action="store_true",
-                   help="write into an --out holding other files: only our own files are "
-                   "replaced")
+    add_out(p, default=None,
+            help="write figures, the ranking and the verdicts to DIR (created, with its "
+            "parents; a directory holding other files is refused)",
+            force_help="write into an --out holding other files: only our own files are "
+            "replaced")
     p.add_argument("--max-loops", type=int, metavar="N",
                    help="stop a run after N loops and record it as not terminated (default "
                    "100 |V_a|, at least 1000)")
-    p.add_argument("--json", action="store_true", help="print the summary as JSON")
-    p.add_argument("--engine", choices=("kernel", "reference"), default=None,
-                   help="kernel (default: compiled, fast) or reference (the explicit engine); "
-                   "both give the same runs, faults included (the differential property)")
+    add_json(p, help="print the summary as JSON")
+    add_engine(p, default=None,
+               help="kernel (default: compiled, fast) or reference (the explicit engine); "
+               "both give the same runs, faults included (the differential property)")
     add_quiet_argument(p, old_spelling=True)
     add_fault_arguments(p)
     p.set_defaults(func=run)
@@ -100,11 +107,7 @@ def parse_algorithms(text: str) -> list[str]:
 def run(args: argparse.Namespace) -> int:
     from trisearch.sweep.sweep import run_sweep
 
-    algorithms = parse_algorithms(args.algorithms)
-    robots = parse_robot_range(args.robots)
-    situations = [int(s) for s in args.situation.split(",")]
-    if args.runs < 1:
-        raise InputError(f"--runs must be >= 1, got {args.runs}")
+    algorithms, robots, situations = list(args.algorithms), list(args.robots), list(args.situation)
     if args.jobs < 1:
         raise InputError(f"--jobs must be >= 1, got {args.jobs}")
     faults = faults_from_args(args, min(robots))

@@ -41,6 +41,16 @@ from trisearch.cli.common import (
     command_line,
     map_from_args,
     params_from_args,
+    starts_targets_from_args,
+)
+from trisearch.cli.options import (
+    add_engine,
+    add_json,
+    add_out,
+    add_robots,
+    add_runs,
+    add_situations,
+    add_start_target_arguments,
 )
 from trisearch.cli.progress import Progress, add_quiet_argument, show_progress
 from trisearch.errors import InputError
@@ -90,34 +100,24 @@ def register(sub: argparse._SubParsersAction) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog="example:\n  trisearch deviations --runs 100 --jobs 2")
     add_map_arguments(p)
-    p.add_argument("--robots", default="3,7,13", metavar="LIST",
-                   help="comma-separated robot counts (3,7,13: three points of the paper's "
-                   "range 1-13)")
-    p.add_argument("--situation", "--situations", dest="situation", default="1,2",
-                   metavar="1|2|1,2", help="1, 2 or 1,2 for both (default 1,2: each deviation "
-                   "is measured under both stop rules)")
-    p.add_argument("--runs", type=int, default=100, metavar="N", help="runs per cell (100)")
+    add_start_target_arguments(p)
+    add_robots(p, default="3,7,13", many=True, command="deviations",
+               help="robot counts, N, A-B or a list (3,7,13: three points of the paper's "
+               "range 1-13)")
+    add_situations(p, default="1,2", many=True, command="deviations", old=("--situations",),
+                   help="1, 2 or 1,2 for both (default 1,2: each deviation is measured under "
+                   "both stop rules)")
+    add_runs(p, default=100, minimum=2, help="runs per cell (100; seeds 0..N-1)")
     p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (1)")
-    p.add_argument("--engine", choices=("kernel", "reference"), default="kernel",
-                   help="kernel (default: compiled, the same runs bit for bit) or reference")
-    p.add_argument("--out", type=Path, default=Path("reports/paper/deviations"),
-                   metavar="PREFIX", help="write PREFIX.md and PREFIX.json "
-                   "(reports/paper/deviations)")
-    p.add_argument("--json", action="store_true", help="print the JSON instead of the table")
+    add_engine(p, default="kernel",
+               help="kernel (default: compiled, the same runs bit for bit) or reference")
+    add_out(p, default=Path("reports/paper/deviations"), metavar="PREFIX",
+            help="write PREFIX.md and PREFIX.json (reports/paper/deviations; missing "
+            "directories are created)")
+    add_json(p, help="print the JSON instead of the table")
     add_quiet_argument(p)
     add_param_arguments(p)
     p.set_defaults(func=run)
-
-
-def _int_list(text: str, flag: str, allowed: tuple[int, ...] | None = None) -> list[int]:
-    try:
-        values = [int(t) for t in text.split(",") if t.strip()]
-    except ValueError:
-        raise InputError(f"{flag}: expected comma-separated integers, got {text[:40]!r}") from None
-    bad = [v for v in values if v < 1 or (allowed is not None and v not in allowed)]
-    if not values or bad:
-        raise InputError(f"{flag}: bad value(s) {bad[:5] or text[:40]!r}")
-    return values
 
 
 # -- running ----------------------------------------------------------------------------------
@@ -150,8 +150,10 @@ def run_deviations(search_map: Any, params: Params, *, robots: list[int],
                    configs: tuple[Config, ...] = CONFIGS, progress: bool = False,
                    engine: str = "kernel") -> list[tuple]:
     """Every run of every configuration: (label, robots, situation, loops, seconds, ok)."""
-    tasks = [(c.label, c.algorithm, c.budget, m, s, seed) for c in configs for m in robots
-             for s in situations for seed in range(runs)]
+    # seed first: the runs so far mix every cell, so the bar's rate (and ETA) is an estimate
+    # of the whole job, not of its cheapest cells
+    tasks = [(c.label, c.algorithm, c.budget, m, s, seed) for seed in range(runs)
+             for c in configs for m in robots for s in situations]
     with Progress(progress, desc="deviations", total=len(tasks), unit="run") as bar:
         if jobs <= 1:
             _init(search_map, params, engine)
@@ -159,7 +161,7 @@ def run_deviations(search_map: Any, params: Params, *, robots: list[int],
         with ProcessPoolExecutor(jobs, initializer=_init,
                                  initargs=(search_map, params, engine)) as ex:
             return [_counted(r, bar) for r in
-                    ex.map(_one, tasks, chunksize=max(1, len(tasks) // (8 * jobs)))]
+                    ex.map(_one, tasks, chunksize=max(1, min(8, len(tasks) // (8 * jobs))))]
 
 
 def _counted(row: tuple, bar: Progress) -> tuple:
@@ -252,12 +254,18 @@ def _check_ours(path: Path) -> None:
                          f"refusing to replace it")
 
 
+def _make_parent(prefix: Path) -> None:
+    """Create PREFIX's directory (and its parents), as every --out does."""
+    from trisearch.io import make_parents
+
+    make_parents(prefix.parent if str(prefix.parent) else Path("."), flag="--out")
+
+
 def write_outputs(prefix: Path, summary: list[dict[str, Any]], meta: dict[str, Any]) -> None:
     """Write PREFIX.md and PREFIX.json atomically (refusing files we did not write)."""
     md, js = prefix.with_suffix(".md"), prefix.with_suffix(".json")
+    _make_parent(prefix)
     for p in (md, js):
-        if not p.parent.is_dir():
-            raise InputError(f"--out: directory {p.parent} does not exist")
         _check_ours(p)
     payload = json.dumps({"generator": GENERATOR, **meta, "cells": summary}, indent=1)
     for p, text in ((md, markdown(summary, meta)), (js, payload + "\n")):
@@ -266,19 +274,16 @@ def write_outputs(prefix: Path, summary: list[dict[str, Any]], meta: dict[str, A
 
 def run(args: argparse.Namespace) -> int:
     """Entry point of ``trisearch deviations``."""
-    if args.runs < 2:
-        raise InputError(f"--runs must be at least 2, got {args.runs}")
     if args.jobs < 1:
         raise InputError(f"--jobs must be at least 1, got {args.jobs}")
-    robots = _int_list(args.robots, "--robots")
-    situations = _int_list(args.situation, "--situation", (1, 2))
+    robots, situations = list(args.robots), list(args.situation)
     search_map = (map_from_args(args) if (args.map or args.builtin)
                   else load_builtin("paper-fig1"))
     params = params_from_args(args)
+    search_map = starts_targets_from_args(args, search_map, params)
     for p in (args.out.with_suffix(".md"), args.out.with_suffix(".json")):
         _check_ours(p)
-        if not p.parent.is_dir():
-            raise InputError(f"--out: directory {p.parent} does not exist")
+    _make_parent(args.out)
     t0 = time.perf_counter()
     rows = run_deviations(search_map, params, robots=robots, situations=situations,
                           runs=args.runs, jobs=args.jobs, progress=show_progress(args),

@@ -14,7 +14,7 @@ import sys
 from trisearch import __version__
 from trisearch.errors import InputError
 
-__all__ = ["main", "build_parser", "short_usage"]
+__all__ = ["main", "build_parser", "short_usage", "usage_hint"]
 
 #: Subcommand modules, each with ``register(subparsers)`` setting ``func`` on its parser.
 SUBCOMMANDS = ("check", "run", "replay", "verify", "markov", "compare", "paper", "report",
@@ -37,10 +37,38 @@ exit status: 0 ok, 1 an assumption violated, 2 bad input or usage
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # usage errors: one line, exit 2
-        self.print_usage(sys.stderr)
-        print(f"{self.prog}: error: {message}", file=sys.stderr)
+    """Every parser of the console script: no abbreviated options (``--start`` never means
+    ``--starts``), and a usage error is one line naming the option and the fix, then
+    ``see PROG --help`` (exit 2)."""
+
+    def __init__(self, *args: object, **kwargs: object) -> None:
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        print(f"{self.prog}: error: {message}{usage_hint(self, message)}; see {self.prog} "
+              f"--help", file=sys.stderr)
         raise SystemExit(2)
+
+
+def usage_hint(parser: argparse.ArgumentParser, message: str) -> str:
+    """The fix for a usage error, or "": how to pass a negative value, the option meant."""
+    import difflib
+    import re
+
+    missing = re.match(r"argument (--[\w-]+)(?:/[\w-]+)*: expected one argument", message)
+    if missing:
+        flag = missing.group(1)
+        example = "-6.3,-9.5" if flag in ("--start", "--target") else "-1"
+        return (f" (a value beginning with '-' is written {flag}={example}, with '=')")
+    unknown = re.match(r"unrecognized arguments: (\S+)", message)
+    if unknown:
+        flags = [s for a in parser._actions for s in a.option_strings
+                 if a.help != argparse.SUPPRESS]
+        close = difflib.get_close_matches(unknown.group(1).split("=")[0], flags, n=1)
+        if close:
+            return f" (did you mean {close[0]}?)"
+    return ""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -111,7 +139,11 @@ def main(argv: list[str] | None = None) -> int:
     """
     _safe_streams()
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
+    if extra:  # said by the subcommand's parser, which knows the options meant
+        sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+        sub.choices.get(getattr(args, "command", None) or "", parser).error(
+            f"unrecognized arguments: {' '.join(extra)}")
     args.argv = list(sys.argv[1:] if argv is None else argv)
     if not getattr(args, "func", None):
         _say(short_usage(parser))

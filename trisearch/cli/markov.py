@@ -23,6 +23,15 @@ from trisearch.cli.common import (
     map_from_args,
     param_flags,
     params_from_args,
+    starts_targets_from_args,
+)
+from trisearch.cli.options import (
+    add_algorithms,
+    add_json,
+    add_robots,
+    add_runs,
+    add_situations,
+    add_start_target_arguments,
 )
 from trisearch.cli.progress import Progress, add_quiet_argument, show_progress
 from trisearch.errors import InputError
@@ -54,12 +63,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--example", metavar="NAME", choices=sorted(EXAMPLES),
                    help="a tiny built-in test map instead of MAP/--builtin: "
                    + ", ".join(sorted(EXAMPLES)))
-    p.add_argument("--algorithm", default="s3", choices=sorted(VARIANTS),
+    add_start_target_arguments(p)
+    add_algorithms(p, default="s3", many=False, command="markov", choices=sorted(VARIANTS),
                    help="s3 (default: the paper's eq. (1)), s1, s2, s3-replan, s3-first-tie, "
                    "s3-v1, s3-unordered")
-    p.add_argument("--robots", type=int, default=1, metavar="N",
-                   help="number of robots (1: the chain grows exponentially with the team)")
-    p.add_argument("--situation", type=int, default=1, choices=(1, 2),
+    add_robots(p, default=1, many=False, command="markov",
+               help="number of robots (1: the chain grows exponentially with the team)")
+    add_situations(p, default=1, many=False, command="markov",
                    help="1: stop by eq. (2) (targets known); 2: stop by eq. (3)")
     p.add_argument("--max-states", type=int, default=200_000, metavar="N",
                    help="refuse when the chain has more states than N (default 200000)")
@@ -80,13 +90,14 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "PREFIX.tra, .lab, .rew (Storm) or PREFIX.tra, .sta, .lab, .srew (PRISM)")
     p.add_argument("--plot", metavar="FILE.png",
                    help="draw the exact search-time distribution P[T <= k] beside the ECDF of "
-                   "--mc-runs seeded runs of the same configuration, with its 95 %% DKW band")
-    p.add_argument("--mc-runs", type=int, default=200, metavar="N",
-                   help="seeded runs (seeds 0..N-1) for --plot's ECDF (200)")
+                   "--runs seeded runs of the same configuration, with its 95 %% DKW band")
+    add_runs(p, default=200, old=("--mc-runs",),
+             help="seeded runs (seeds 0..N-1) for --plot's ECDF (200; --mc-runs is the old "
+             "name)")
     p.add_argument("--export-format", choices=("storm", "prism"), default="storm",
                    help="the format of --export (storm: stormpy.build_model_from_explicit reads "
                    "it; prism: prism -importmodel)")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    add_json(p, help="print the result as JSON")
     add_quiet_argument(p)
     add_param_arguments(p)
     p.set_defaults(func=run_markov)
@@ -120,11 +131,11 @@ def _pctl(args: argparse.Namespace, chain) -> tuple[list, bool]:  # type: ignore
 
 
 def _plot(args: argparse.Namespace, world, chain, analysis) -> dict | None:  # type: ignore[no-untyped-def]
-    """--plot: the exact CDF beside the ECDF of --mc-runs seeded runs (plotting/cdf.py)."""
+    """--plot: the exact CDF beside the ECDF of --runs seeded runs (plotting/cdf.py)."""
     if not args.plot:
         return None
-    if args.mc_runs < 1 or args.mc_runs > 100_000:
-        raise InputError(f"--mc-runs must be in [1, 100000], got {args.mc_runs}")
+    if args.runs < 1 or args.runs > 100_000:
+        raise InputError(f"--runs must be in [1, 100000], got {args.runs}")
     check_output_file(args.plot, "--plot")
     if not analysis.absorbing_with_probability_1:
         raise InputError("--plot: the chain has a trap (P(absorbed) < 1): the search time has "
@@ -134,7 +145,7 @@ def _plot(args: argparse.Namespace, world, chain, analysis) -> dict | None:  # t
 
     loops = [simulate(None, world=world, algorithm=args.algorithm, robots=args.robots,
                       situation=args.situation, seed=seed).loops
-             for seed in range(args.mc_runs)]
+             for seed in range(args.runs)]
     title = (f"{chain.map_name}: {chain.algorithm}, {chain.robots} robot(s), situation "
              f"{chain.situation}")
     plot_cdf(analysis.cdf, loops, args.plot, title=title)
@@ -170,6 +181,7 @@ def run_markov(args: argparse.Namespace) -> int:
         params = params_from_args(args) if param_flags(args) else params
     else:
         search_map, params = map_from_args(args), params_from_args(args)
+    search_map = starts_targets_from_args(args, search_map, params)
     from trisearch.accessibility import accessibility
     from trisearch.algorithm.loop import Engine
 

@@ -12,13 +12,12 @@ from typing import TYPE_CHECKING
 
 from trisearch import __version__
 from trisearch.cli.common import command_line
+from trisearch.cli.options import add_engine, add_out, add_robots, add_runs
 from trisearch.cli.progress import add_quiet_argument, show_progress
-from trisearch.errors import InputError
 from trisearch.io import build_dir, default_mode, install_tree, prepare_out_dir
 from trisearch.io.escape import md_code
 from trisearch.maps import load_builtin
 from trisearch.params import Params
-from trisearch.sweep.plan import parse_robot_range
 from trisearch.sweep.runner import ALGORITHMS
 
 if TYPE_CHECKING:
@@ -44,21 +43,22 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("paper", help="reproduce the paper's comparison (Figs. 7-9) on paper-fig1",
                        description=DESCRIPTION,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--runs", type=int, default=100, metavar="N", help="runs per point (100)")
-    p.add_argument("--robots", default="1-13", metavar="RANGE",
-                   help="robot counts (1-13, the paper's §4.2)")
+    add_runs(p, default=100, help="runs per point (100)")
+    add_robots(p, default="1-13", many=True, command="paper",
+               help="robot counts (1-13, the paper's §4.2)")
     p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (1)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler instead")
-    p.add_argument("--out", type=Path, default=Path("reports/paper"), metavar="DIR",
-                   help="output directory (default reports/paper, the committed report); a "
-                   "directory holding files trisearch paper did not write is refused")
-    p.add_argument("--force", action="store_true",
-                   help="write into an --out holding other files: only paper's own files "
-                   "are replaced, nothing else is touched")
+    add_out(p, default=Path("reports/paper"),
+            help="output directory (default reports/paper, the committed report; created, "
+            "with its parents); a directory holding files trisearch paper did not write is "
+            "refused; its CHANGES.md, if any, is copied into README.md as the \"what changed\" "
+            "section",
+            force_help="write into an --out holding other files: only paper's own files "
+            "are replaced, nothing else is touched")
     add_quiet_argument(p, old_spelling=True)
-    p.add_argument("--engine", choices=("kernel", "reference"), default="kernel",
-                   help="kernel (default: compiled, fast) or reference (the explicit engine); "
-                   "both give the same runs (the differential property)")
+    add_engine(p, default="kernel",
+               help="kernel (default: compiled, fast) or reference (the explicit engine); "
+               "both give the same runs (the differential property)")
     p.set_defaults(func=run)
 
 
@@ -75,9 +75,7 @@ def run(args: argparse.Namespace) -> int:
     from trisearch.sweep.analysis import paper_verdicts
     from trisearch.sweep.sweep import run_sweep
 
-    if args.runs < 1:
-        raise InputError(f"--runs must be >= 1, got {args.runs}")
-    robots = parse_robot_range(args.robots)
+    robots = list(args.robots)
     search_map = load_builtin("paper-fig1")
     params = Params()
     prepare_out_dir(args.out, flag="--out", force=args.force, in_place=(DB,))
@@ -140,3 +138,22 @@ def _write(args: argparse.Namespace, tmp: Path, *, rows: list, first: SweepOutco
                   command=command_line(args), wall_time=wall, ran=ran, jobs=args.jobs,
                   timing_note="The runs were made by this call (from `TIMING.md`):\n\n"
                   + timing)
+    _append_changes(args.out / CHANGES, tmp / "README.md")
+
+
+#: The hand-written "what changed" section kept in --out: a source paper reads, never writes.
+CHANGES = "CHANGES.md"
+
+
+def _append_changes(source: Path, readme: Path) -> None:
+    """Re-emit ``source`` (the section on what changed against the previous committed
+    version, written by hand) at the end of the generated README, so that regenerating the
+    report keeps it; a link or a non-file there is refused, like every input."""
+    if not source.exists() and not source.is_symlink():
+        return
+    from trisearch.io import read_text
+
+    text = read_text(source, what="the what-changed section").strip()
+    if text:
+        with open(readme, "a", encoding="utf-8") as fh:
+            fh.write("\n" + text + "\n")

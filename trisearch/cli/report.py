@@ -16,12 +16,21 @@ from trisearch.cli.common import (
     params_from_args,
     starts_targets_from_args,
 )
+from trisearch.cli.options import (
+    add_algorithms,
+    add_out,
+    add_robots,
+    add_runs,
+    add_situations,
+    contiguous,
+    int_list,
+)
 from trisearch.cli.progress import add_quiet_argument, show_progress
 from trisearch.errors import InputError
 from trisearch.io import check_scale
-from trisearch.io.limits import MAX_ROBOTS, bounded
+from trisearch.io.limits import bounded
 
-__all__ = ["register", "run", "parse_int_list", "parse_float_list"]
+__all__ = ["register", "run", "parse_float_list"]
 
 DESCRIPTION = """\
 Write a report on a map into DIR: index.html (one self-contained page, pictures embedded,
@@ -46,32 +55,11 @@ EPILOG = """\
 examples:
   trisearch report --builtin paper-fig1 --out reports/paper-fig1
   trisearch report --builtin tb3-sandbox --config examples/tb3_burger.toml --out tb3
-  trisearch report floor.geojson --out floor --robots 1-4 --algorithms s3 --seeds 20
+  trisearch report floor.geojson --out floor --robots 1-4 --algorithms s3 --runs 20
   python -m trisearch.report.regenerate      (the committed reports in reports/)
 """
 
 DEFAULT_VERIFICATION = Path("reports/verification.json")
-
-
-def parse_int_list(text: str, flag: str) -> tuple[int, ...]:
-    """``"1,3"`` or ``"1-4"`` (or a mix, ``"1,3-5"``) to sorted distinct positive ints."""
-    out: set[int] = set()
-    try:
-        for part in text.split(","):
-            part = part.strip()
-            if "-" in part:
-                lo, hi = (int(x) for x in part.split("-", 1))
-                if lo > hi or hi > MAX_ROBOTS:
-                    raise ValueError
-                out.update(range(lo, hi + 1))
-            else:
-                out.add(int(part))
-    except ValueError:
-        raise InputError(f"{flag} {bounded(text)}: expected numbers like 1,3 or 1-4 (at most "
-                         f"{MAX_ROBOTS})") from None
-    if not out or min(out) < 1:
-        raise InputError(f"{flag} {bounded(text)}: robot counts must be >= 1")
-    return tuple(sorted(out))
 
 
 def parse_float_list(text: str, flag: str) -> tuple[float, ...]:
@@ -91,20 +79,22 @@ def register(sub: argparse._SubParsersAction) -> None:
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     add_map_arguments(p)
     add_start_target_arguments(p)
-    p.add_argument("--out", required=True, type=Path, metavar="DIR",
-                   help="directory to write (created; an earlier report there is replaced; a "
-                   "directory holding other files is refused)")
-    p.add_argument("--force", action="store_true",
-                   help="write into an --out holding other files: only the report's own "
-                   "files are replaced, nothing else is touched")
-    p.add_argument("--robots", default="1,3", metavar="LIST",
-                   help="robot counts, e.g. 1,3 or 1-4 (default 1,3: one robot and a team, "
-                   "a page in minutes)")
-    p.add_argument("--algorithms", default="s1,s2,s3", metavar="LIST",
+    add_out(p, default=None, required=True,
+            help="directory to write (created, with its parents; an earlier report there is "
+            "replaced; a directory holding other files is refused)",
+            force_help="write into an --out holding other files: only the report's own "
+            "files are replaced, nothing else is touched (a foreign index.html, report.md, "
+            "report.json or file under images/, players/, verify/ is refused first)")
+    add_robots(p, default="1,3", many=True, command="report",
+               help="robot counts, e.g. 1,3 or 1-4 (default 1,3: one robot and a team, "
+               "a page in minutes)")
+    add_algorithms(p, default="s1,s2,s3", many=True, command="report",
+                   choices=("s1", "s2", "s3"),
                    help="algorithms among s1,s2,s3 (default all three)")
-    p.add_argument("--seeds", type=int, default=5, metavar="N",
-                   help="runs per algorithm and robot count, seeds 0..N-1 (default 5)")
-    p.add_argument("--situation", type=int, default=2, choices=(1, 2),
+    add_runs(p, default=5, old=("--seeds",),
+             help="runs per algorithm and robot count, seeds 0..N-1 (default 5; --seeds is "
+             "the old name)")
+    add_situations(p, default=2, many=False, command="report",
                    help="1: stop when every target is found (eq. (2)); 2 (default): stop "
                    "when the explored map is complete (eq. (3)), so coverage reaches its end")
     p.add_argument("--moments", default="0.1,0.25,0.5", metavar="LIST",
@@ -123,7 +113,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "`trisearch verify MAP`, default 10; its verdicts, counterexamples under "
                    "DIR/verify/); 0: no verification (then "
                    f"{DEFAULT_VERIFICATION} if it exists)")
-    p.add_argument("--verify-robots", default=None, metavar="N|A-B",
+    p.add_argument("--verify-robots", default=None, metavar="N|A-B", type=int_list,
                    help="robot counts of that verification (default 1 to the largest of "
                    "--robots, at most 4)")
     p.add_argument("--verify-seed", type=int, default=0, metavar="N",
@@ -169,11 +159,11 @@ def installed_spec_dir(package_init: Path) -> Path | None:
 
 
 def run(args: argparse.Namespace, *, command: str | None = None) -> int:
-    from trisearch.io import prepare_out_dir
-    from trisearch.report.build import ReportOptions, build_report
+    from trisearch.report.build import ReportOptions, _prepare_out, build_report
 
-    # Before any work is done: an --out holding other files is refused.
-    prepare_out_dir(args.out, flag="--out", force=getattr(args, "force", False))
+    # Before any work is done: an --out holding other files is refused, and with --force
+    # one holding a foreign file the report writes (report.md, ...) is refused too.
+    _prepare_out(args.out, getattr(args, "force", False))
     search_map = map_from_args(args)
     params = params_from_args(args)
     search_map = starts_targets_from_args(args, search_map, params)
@@ -197,9 +187,8 @@ def run(args: argparse.Namespace, *, command: str | None = None) -> int:
         command = "trisearch report " + " ".join(shlex.quote(a) for a in sys.argv[2:]) \
             if len(sys.argv) > 1 and sys.argv[1] == "report" else _rebuild_command(args)
     opts = ReportOptions(
-        robots=parse_int_list(args.robots, "--robots"),
-        algorithms=tuple(a.strip().lower() for a in args.algorithms.split(",") if a.strip()),
-        seeds=args.seeds, situation=args.situation,
+        robots=tuple(args.robots), algorithms=tuple(args.algorithms), seeds=args.runs,
+        situation=args.situation,
         moments=parse_float_list(args.moments, "--moments"), checkpoints=args.checkpoints,
         verification=verification, spec_dir=spec_dir,
         markov_max_states=args.markov_max_states, markov_max_seconds=args.markov_max_seconds,
@@ -214,22 +203,16 @@ def run(args: argparse.Namespace, *, command: str | None = None) -> int:
     return 0
 
 
-def _verify_robots(text: str | None) -> tuple[int, int] | None:
-    if text is None:
-        return None
-    from trisearch.cli.verify import parse_robots
-
-    try:
-        return parse_robots(text)
-    except InputError as exc:
-        raise InputError(str(exc).replace("--robots", "--verify-robots", 1)) from None
+def _verify_robots(values: tuple[int, ...] | None) -> tuple[int, int] | None:
+    return None if values is None else contiguous(values, "--verify-robots")
 
 
 def _rebuild_command(args: argparse.Namespace) -> str:
     """The command line equivalent to ``args`` (when not run from the console script)."""
     parts = ["trisearch", "report", *_map_args(args), "--out", str(args.out),
-             "--robots", args.robots, "--algorithms", args.algorithms,
-             "--seeds", str(args.seeds), "--situation", str(args.situation)]
+             "--robots", ",".join(map(str, args.robots)),
+             "--algorithms", ",".join(args.algorithms),
+             "--runs", str(args.runs), "--situation", str(args.situation)]
     if args.moments != "0.1,0.25,0.5":
         parts += ["--moments", args.moments]
     if args.verification is not None:

@@ -25,7 +25,15 @@ from trisearch.cli.fault_args import (
     faults_from_args,
     format_faults,
 )
-from trisearch.cli.progress import add_quiet_argument
+from trisearch.cli.options import (
+    add_algorithms,
+    add_engine,
+    add_json,
+    add_robots,
+    add_seed,
+    add_situations,
+)
+from trisearch.cli.progress import Progress, add_quiet_argument, show_progress
 from trisearch.errors import InputError
 from trisearch.io import atomic_path, atomic_write, check_scale
 from trisearch.params import Params
@@ -45,23 +53,24 @@ def register(sub: argparse._SubParsersAction) -> None:
         "  trisearch run --builtin paper-fig1 --situation 2 --fail 0@20:vanish --json")
     add_map_arguments(p)
     add_start_target_arguments(p)
-    p.add_argument("--algorithm", default="s3", choices=sorted(VARIANTS),
+    add_algorithms(p, default="s3", many=False, command="run", choices=sorted(VARIANTS),
                    help="s3 (default: the paper's eq. (1)), s1, s2, our variants s3-replan, "
                    "s3-first-tie, s3-v1, or s3-unordered (broken on purpose, for tests)")
-    p.add_argument("--robots", type=int, default=3, metavar="N",
-                   help="number of robots (3, the team of the paper's Figure 6)")
-    p.add_argument("--situation", type=int, default=1, choices=(1, 2),
+    add_robots(p, default=3, many=False, command="run",
+               help="number of robots (3, the team of the paper's Figure 6)")
+    add_situations(p, default=1, many=False, command="run",
                    help="1: number of targets known, stop by eq. (2); 2: unknown, eq. (3)")
-    p.add_argument("--seed", type=int, default=0, metavar="N", help="random seed (0)")
+    add_seed(p, help="random seed (0)")
     p.add_argument("--max-loops", type=int, default=None, metavar="N",
                    help="safety cap on loops (default 100 |V_a|, at least 1000)")
-    p.add_argument("--engine", choices=("reference", "kernel"), default="reference",
-                   help="reference (default: the explicit engine, whose trace records every "
-                   "choice, branch and support) or kernel (compiled, the same run, for big "
-                   "maps, faults included; its trace holds positions and replays against the "
-                   "reference)")
-    p.add_argument("--json", action="store_true", help="print the summary as JSON")
-    add_quiet_argument(p, help="accepted by every command; run draws no progress")
+    add_engine(p, default="reference",
+               help="reference (default: the explicit engine, whose trace records every "
+               "choice, branch and support) or kernel (compiled, the same run, for big "
+               "maps, faults included; its trace holds positions and replays against the "
+               "reference)")
+    add_json(p, help="print the summary as JSON")
+    add_quiet_argument(p, help="no progress and no notes on stderr (a bar is drawn while "
+                       "--plot draws, when stderr is a terminal)")
     p.add_argument("--trace", type=Path, metavar="FILE", help="write a JSON Lines trace")
     p.add_argument("--plot", type=Path, metavar="FILE.png",
                    help="draw the routes of all robots (like Figure 6)")
@@ -164,8 +173,6 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--robots must be >= 1, got {args.robots}")
     if args.max_loops is not None and args.max_loops < 1:
         raise InputError(f"--max-loops must be >= 1, got {args.max_loops}")
-    if args.seed < 0:
-        raise InputError(f"--seed must be >= 0, got {args.seed}")
     check_output_file(args.trace, "--trace")
     check_output_file(args.plot, "--plot", suffixes=PLOT_SUFFIXES)
     robot_plot = None
@@ -200,16 +207,20 @@ def run(args: argparse.Namespace) -> int:
     if args.trace:
         atomic_write(args.trace, "\n".join(trace_lines(result)) + "\n", flag="--trace")
     if args.plot or robot_plot:
-        from trisearch.plotting.routes import plot_routes
+        with _drawing(args, robot_plot) as bar:
+            bar.stage("loading matplotlib")
+            from trisearch.plotting.routes import plot_routes
 
-        va = sorted(world.V_a)
-        if args.plot:
-            with atomic_path(args.plot, flag="--plot") as tmp:
-                plot_routes(search_map, result, tmp, accessible=va, zoom=zoom)
-        if robot_plot:
-            with atomic_path(robot_plot[1], flag="--plot-robot") as tmp:
-                plot_routes(search_map, result, tmp, robot=robot_plot[0], accessible=va,
-                            zoom=zoom)
+            va = sorted(world.V_a)
+            if args.plot:
+                bar.stage(f"drawing {args.plot}")
+                with atomic_path(args.plot, flag="--plot") as tmp:
+                    plot_routes(search_map, result, tmp, accessible=va, zoom=zoom)
+            if robot_plot:
+                bar.stage(f"drawing {robot_plot[1]}")
+                with atomic_path(robot_plot[1], flag="--plot-robot") as tmp:
+                    plot_routes(search_map, result, tmp, robot=robot_plot[0], accessible=va,
+                                zoom=zoom)
     if args.json:
         print(json.dumps(result.summary(), indent=2))
     else:
@@ -235,23 +246,32 @@ def _run_kernel(args: argparse.Namespace, search_map, params: Params,  # type: i
     if args.trace:
         write_kernel_trace(result, args.trace)
     if args.plot or robot_plot:
-        from trisearch.plotting.movie import movie_from_trace
-        from trisearch.plotting.routes import plot_movie_routes
+        with _drawing(args, robot_plot) as bar:
+            bar.stage("loading matplotlib")
+            from trisearch.plotting.movie import movie_from_trace
+            from trisearch.plotting.routes import plot_movie_routes
 
-        va = sorted(kworld.vertex(v) for v in range(kworld.n))
-        movie = movie_from_trace(kernel_trace_lines(result), search_map, accessible=va)
-        pictures = [(args.plot, None, "--plot")]
-        if robot_plot:
-            pictures.append((robot_plot[1], robot_plot[0], "--plot-robot"))
-        for path, robot, flag in pictures:
-            if path:
-                with atomic_path(path, flag=flag) as tmp:
-                    plot_movie_routes(search_map, movie, tmp, robot=robot, zoom=zoom)
+            va = sorted(kworld.vertex(v) for v in range(kworld.n))
+            movie = movie_from_trace(kernel_trace_lines(result), search_map, accessible=va)
+            pictures = [(args.plot, None, "--plot")]
+            if robot_plot:
+                pictures.append((robot_plot[1], robot_plot[0], "--plot-robot"))
+            for path, robot, flag in pictures:
+                if path:
+                    bar.stage(f"drawing {path}")
+                    with atomic_path(path, flag=flag) as tmp:
+                        plot_movie_routes(search_map, movie, tmp, robot=robot, zoom=zoom)
     if args.json:
         print(json.dumps(result.summary(), indent=2))
     else:
         print(format_summary(result))  # type: ignore[arg-type]
     return 0
+
+
+def _drawing(args: argparse.Namespace, robot_plot: object) -> Progress:
+    """A bar over the pictures' stages (matplotlib's import and each picture: seconds)."""
+    return Progress(show_progress(args), desc="run: pictures",
+                    total=1 + bool(args.plot) + bool(robot_plot), unit="stage")
 
 
 def _accessibility(search_map, params, args):  # type: ignore[no-untyped-def]

@@ -11,13 +11,26 @@ from typing import TYPE_CHECKING
 
 from trisearch.cli.common import add_map_arguments, add_param_arguments, params_from_args
 from trisearch.cli.fault_args import add_fault_arguments, faults_from_args
+from trisearch.cli.options import (
+    add_algorithms,
+    add_engine,
+    add_json,
+    add_out,
+    add_robots,
+    add_runs,
+    add_seed,
+    add_situations,
+    add_start_target_arguments,
+    contiguous,
+)
+from trisearch.cli.progress import add_quiet_argument
 from trisearch.errors import InputError
 from trisearch.verdict import Verdict, clip
 
 if TYPE_CHECKING:
     from trisearch.verify.onmap import MapVerification, PropertyResult
 
-__all__ = ["format_verification", "parse_robots", "register", "run"]
+__all__ = ["format_verification", "register", "run"]
 
 #: Per-test time limit (s) of the thorough profile (pytest-timeout; CI's default is 300 s).
 THOROUGH_TIMEOUT = 3600
@@ -51,7 +64,7 @@ exit status (suites): 0 every test passes, 1 a test fails, 2 bad input or usage
 
 EPILOG = """\
 examples:
-  trisearch verify --builtin paper-fig1 --robots 1-4 --examples 50
+  trisearch verify --builtin paper-fig1 --robots 1-4 --runs 50
   trisearch verify my_floor.geojson --robots 5 --starts map --algorithms s3 --json
   trisearch verify my_floor.geojson --robots 2-4 --algorithms s3 --fail 0@10:vanish
   trisearch verify --profile thorough --record reports/verification.json
@@ -59,42 +72,47 @@ examples:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    from trisearch.algorithm import VARIANTS
+
     p = sub.add_parser("verify", help="verify properties on a map, or run the property suites",
                        description=DESCRIPTION, epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     add_map_arguments(p)
     g = p.add_argument_group("on a map")
-    g.add_argument("--robots", default="1-4", metavar="N|A-B",
-                   help="robot counts to draw from (default 1-4: small teams, small "
-                   "counterexamples)")
-    g.add_argument("--algorithms", default="s1,s2,s3", metavar="LIST",
+    add_start_target_arguments(g)
+    add_robots(g, default="1-4", many=True, command="verify",
+               help="robot counts to draw from, N or A-B (default 1-4: small teams, small "
+               "counterexamples)")
+    add_algorithms(g, default="s1,s2,s3", many=True, command="verify",
+                   choices=sorted(VARIANTS),
+                   every=sorted(v for v in VARIANTS if v != "s3-unordered"),
                    help="comma-separated algorithms (default s1,s2,s3; 'all': every variant "
                    "but the deliberately broken s3-unordered)")
-    g.add_argument("--situation", default="1,2", choices=("1", "2", "1,2", "both"),
-                   metavar="1|2|1,2", help="1, 2 or 1,2 for both (default: both stop rules "
-                   "are claims to verify); 'both' is the old spelling of 1,2")
+    add_situations(g, default="1,2", many=True, command="verify",
+                   help="1, 2 or 1,2 for both (default: both stop rules are claims to verify); "
+                   "'both' is the old spelling of 1,2")
     g.add_argument("--starts", default="auto", choices=("auto", "map", "random"),
-                   help="auto (default): the map's starts if it has enough, else random "
-                   "admissible ones near a corner")
+                   help="auto (default): the map's starts (or --start's) if there are enough, "
+                   "else random admissible ones near a corner")
     g.add_argument("--targets", default="auto", choices=("auto", "map", "random"),
-                   help="auto (default): the map's targets if it has any, else 1-3 random")
-    g.add_argument("--examples", type=int, default=50, metavar="N",
-                   help="examples (runs) to try (default 50)")
-    g.add_argument("--seed", type=int, default=0, metavar="N",
-                   help="seed of the search: the same seed gives the same examples (0)")
-    g.add_argument("--engine", default=None, choices=("reference", "kernel"),
-                   help="engine that runs the examples (default $TRISEARCH_ENGINE or "
-                   "reference); replays always use the reference engine")
-    g.add_argument("--out", type=Path, default=Path("verify-out"), metavar="DIR",
-                   help="where counterexamples and worst cases go (default verify-out; "
-                   "it holds the last run's findings and a ledger of them, .trisearch-files; "
-                   "a directory holding other files is refused)")
-    g.add_argument("--force", action="store_true",
-                   help="write into an --out holding files trisearch did not write: only "
-                   "trisearch's own files are replaced; the others are never touched (a run "
-                   "that would write over one is refused)")
-    g.add_argument("--json", action="store_true", help="print the findings as JSON")
-    g.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+                   help="auto (default): the map's targets (or --target's) if any, else 1-3 "
+                   "random")
+    add_runs(g, default=50, old=("--examples",),
+             help="examples (seeded runs) to try (default 50; --examples is the old name); "
+             "hypothesis may stop early when it has tried every distinct case")
+    add_seed(g, help="seed of the search: the same seed gives the same examples (0)")
+    add_engine(g, default=None,
+               help="engine that runs the examples (default $TRISEARCH_ENGINE or "
+               "reference); replays always use the reference engine")
+    add_out(g, default=Path("verify-out"),
+            help="where counterexamples and worst cases go (default verify-out; created with "
+            "its parents; it holds the last run's findings and a ledger of them, "
+            ".trisearch-files; a directory holding other files is refused)",
+            force_help="write into an --out holding files trisearch did not write: only "
+            "trisearch's own files are replaced; the others are never touched (a run "
+            "that would write over one is refused)")
+    add_json(g, help="print the findings as JSON")
+    add_quiet_argument(g, help="no progress lines on stderr")
     g.add_argument("--fail-drawn", choices=("stay", "vanish"), default=None, metavar="MODE",
                    help="in every example one robot, drawn by hypothesis, fails at a drawn "
                    "loop in MODE (stay or vanish): the search looks for the failure that "
@@ -126,45 +144,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def parse_robots(text: str) -> tuple[int, int]:
-    """``"3"`` -> (3, 3); ``"1-8"`` -> (1, 8); refuses anything else with InputError."""
-    parts = text.split("-")
-    try:
-        lo, hi = (int(parts[0]), int(parts[-1])) if len(parts) <= 2 else (0, -1)
-    except ValueError:
-        raise InputError(f"--robots {text!r}: expected N or A-B, e.g. 1-4") from None
-    if len(parts) > 2 or not 1 <= lo <= hi:
-        raise InputError(f"--robots {text!r}: expected N or A-B with 1 <= A <= B")
-    return lo, hi
-
-
-def _algorithms(text: str) -> tuple[str, ...]:
-    from trisearch.algorithm import VARIANTS
-
-    if text == "all":
-        return tuple(sorted(v for v in VARIANTS if v != "s3-unordered"))
-    names = tuple(a.strip() for a in text.split(",") if a.strip())
-    bad = [a for a in names if a not in VARIANTS]
-    if not names or bad:
-        raise InputError(f"--algorithms {text!r}: unknown {', '.join(bad) or '(none)'}; "
-                         f"choose from {', '.join(sorted(VARIANTS))}")
-    return names
-
-
 def _on_map(args: argparse.Namespace) -> int:
     from hypothesis.errors import InvalidArgument
 
-    from trisearch.cli.common import map_from_args
+    from trisearch.cli.common import map_from_args, starts_targets_from_args
     from trisearch.strategies import MapSpace
     from trisearch.verify.onmap import verify_map
 
-    robots = parse_robots(args.robots)
-    algorithms = _algorithms(args.algorithms)
-    situations = (1, 2) if args.situation in ("1,2", "both") else (int(args.situation),)
-    if args.examples < 1:
-        raise InputError(f"--examples must be >= 1, got {args.examples}")
-    if args.seed < 0:
-        raise InputError(f"--seed must be >= 0, got {args.seed}")
+    robots = contiguous(args.robots, "--robots")
+    algorithms, situations = tuple(args.algorithms), tuple(args.situation)
     if args.max_loops is not None and args.max_loops < 1:
         raise InputError(f"--max-loops must be >= 1, got {args.max_loops}")
     if not 0 <= args.extend_cap <= 6:
@@ -177,7 +165,7 @@ def _on_map(args: argparse.Namespace) -> int:
     from trisearch.maps.model import snap_starts, snap_text
 
     params = params_from_args(args)
-    given = map_from_args(args)
+    given = starts_targets_from_args(args, map_from_args(args), params)
     search_map, dists = snap_starts(given, params.a)  # the map's starts, as --start's
     snap_note = snap_text(given, search_map, dists)
     if snap_note and not args.quiet:
@@ -203,7 +191,7 @@ def _on_map(args: argparse.Namespace) -> int:
 
     try:
         found = verify_map(space, robots=robots, algorithms=algorithms, situations=situations,
-                           starts=args.starts, targets=args.targets, examples=args.examples,
+                           starts=args.starts, targets=args.targets, examples=args.runs,
                            seed=args.seed, out=args.out, engine=args.engine,
                            progress=progress, faults=faults, drawn_failure=args.fail_drawn,
                            max_loops=args.max_loops, force=args.force,
@@ -220,7 +208,7 @@ def _on_map(args: argparse.Namespace) -> int:
     else:
         if snap_note:
             print(snap_note)
-        print(format_verification(found, strict=args.strict))
+        print(format_verification(found, strict=args.strict, asked=args.runs))
     return found.exit_status(strict=args.strict)
 
 
@@ -260,10 +248,12 @@ def _property_lines(p: PropertyResult) -> list[str]:
     return lines
 
 
-def format_verification(found: MapVerification, *, strict: bool = False) -> str:
+def format_verification(found: MapVerification, *, strict: bool = False,
+                        asked: int | None = None) -> str:
     """The human report: one verdict per property (:mod:`trisearch.verdict`) with its reason,
-    the worst cases with replay commands, and the overall verdict with its exit status."""
-    lines = [f"map {found.map_name}: {found.examples} example(s)"]
+    the worst cases with replay commands, and the overall verdict with its exit status;
+    ``asked`` (``--runs``) is said beside the examples run when they differ."""
+    lines = [f"map {found.map_name}: {found.examples} example(s)" + _asked(found, asked)]
     if found.components_note:
         lines += _wrapped(found.components_note, 2)
     if found.faults:
@@ -285,6 +275,20 @@ def format_verification(found: MapVerification, *, strict: bool = False) -> str:
                  + ("; --strict counts not promised as a failure" if strict and
                     found.verdict is Verdict.NOT_PROMISED else "") + ")")
     return "\n".join(lines)
+
+
+def _asked(found: MapVerification, asked: int | None) -> str:
+    """Why the examples run differ from --runs: hypothesis stops at the first failure, adds
+    examples while it steers towards the worst cases, and stops when no new case is left."""
+    if asked is None or asked == found.examples:
+        return ""
+    if any(p.failures for p in found.properties.values()):
+        why = "the search stops at the first failure, then shrinks it"
+    elif found.examples > asked:
+        why = "hypothesis's targeting phase adds examples towards the worst cases"
+    else:
+        why = "hypothesis found no more distinct cases to try"
+    return f" (--runs {asked}: {why})"
 
 
 def _suites(args: argparse.Namespace) -> int:

@@ -35,7 +35,13 @@ from trisearch.io.records import (
 from trisearch.io.scale import check_scale
 from trisearch.io.sqlite import check_database_file, check_schema
 from trisearch.io.values import check_coordinates, check_geometry, number
-from trisearch.io.write import atomic_path, atomic_write, check_output_file, default_mode
+from trisearch.io.write import (
+    atomic_path,
+    atomic_write,
+    check_output_file,
+    default_mode,
+    make_parents,
+)
 
 __all__ = [
     "LEDGER",
@@ -44,6 +50,7 @@ __all__ = [
     "MAX_IMAGE_BYTES",
     "MAX_TEXT_BYTES",
     "atomic_path",
+    "make_parents",
     "atomic_write",
     "bounded",
     "build_dir",

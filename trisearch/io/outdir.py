@@ -40,7 +40,7 @@ from pathlib import Path
 from trisearch.errors import InputError
 from trisearch.io.limits import bounded, shown_path
 from trisearch.io.read import describe_os_error
-from trisearch.io.write import default_mode, read_only
+from trisearch.io.write import default_mode, make_parents, read_only
 
 __all__ = ["LEDGER", "build_dir", "foreign_entries", "install_tree", "prepare_out_dir"]
 
@@ -112,13 +112,16 @@ def foreign_entries(out: str | Path, *, in_place: tuple[str, ...] = (),
 
 
 def prepare_out_dir(out: str | Path, *, flag: str, force: bool = False,
-                    in_place: tuple[str, ...] = (), written: tuple[str, ...] = ()) -> Path:
+                    in_place: tuple[str, ...] = (), written: tuple[str, ...] = (),
+                    reserved: tuple[str, ...] = ()) -> Path:
     """Check, before any work, that ``out`` can take this program's output; return it.
 
-    Refused: an empty name, a path that exists and is not a directory, a missing or
-    unwritable parent, and (unless ``force``) a directory holding foreign entries.  A file
-    of ``in_place`` that is foreign is refused even with ``force``: the command would write
-    into it.
+    A missing ``out`` has its missing parents created (``--out A/B`` makes ``A``).  Refused:
+    an empty name, a path that exists and is not a directory, an unwritable parent, and
+    (unless ``force``) a directory holding foreign entries.  A foreign file of ``in_place``
+    is refused even with ``force``: the command would write into it; so is a foreign entry
+    among ``reserved`` (names the command will write; one ending in ``/`` covers a whole
+    directory), which the install would refuse to replace after the work.
     """
     text = str(out)
     if not text.strip():
@@ -134,7 +137,7 @@ def prepare_out_dir(out: str | Path, *, flag: str, force: bool = False,
         raise InputError(f"{flag} {name}: cannot use ({describe_os_error(exc)})") from None
     if st is None:
         if not parent.is_dir():
-            raise InputError(f"{flag} {name}: directory {shown_path(parent)} does not exist")
+            make_parents(parent, flag=flag)
         if not os.access(parent, os.W_OK | os.X_OK):
             raise InputError(f"{flag} {name}: directory {shown_path(parent)} is not writable")
         return root
@@ -148,6 +151,13 @@ def prepare_out_dir(out: str | Path, *, flag: str, force: bool = False,
         raise InputError(f"{flag} {name}: {bounded(grown[0], 40)} there was not written by "
                          f"trisearch (it is not in {LEDGER}); move it away or choose another "
                          f"directory (--force does not help: it would be written into)")
+    clash = [f for f in foreign if any(f == r or (r.endswith("/") and f.startswith(r))
+                                       for r in reserved)]
+    if clash:
+        raise InputError(f"{flag} {name}: {bounded(clash[0], 40)} there was not written by "
+                         f"trisearch (it is not in {LEDGER}, or changed since) and this command "
+                         f"writes it; move it away or choose another directory (--force "
+                         f"never replaces it)")
     if foreign and not force:
         raise InputError(f"{flag} {name}: holds {len(foreign)} file(s) trisearch did not "
                          f"write (e.g. {bounded(foreign[0], 40)}); choose a new or empty "

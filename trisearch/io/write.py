@@ -26,7 +26,8 @@ from trisearch.errors import InputError
 from trisearch.io.limits import shown_path
 from trisearch.io.read import describe_os_error
 
-__all__ = ["atomic_path", "atomic_write", "check_output_file", "default_mode", "read_only"]
+__all__ = ["atomic_path", "atomic_write", "check_output_file", "default_mode", "make_parents",
+           "read_only"]
 
 
 def default_mode(directory: bool = False) -> int:
@@ -132,3 +133,16 @@ def atomic_write(path: str | Path, data: str | bytes, *, flag: str) -> None:
         except OSError as exc:
             raise InputError(f"{flag} {shown_path(path)}: cannot write "
                              f"({describe_os_error(exc)})") from None
+
+
+def make_parents(directory: str | Path, *, flag: str) -> None:
+    """Create ``directory`` and its missing parents (as ``mkdir -p``), for an output that
+    goes there; refuse (InputError, one line) when a part of the path is not a directory."""
+    d = Path(directory)
+    if d.is_dir():
+        return
+    try:
+        d.mkdir(mode=default_mode(directory=True), parents=True, exist_ok=True)
+    except (OSError, ValueError) as exc:
+        why = describe_os_error(exc) if isinstance(exc, OSError) else "not a usable name"
+        raise InputError(f"{flag}: cannot create directory {shown_path(d)} ({why})") from None

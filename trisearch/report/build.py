@@ -124,10 +124,16 @@ def _git_version(root: Path) -> str:
     return sha.strip() + ("+dirty" if dirty.strip() else "")
 
 
+#: What a report writes into its directory (a directory name ends in ``/``): a foreign
+#: file there is refused before any work, even with ``--force`` (it could not be replaced).
+REPORT_FILES = ("index.html", "report.md", MANIFEST, "images/", "players/", "verify/")
+
+
 def _prepare_out(out: Path, force: bool = False) -> None:
     """Refuse, before any work, an ``--out`` that holds files trisearch did not write
-    (unless ``force``), is not a directory, or cannot be written (:mod:`trisearch.io.outdir`)."""
-    prepare_out_dir(out, flag="--out", force=force)
+    (unless ``force``; a foreign one among :data:`REPORT_FILES` always), is not a
+    directory, or cannot be written (:mod:`trisearch.io.outdir`)."""
+    prepare_out_dir(out, flag="--out", force=force, reserved=REPORT_FILES)
 
 
 def _install(tmp: Path, out: Path, force: bool = False) -> None:

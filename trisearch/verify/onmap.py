@@ -244,6 +244,7 @@ class _Search:
     def example(self, case: Case, space: Any) -> None:
         from hypothesis import target
 
+        self.progress(f"example {self.examples + 1}: running {case.describe()} ...")
         case, result = self._run(case, space)
         self.examples += 1
         self.bound = max(self.bound, absorption_bound(result))
