@@ -5,7 +5,7 @@ Defaults and their sources
 The paper gives no numbers; it says its parameters are "based on the Pioneer 3-DX robot as in
 [Yang, 2017d]" (§4.1).  We take:
 
-* ``r_rob = 0.25 m``: the P3-DX radius given in public ARIA material.
+* ``r_rob = 0.25 m``: the P3-DX radius (our assumption: §4.1 names the robot, not its size).
 * ``e = 0.05 m``: an error margin (our choice; the paper names e but gives no value).
 * ``r_safe = r_rob + e = 0.30 m``: the smallest value Def. 2.2 allows.
 * ``a = 1.0 m``: grid side (our choice; one move is one edge).
@@ -13,7 +13,8 @@ The paper gives no numbers; it says its parameters are "based on the Pioneer 3-D
 * ``r_c = 2a + e = 2.05 m``: the smallest value Ass. 2.7 allows.
 * ``t_c = 0.1 s``: time for the 'choose' step ("small", §2; our choice).
 * translation ``1.2 m/s``, ``0.3 m/s^2``; rotation ``60 deg/s``, ``90 deg/s^2``: figures seen for a
-  P3-DX (see ``PAPER-NOTES``); used for the trapezoidal profiles of §3.3.
+  P3-DX (our assumption: §4.1 names the robot, gives no figure); used for the trapezoidal
+  profiles of §3.3.
 * the BFS time budget of §3.2 and Def. 2.4 ("the current time in making choice ... will be
   compared with t_c - t_p"): the paper says t_c is "small but enough for only a few check
   loops and the path generation".  We model it as ``bfs_budget = floor((t_c - t_p) *
@@ -79,22 +80,24 @@ PARAM_DOCS: dict[str, str] = {
 
 #: Where each default comes from ("paper" = stated in the paper; otherwise our source/choice).
 PARAM_SOURCES: dict[str, str] = {
-    "a": "our choice (1 m grid)",
-    "r_rob": "Pioneer 3-DX radius, public ARIA material",
-    "e": "our choice",
-    "r_safe": "smallest value Def. 2.2 allows (r_rob + e)",
-    "r_st": "smallest value Ass. 2.6 allows (a + r_safe)",
-    "r_so": "smallest value Ass. 2.5 allows (a + r_safe)",
-    "r_c": "smallest value Ass. 2.7 allows (2a + e)",
-    "t_c": "our choice ('small', §2)",
-    "v_max": "Pioneer 3-DX figure (PAPER-NOTES)",
-    "acc_max": "Pioneer 3-DX figure (PAPER-NOTES)",
-    "omega_max": "Pioneer 3-DX figure (PAPER-NOTES)",
-    "alpha_max": "Pioneer 3-DX figure (PAPER-NOTES)",
+    "a": "our assumption (a 1 m grid; the paper gives no value)",
+    "r_rob": "our assumption: the Pioneer 3-DX radius (§4.1 names the robot, not its size)",
+    "e": "our assumption (§2 names e, gives no value)",
+    "r_safe": "the paper's Def. 2.2: the smallest value it allows (r_rob + e)",
+    "r_st": "the paper's Ass. 2.6: the smallest value it allows (a + r_safe)",
+    "r_so": "the paper's Ass. 2.5: the smallest value it allows (a + r_safe)",
+    "r_c": "the paper's Ass. 2.7: the smallest value it allows (2a + e)",
+    "t_c": "our assumption ('small', §2)",
+    "v_max": "our assumption: a Pioneer 3-DX figure (§4.1 names the robot, gives no figure)",
+    "acc_max": "our assumption: a Pioneer 3-DX figure (§4.1 names the robot, gives no figure)",
+    "omega_max": "our assumption: a Pioneer 3-DX figure (§4.1 names the robot, gives no "
+    "figure)",
+    "alpha_max": "our assumption: a Pioneer 3-DX figure (§4.1 names the robot, gives no "
+    "figure)",
     "t_p": "our assumption (§2 names t_p, gives no value)",
     "check_rate": "our assumption: 'a few check loops' per t_c (§2) = 10 at t_c = 0.1 s",
-    "max_bfs_checks": "derived: floor((t_c - t_p) * check_rate) + floor(T_move * check_rate), "
-    "§3.2 ('continue its calculation' in the movement step) / Def. 2.4",
+    "max_bfs_checks": "the paper's §3.2 ('continue its calculation' in the movement step) and "
+    "Def. 2.4: floor((t_c - t_p) * check_rate) + floor(T_move * check_rate)",
 }
 
 

@@ -20,6 +20,10 @@ obstacles.  Starts are the accessible vertices nearest the lower-left corner of 
 detectable targets, robot counts, algorithms, situations and seeds.
 
 Shrinking goes towards fewer cells, fewer robots, fewer targets and default parameters.
+
+A strategy given no parameters uses :func:`default_params`: the paper's, or under pytest the
+file of ``--trisearch-config`` (or the ini key ``trisearch_config``), which the plugin installs
+with :func:`use_default_params`.
 """
 
 from __future__ import annotations
@@ -31,13 +35,13 @@ from hypothesis.errors import InvalidArgument
 from shapely.geometry import Point, Polygon, box
 from shapely.ops import unary_union
 
-from trisearch._strategies.onmap import MapSpace, runs_on
+from trisearch._strategies.onmap import MapSpace, default_params, runs_on, use_default_params
 from trisearch.accessibility import accessibility
 from trisearch.maps.model import SearchMap
 from trisearch.params import Params
 
-__all__ = ["Environment", "MapSpace", "VIOLABLE", "corridor_environments", "environments",
-           "runs_on", "violating"]
+__all__ = ["Environment", "MapSpace", "VIOLABLE", "corridor_environments", "default_params",
+           "environments", "runs_on", "use_default_params", "violating"]
 
 Cell = tuple[int, int]
 
@@ -148,8 +152,8 @@ def environments(
     robots, targets : int or (min, max)
         How many starts and targets.
     params : strategy of Params, optional
-        Default: the paper defaults (:class:`~trisearch.params.Params`).  Parameters whose
-        ranges violate Ass. 2.5-2.7 are rejected with InvalidArgument when drawn.
+        Default: :func:`default_params` (the paper's, or pytest's ``--trisearch-config``).
+        Parameters whose ranges violate Ass. 2.5-2.7 are rejected with InvalidArgument when drawn.
     """
     if not isinstance(min_cells, int) or not isinstance(max_cells, int) or isinstance(
             min_cells, bool):
@@ -162,11 +166,9 @@ def environments(
     if params is not None and not isinstance(params, st.SearchStrategy):
         raise InvalidArgument(f"params={params!r} must be a strategy of Params "
                               f"(wrap a value in st.just)")
-    param_strategy = params if params is not None else st.just(Params())
-
     @st.composite
     def _env(draw: st.DrawFn) -> Environment:
-        p = draw(param_strategy)
+        p = draw(params) if params is not None else default_params()
         if p.r_so < p.a + p.r_safe or p.r_st < p.a + p.r_safe or p.r_c < 2 * p.a + p.e:
             raise InvalidArgument(f"drawn params violate Ass. 2.5-2.7: {p}")
         radius = max(p.r_st, p.a) * 1.02
@@ -215,17 +217,17 @@ def corridor_environments(
     one vertex wide, where two robots can meet head-on.  Each room is a square of side
     ``s = 2 R + 0.2 a`` opened by radius ``R = 1.02 r_st`` (rounded corners); rooms sit on a
     lattice of pitch ``s + L a`` and adjacent ones are joined, middle to middle, by a corridor
-    of width ``a + 2 r_safe + 0.1 a`` (one lane of vertices) and length ``L a``.  Default
-    parameters only (the one-lane width depends on them).
+    of width ``a + 2 r_safe + 0.1 a`` (one lane of vertices) and length ``L a``, all from
+    :func:`default_params` (the paper's, or pytest's ``--trisearch-config``).
     """
     n_lo, n_hi = _check_range("rooms", rooms, 2)
     r_lo, r_hi = _check_range("robots", robots, 1)
     t_lo, t_hi = _check_range("targets", targets, 0)
     l_lo, l_hi = _check_range("corridor_length", corridor_length, 1)
-    p = Params()
 
     @st.composite
     def _env(draw: st.DrawFn) -> Environment:
+        p = default_params()
         radius = 1.02 * p.r_st
         side = 2 * radius + 0.2 * p.a
         length = draw(st.integers(l_lo, l_hi)) * p.a

@@ -32,7 +32,24 @@ from trisearch.maps.model import Point2, SearchMap
 from trisearch.params import Params
 from trisearch.verify.cases import Case
 
-__all__ = ["MapSpace", "START_MODES", "TARGET_MODES", "runs_on"]
+__all__ = ["MapSpace", "START_MODES", "TARGET_MODES", "default_params", "runs_on",
+           "use_default_params"]
+
+#: The parameters a strategy uses when none is given (None: the paper's, Params()).
+_DEFAULT: list[Params | None] = [None]
+
+
+def default_params() -> Params:
+    """The parameters of a strategy given none: those set by :func:`use_default_params` (the
+    pytest plugin sets ``--trisearch-config`` / ini ``trisearch_config``), else the paper's."""
+    return _DEFAULT[0] if _DEFAULT[0] is not None else Params()
+
+
+def use_default_params(params: Params | None) -> None:
+    """Make ``params`` the default of every strategy (``None``: back to the paper's)."""
+    if params is not None and not isinstance(params, Params):
+        raise InvalidArgument(f"params={params!r} must be a trisearch.params.Params")
+    _DEFAULT[0] = params
 
 #: ``auto``: the map's own starts when it has enough of them, else random admissible ones.
 START_MODES = ("auto", "map", "random")
@@ -51,8 +68,9 @@ class MapSpace:
     @classmethod
     def of(cls, search_map: SearchMap, params: Params | None = None, *,
            max_vertices: int = 1_000_000) -> MapSpace:
-        """Validate the map, fix its grid origin and compute V_a once."""
-        params = params or Params()
+        """Validate the map, fix its grid origin and compute V_a once (``params``: default
+        :func:`default_params`)."""
+        params = params or default_params()
         search_map.validate()
         grid = search_map.grid(params.a)
         fixed = search_map.with_(grid_origin=grid.origin)
@@ -163,7 +181,9 @@ def runs_on(search_map: SearchMap | MapSpace, *, params: Params | None = None,
     search_map : SearchMap or MapSpace
         The map (its geometry is computed now, once).
     params : Params, optional
-        Default: the paper defaults.  Ignored when ``search_map`` is a MapSpace.
+        Default: :func:`default_params` -- under pytest, the file of ``--trisearch-config``
+        (or the ini key ``trisearch_config``), else the paper's defaults.  Ignored when
+        ``search_map`` is a MapSpace (it has its own).
     robots : int or (min, max)
         Number of robots; capped by how many can start near one corner (``starts="random"``)
         or by the map's starts (``"map"``).

@@ -74,10 +74,19 @@ def write_trace(result: RunResult, path: str | Path) -> None:
 def write_lines(lines: list[str], path: str | Path) -> None:
     """Write JSON Lines atomically (a temporary file, then renamed into place: an interrupted
     write leaves no half trace).  Both engines' traces are written by this."""
+    import tempfile
+
     target = Path(path)
-    tmp = target.with_name(f".{target.name}.tmp")
+    # a unique temporary file beside the target (two writers never share one), renamed over it
+    fd, name = tempfile.mkstemp(prefix=f".{target.name[:40]}.", suffix=".tmp",
+                                dir=target.parent if str(target.parent) else ".")
+    tmp = Path(name)
     try:
-        tmp.write_text("\n".join(lines) + "\n", encoding="utf-8")
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write("\n".join(lines) + "\n")
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)  # mkstemp's 0600 would make the trace private
         os.replace(tmp, target)
     finally:
         if tmp.exists():

@@ -46,7 +46,7 @@ examples:
   trisearch check --builtin paper-fig1
   trisearch check building.yaml --plot violations.png     (a ROS map_server map)
   trisearch check floor.geojson --r-st 1.5 --json
-  trisearch check examples/warehouse_005.yaml --config examples/tb3_burger.toml --suggest
+  trisearch check examples/small_warehouse.yaml --config examples/tb3_burger.toml --suggest
   trisearch check building.yaml --start 1.0,-3.0 --start 1.35,-3.0 --target 4,5
 
 A holds value marked * holds only within the stated tolerance.

@@ -18,7 +18,7 @@ __all__ = ["main", "build_parser", "short_usage", "usage_hint"]
 
 #: Subcommand modules, each with ``register(subparsers)`` setting ``func`` on its parser.
 SUBCOMMANDS = ("check", "run", "replay", "verify", "markov", "compare", "paper", "report",
-               "params", "deviations")
+               "params", "deviations", "init-tests")
 
 EPILOG = """\
 examples:
@@ -31,6 +31,7 @@ examples:
                                                 the paper's comparison (Figures 7-9)
   trisearch report --builtin paper-fig1 --out r/   an HTML page: map, coverage, correctness
   trisearch params                              the parameters, their defaults and sources
+  trisearch init-tests my_tests                 the pytest plugin's example test file
 
 exit status: 0 ok, 1 an assumption violated, 2 bad input or usage
 """
@@ -84,9 +85,9 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in SUBCOMMANDS:
         try:
-            module = importlib.import_module(f"trisearch.cli.{name}")
+            module = importlib.import_module(f"trisearch.cli.{name.replace('-', '_')}")
         except ModuleNotFoundError as exc:
-            if exc.name == f"trisearch.cli.{name}":
+            if exc.name == f"trisearch.cli.{name.replace('-', '_')}":
                 continue  # subcommand not built yet
             raise
         module.register(sub)

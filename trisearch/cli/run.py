@@ -112,9 +112,13 @@ def format_summary(r: RunResult) -> str:
                  f"and the motion profiles)")
     clear = r.clearance
     if clear is not None and clear.loop >= 0:
+        apart = clear.min_distance >= clear.overlap_threshold
         lines.append(f"closest approach of two robot centres: {clear.min_distance:.3f} m "
-                     f"(robots {clear.robots[0]} and {clear.robots[1]}, loop {clear.loop}; "
-                     f"discs overlap below 2 r_rob = {clear.overlap_threshold:.3f} m)")
+                     f"(robots {clear.robots[0]} and {clear.robots[1]}, loop {clear.loop}); "
+                     + (f"the discs never overlapped (they would below 2 r_rob = "
+                        f"{clear.overlap_threshold:.3f} m)" if apart else
+                        f"the discs OVERLAPPED (below 2 r_rob = "
+                        f"{clear.overlap_threshold:.3f} m)"))
     lines.append("distance per robot (m): " + ", ".join(f"{i}: {d:.1f}"
                                                       for i, d in enumerate(r.distances)))
     faults = format_faults(getattr(r, "fault_report", None))

@@ -17,6 +17,9 @@ property needs, e.g. the coverage certificate) or *inconclusive* (the run was cu
 cap below the theorem's bound) does not, and issues a ``VerdictWarning`` saying why, shown in
 pytest's warnings summary (``-W error::trisearch.verdict.VerdictWarning`` makes them errors).
 
+The parameters of ``--trisearch-config`` are also the default of every strategy given none:
+``runs_on(trisearch_map)``, ``environments()``, ``corridor_environments()``.
+
 Defaults can be set in the ini file (``trisearch_map = floors/level2.geojson``,
 ``trisearch_config = ...``, relative to the rootdir); a test that asks for a map when none is
 given fails with a message saying so.
@@ -64,6 +67,34 @@ def pytest_addoption(parser: pytest.Parser) -> None:
                   "rootdir)", default="")
 
 
+def pytest_configure(config: pytest.Config) -> None:
+    """``--trisearch-config`` (or the ini key ``trisearch_config``) becomes the default of
+    every strategy given no parameters (:func:`trisearch.strategies.runs_on` on a map,
+    ``environments()``, ...), so that a map drawn for a TurtleBot3 is read on its grid."""
+    value = _option(config, "config")
+    if value:  # (no import of the strategies, hypothesis and shapely otherwise)
+        from trisearch.strategies import use_default_params
+
+        use_default_params(_load_params(value))
+
+
+def pytest_unconfigure(config: pytest.Config) -> None:
+    """The paper's parameters again (pytest may run again in the same process)."""
+    if _option(config, "config"):
+        from trisearch.strategies import use_default_params
+
+        use_default_params(None)
+
+
+def _load_params(value: str):  # type: ignore[no-untyped-def]
+    from trisearch.params import Params
+
+    try:
+        return Params.from_toml(value)
+    except InputError as exc:
+        raise pytest.UsageError(f"--trisearch-config {value}: {exc}") from None
+
+
 def _option(config: pytest.Config, name: str) -> str | None:
     """The command-line value, else the ini value resolved against the rootdir."""
     value = config.getoption(f"--trisearch-{name}")
@@ -101,14 +132,11 @@ def trisearch_map(request: pytest.FixtureRequest):  # type: ignore[no-untyped-de
 
 @pytest.fixture(scope="session")
 def trisearch_params(request: pytest.FixtureRequest):  # type: ignore[no-untyped-def]
-    """The parameters given by ``--trisearch-config`` (default: the paper's)."""
-    from trisearch.params import Params
+    """The parameters given by ``--trisearch-config`` (default: the paper's); the same ones
+    every strategy given none uses (:func:`trisearch.strategies.default_params`)."""
+    from trisearch.strategies import default_params
 
-    value = _option(request.config, "config")
-    try:
-        return Params.from_toml(value) if value else Params()
-    except InputError as exc:
-        pytest.fail(f"--trisearch-config {value}: {exc}", pytrace=False)
+    return default_params()
 
 
 @pytest.fixture(scope="session")
