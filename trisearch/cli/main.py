@@ -23,7 +23,7 @@ SUBCOMMANDS = ("check", "run", "replay", "verify", "markov", "compare", "paper",
 EPILOG = """\
 examples:
   trisearch check --builtin paper-fig1          do the paper's assumptions hold on this map?
-  trisearch check my_building.yaml --plot v.png a ROS map; violations drawn on a picture
+  trisearch check my_building.yaml --plot v.png  a ROS map; violations drawn on a picture
   trisearch run --builtin paper-fig1 --robots 3 --plot routes.png
                                                 run S3 and draw the routes (like Figure 6)
   trisearch replay trace.jsonl                  re-run a trace (or a counterexample directory)
