@@ -125,7 +125,7 @@ def test_console_script_help_teaches() -> None:
 
 
 @pytest.mark.parametrize("argv,message", [
-    (["run", "--builtin", "paper-fig1", "--seed", "-1"], "--seed must be >= 0"),
+    (["run", "--builtin", "paper-fig1", "--max-loops", "0"], "--max-loops must be >= 1"),
     (["run", "--builtin", "paper-fig1", "--trace", "/nonexistent/dir/t.jsonl"],
      "does not exist"),
     (["run", "--builtin", "paper-fig1", "--trace", "/tmp"], "is a directory"),
