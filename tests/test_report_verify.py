@@ -112,13 +112,18 @@ def test_report_from_a_non_editable_install_shows_verdicts_and_spec(tmp_path) ->
 
 @pytest.mark.parametrize("bad,message", [
     (["--verify-examples", "-1"], "--verify-examples must be >= 0"),
-    (["--verify-robots", "0"], "--verify-robots '0'"),
-    (["--verify-robots", "x"], "--verify-robots 'x'"),
+    (["--verify-robots", "0"], "argument --verify-robots: '0'"),
+    (["--verify-robots", "x"], "argument --verify-robots: expected robot counts"),
+    (["--verify-robots", "1,3"], "--verify-robots 1,3: counts are drawn from a range"),
     (["--verify-seed", "-2"], "--verify-seed must be >= 0"),
 ])
 def test_bad_verify_options_of_report_are_one_line_exit_2(bad, message, tmp_path, capsys
                                                           ) -> None:
-    assert main(["report", str(TWO_ROOMS), "--out", str(tmp_path / "r"), *FAST, *bad]) == 2
+    try:  # a value the parser refuses is a usage error (SystemExit 2), the others exit 2
+        code = main(["report", str(TWO_ROOMS), "--out", str(tmp_path / "r"), *FAST, *bad])
+    except SystemExit as exc:
+        code = exc.code
+    assert code == 2
     err = capsys.readouterr().err.strip()
     assert message in err and len(err.splitlines()) == 1, err
     assert not (tmp_path / "r").exists()

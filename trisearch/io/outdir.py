@@ -156,8 +156,8 @@ def prepare_out_dir(out: str | Path, *, flag: str, force: bool = False,
     if clash:
         raise InputError(f"{flag} {name}: {bounded(clash[0], 40)} there was not written by "
                          f"trisearch (it is not in {LEDGER}, or changed since) and this command "
-                         f"writes it; move it away or choose another directory (--force "
-                         f"never replaces it)")
+                         f"writes it: refusing to replace it, even with --force; move it away "
+                         f"or choose another directory")
     if foreign and not force:
         raise InputError(f"{flag} {name}: holds {len(foreign)} file(s) trisearch did not "
                          f"write (e.g. {bounded(foreign[0], 40)}); choose a new or empty "
