@@ -230,9 +230,8 @@ def test_start_and_target_flags_give_v_a_the_component_of_the_starts(
     assert res["coverage"]["V_a"] < base["coverage"]["V_a"]  # the small room's V_a
     code, out, err = run_cli(capsys, "check", str(y), "--start", "4.05,2")  # on a wall
     assert code == 2 and "start" in err and len(err.strip().splitlines()) == 1
-    with pytest.raises(SystemExit) as exc:
-        run_cli(capsys, "check", str(y), "--target", "abc")
-    assert exc.value.code == 2 and "X,Y" in capsys.readouterr().err
+    code, _, err = run_cli(capsys, "check", str(y), "--target", "abc")
+    assert code == 2 and "X,Y" in err
 
 
 def test_trisearch_block_in_the_map_yaml_gives_starts_and_targets(tmp_path: Path) -> None:

@@ -97,12 +97,8 @@ def test_bad_input_exits_2_with_one_line(
 def test_usage_errors_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
     assert run_cli(capsys, "check")[0] == 2  # neither MAP nor --builtin
     assert run_cli(capsys, "check", "x.geojson", "--builtin", "paper-fig1")[0] == 2
-    with pytest.raises(SystemExit) as info:
-        main(["check", "--builtin", "no-such-map"])
-    assert info.value.code == 2
-    with pytest.raises(SystemExit) as info:
-        main(["check", "--builtin", "paper-fig1", "--r-st", "abc"])
-    assert info.value.code == 2
+    assert main(["check", "--builtin", "no-such-map"]) == 2  # usage errors: returned
+    assert main(["check", "--builtin", "paper-fig1", "--r-st", "abc"]) == 2
 
 
 def test_missing_file_and_no_half_written_plot(

@@ -218,9 +218,7 @@ def _parsers() -> dict[str, argparse.ArgumentParser]:
 
 
 def _usage_error(argv: list[str], capsys: pytest.CaptureFixture[str]) -> str:
-    with pytest.raises(SystemExit) as info:
-        main(argv)
-    assert info.value.code == 2
+    assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "see trisearch" in err and "--help" in err, err
     return err

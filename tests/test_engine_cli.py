@@ -40,7 +40,7 @@ def test_run_same_seed_same_output(capsys) -> None:
 
 
 @pytest.mark.parametrize("args, message", [
-    (["--robots", "0"], "--robots must be >= 1"),
+    (["--robots", "0"], "argument --robots: '0'"),
     (["--robots", "14"], "only 13 start places"),
     (["--plot-robot", "5", "x.png"], "--plot-robot"),
     (["--bfs-budget", "0"], "--bfs-budget"),

@@ -119,11 +119,7 @@ def test_report_from_a_non_editable_install_shows_verdicts_and_spec(tmp_path) ->
 ])
 def test_bad_verify_options_of_report_are_one_line_exit_2(bad, message, tmp_path, capsys
                                                           ) -> None:
-    try:  # a value the parser refuses is a usage error (SystemExit 2), the others exit 2
-        code = main(["report", str(TWO_ROOMS), "--out", str(tmp_path / "r"), *FAST, *bad])
-    except SystemExit as exc:
-        code = exc.code
-    assert code == 2
+    assert main(["report", str(TWO_ROOMS), "--out", str(tmp_path / "r"), *FAST, *bad]) == 2
     err = capsys.readouterr().err.strip()
     assert message in err and len(err.splitlines()) == 1, err
     assert not (tmp_path / "r").exists()

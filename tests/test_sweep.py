@@ -125,13 +125,13 @@ def test_out_dir_has_figures_and_verdicts(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize("flags,message", [
-    (["--algorithms", "s3,foo"], "unknown foo"),
-    (["--algorithms", ","], "no algorithm"),
-    (["--robots", "5-2"], "empty"),
-    (["--robots", "0"], "below 1"),
-    (["--robots", "x"], "expected counts"),
+    (["--algorithms", "s3,foo"], "argument --algorithms: unknown 'foo'"),
+    (["--algorithms", ","], "unknown (none given)"),
+    (["--robots", "5-2"], "smallest first"),
+    (["--robots", "0"], "must lie in 1.."),
+    (["--robots", "x"], "expected robot counts"),
     (["--robots", "1-20"], "only 13 start places"),
-    (["--runs", "0"], "--runs must be >= 1"),
+    (["--runs", "0"], "argument --runs: must be >= 1"),
     (["--jobs", "0"], "--jobs must be >= 1"),
 ])
 def test_bad_input_exits_2(flags: list[str], message: str, tmp_path: Path,

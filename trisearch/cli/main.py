@@ -131,20 +131,33 @@ def _say(message: str) -> None:
         pass
 
 
+def _parse(parser: argparse.ArgumentParser, argv: list[str] | None) -> argparse.Namespace:
+    """Parse; an unknown option is said by the subcommand's parser, which knows the options
+    meant (``did you mean --robots?``)."""
+    args, extra = parser.parse_known_args(argv)
+    if extra:
+        sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+        sub.choices.get(getattr(args, "command", None) or "", parser).error(
+            f"unrecognized arguments: {' '.join(extra)}")
+    return args
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status.
 
     A closed output pipe (``trisearch ... | head``) ends the command quietly with status 141,
     as a Unix tool killed by SIGPIPE; Ctrl-C ends it with 130; an OS error on a file the
-    command was asked to read or write is one line and status 2, like any other bad input.
+    command was asked to read or write is one line and status 2, like any other bad input, and
+    so is a usage error (returned, not raised; ``--help`` and ``--version`` exit 0).
     """
     _safe_streams()
     parser = build_parser()
-    args, extra = parser.parse_known_args(argv)
-    if extra:  # said by the subcommand's parser, which knows the options meant
-        sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-        sub.choices.get(getattr(args, "command", None) or "", parser).error(
-            f"unrecognized arguments: {' '.join(extra)}")
+    try:
+        args = _parse(parser, argv)
+    except SystemExit as exc:  # a usage error (said in one line): the status, like any error
+        if exc.code == 2:
+            return 2
+        raise  # --help, --version
     args.argv = list(sys.argv[1:] if argv is None else argv)
     if not getattr(args, "func", None):
         _say(short_usage(parser))

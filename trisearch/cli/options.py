@@ -134,7 +134,7 @@ def add_algorithms(parser: argparse.ArgumentParser | argparse._ArgumentGroup, *,
         bad = [n for n in names if n not in known]
         if not names or bad:
             raise argparse.ArgumentTypeError(
-                f"unknown {bounded(', '.join(bad), 60) or '(none)'}; choose from "
+                f"unknown {bounded(', '.join(bad), 60) if bad else '(none given)'}; choose from "
                 f"{', '.join(known)}" + (" or all" if many else ""))
         return names
 
