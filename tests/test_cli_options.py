@@ -86,7 +86,7 @@ def test_out_under_a_file_is_one_line(tmp_path: Path) -> None:
     from trisearch.io import prepare_out_dir
 
     (tmp_path / "f").write_text("x")
-    with pytest.raises(InputError, match="cannot create directory"):
+    with pytest.raises(InputError, match="not a directory"):
         prepare_out_dir(tmp_path / "f" / "a" / "b", flag="--out")
 
 
@@ -143,8 +143,8 @@ def test_closest_approach_says_whether_the_discs_overlapped(
     assert main(["run", "--builtin", "paper-fig1", "--robots", "2", "--quiet"]) == 0
     line = next(ln for ln in capsys.readouterr().out.splitlines() if "closest" in ln)
     assert "never overlapped" in line and "overlap below" not in line
-    assert main(["run", "--builtin", "paper-fig1", "--robots", "2", "--r-rob", "0.45",
-                 "--quiet"]) == 0
+    assert main(["run", "--builtin", "paper-fig1", "--robots", "7", "--seed", "3", "--r-rob",
+                 "0.45", "--r-safe", "0.5", "--r-st", "1.5", "--r-so", "1.5", "--quiet"]) == 0
     line = next(ln for ln in capsys.readouterr().out.splitlines() if "closest" in ln)
     assert "OVERLAPPED" in line
 

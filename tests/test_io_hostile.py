@@ -389,7 +389,7 @@ def test_params_has_a_sources_column(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert "source" in rows["parameter"]
     assert rows["a"].rstrip().endswith(f"--config {cfg}")
     assert rows["r_c"].rstrip().endswith("flag --r-c")
-    assert "default: Pioneer 3-DX radius" in rows["r_rob"]
+    assert "default: our assumption: the Pioneer 3-DX radius" in rows["r_rob"]
 
 
 def test_run_summary_speaks_metres(capsys: pytest.CaptureFixture[str]) -> None:

@@ -307,8 +307,9 @@ def test_bad_input_exits_2_and_writes_nothing(tmp_path: Path, bad: list[str],
 
 def test_bad_map_and_out_exit_2(tmp_path: Path) -> None:
     assert cli(["report", str(tmp_path / "nope.geojson"), "--out", str(tmp_path / "r")]) == 2
+    (tmp_path / "afile").write_text("x")  # --out creates missing parents, not under a file
     assert cli(["report", "--builtin", "paper-fig1", "--out",
-                str(tmp_path / "no" / "such" / "dir")]) == 2
+                str(tmp_path / "afile" / "such" / "dir")]) == 2
     busy = tmp_path / "busy"
     busy.mkdir()
     (busy / "thesis.tex").write_text("precious")

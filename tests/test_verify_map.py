@@ -156,7 +156,7 @@ def test_plugin_runs_the_example_on_another_map(tmp_path) -> None:
     ok = subprocess.run(base + ["--trisearch-map", str(ROOT / "examples" / "two_rooms.wkt")],
                         cwd=ROOT,
                         capture_output=True, text=True, timeout=600)
-    assert ok.returncode == 0 and "2 passed" in ok.stdout, ok.stdout + ok.stderr
+    assert ok.returncode == 0 and "3 passed" in ok.stdout, ok.stdout + ok.stderr
     # two_rooms breaks its coverage certificate: completeness is not promised, said, not failed
     assert "VerdictWarning: completeness not promised" in ok.stdout, ok.stdout
     bad = subprocess.run(base + ["--trisearch-map", str(tmp_path / "nope.geojson"),

@@ -31,11 +31,11 @@ __all__ = ["REPORTS", "main"]
 #: ledger of them (``.trisearch-files``); only the report's own files are replaced.
 REPORTS: dict[str, list[str]] = {
     "paper-fig1": ["--builtin", "paper-fig1", "--out", "reports/paper-fig1", "--force",
-                   "--robots", "1,3,13", "--algorithms", "s1,s2,s3", "--seeds", "20",
+                   "--robots", "1,3,13", "--algorithms", "s1,s2,s3", "--runs", "20",
                    "--verification", "reports/verification.json"],
     "tb3-sandbox": ["--builtin", "tb3-sandbox", "--config", "examples/tb3_burger.toml",
                     "--out", "reports/tb3-sandbox", "--force", "--robots", "1,3",
-                    "--algorithms", "s1,s2,s3", "--seeds", "20",
+                    "--algorithms", "s1,s2,s3", "--runs", "20",
                     "--verification", "reports/verification.json"],
 }
 
