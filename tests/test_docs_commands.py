@@ -193,6 +193,15 @@ def test_the_fast_documented_commands_run_without_exit_2(tmp_path: Path,
     assert len(ran) >= 8, ran
 
 
+def _missing_input(argv: list[str], work: Path) -> bool:
+    """Whether a file the command reads is absent (a placeholder such as my_floor.yaml, or a
+    trace an earlier example writes when that one did not run)."""
+    args = build_parser().parse_args(argv)
+    return any(getattr(args, name, None) is not None
+               and not (work / str(getattr(args, name))).exists() for name in INPUTS
+               if name != "suite")
+
+
 def _reduced(command: str, runs: int) -> list[str]:
     """The command with its seeded-run counts cut to ``runs`` and robot ranges to 1-2."""
     argv = _tokens(command)
@@ -219,9 +228,8 @@ def test_every_documented_command_runs_with_reduced_runs(tmp_path: Path,
     for command in dict.fromkeys(_all_commands()):
         argv = _tokens(command)
         if not argv or argv[0] in ("paper",) or "--profile" in argv or "--scheduler" in argv \
-                or any(t in ("MAP", "my_floor.geojson", "floor.geojson", "building.yaml",
-                             "my.geojson", "my_building.yaml", "trace.jsonl") for t in argv):
-            continue
+                or _missing_input(argv, work):
+            continue  # the whole comparison; the thorough suites; a cluster; a placeholder
         err = io.StringIO()
         with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
             code = main(_reduced(command, runs))
