@@ -185,12 +185,17 @@ def test_the_fast_documented_commands_run_without_exit_2(tmp_path: Path,
     monkeypatch.chdir(work)
     ran = []
     for command in dict.fromkeys(_all_commands()):
-        if _fast(command) and "my_floor" not in command and "floor.geojson" not in command \
-                and "building.yaml" not in command and "MAP" not in _tokens(command):
+        if _fast(command) and not _missing_input(_tokens(command), work) \
+                and not _placeholder(_tokens(command)):
             code, err = _run(command, work)
             assert code != 2, f"{command}: exit 2: {err.strip()}"
             ran.append(command)
     assert len(ran) >= 8, ran
+
+
+def _placeholder(argv: list[str]) -> bool:
+    """A token in capitals (MAP, DIR, N) stands for the reader's own value: not run."""
+    return any(re.fullmatch(r"[A-Z][A-Z_|]*", t) for t in argv)
 
 
 def _missing_input(argv: list[str], work: Path) -> bool:
@@ -228,7 +233,7 @@ def test_every_documented_command_runs_with_reduced_runs(tmp_path: Path,
     for command in dict.fromkeys(_all_commands()):
         argv = _tokens(command)
         if not argv or argv[0] in ("paper",) or "--profile" in argv or "--scheduler" in argv \
-                or _missing_input(argv, work):
+                or _placeholder(argv) or _missing_input(argv, work):
             continue  # the whole comparison; the thorough suites; a cluster; a placeholder
         err = io.StringIO()
         with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
