@@ -213,7 +213,7 @@ def _reduced(command: str, runs: int) -> list[str]:
     for i, tok in enumerate(argv[:-1]):
         if tok in ("--runs", "--examples", "--seeds", "--mc-runs"):
             argv[i + 1] = str(runs)
-        if tok == "--robots" and not argv[0] == "run":
+        if tok == "--robots" and argv[0] in ("verify", "compare", "report", "deviations"):
             argv[i + 1] = "1-2"
     if argv[0] in ("verify", "report", "compare", "paper", "deviations") \
             and not {"--runs", "--examples", "--seeds"} & set(argv):
