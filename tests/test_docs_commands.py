@@ -212,7 +212,7 @@ def _reduced(command: str, runs: int) -> list[str]:
     argv = _tokens(command)
     for i, tok in enumerate(argv[:-1]):
         if tok in ("--runs", "--examples", "--seeds", "--mc-runs"):
-            argv[i + 1] = str(runs)
+            argv[i + 1] = str(max(2, runs) if argv[0] == "deviations" else runs)
         if tok == "--robots" and argv[0] in ("verify", "compare", "report", "deviations"):
             argv[i + 1] = "1-2"
     if argv[0] in ("verify", "report", "compare", "paper", "deviations") \
