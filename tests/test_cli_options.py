@@ -82,6 +82,14 @@ def test_out_creates_missing_parents_for_verify(tmp_path: Path) -> None:
     assert out.parent.is_dir()
 
 
+def test_deviations_out_creates_its_parents(tmp_path: Path,
+                                            capsys: pytest.CaptureFixture[str]) -> None:
+    prefix = tmp_path / "a" / "b" / "dev"
+    assert main(["deviations", "--runs", "2", "--robots", "1", "--situation", "2",
+                 "--out", str(prefix), "--quiet"]) == 0, capsys.readouterr().err
+    assert prefix.with_suffix(".md").is_file() and prefix.with_suffix(".json").is_file()
+
+
 def test_out_under_a_file_is_one_line(tmp_path: Path) -> None:
     from trisearch.io import prepare_out_dir
 

@@ -281,9 +281,9 @@ def run(args: argparse.Namespace) -> int:
                   else load_builtin("paper-fig1"))
     params = params_from_args(args)
     search_map = starts_targets_from_args(args, search_map, params)
+    _make_parent(args.out)
     for p in (args.out.with_suffix(".md"), args.out.with_suffix(".json")):
         _check_ours(p)
-    _make_parent(args.out)
     t0 = time.perf_counter()
     rows = run_deviations(search_map, params, robots=robots, situations=situations,
                           runs=args.runs, jobs=args.jobs, progress=show_progress(args),
