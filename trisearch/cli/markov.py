@@ -56,7 +56,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog="examples:\n  trisearch markov --example path-4 --robots 1 --algorithm s1 "
         "--situation 2\n  trisearch markov --example hexagon --robots 2 --json\n"
-        "  trisearch markov --builtin corridor --robots 2 --property 'P=? [F<=60 \"done\"]'\n"
+        "  trisearch markov --example room-6x3 --robots 2 --situation 2 "
+        "--property 'P=? [F<=8 \"done\"]'\n"
         "  trisearch markov --example path-4 --export chain --export-format prism\n\n"
         "examples (--example): " + ", ".join(EXAMPLES))
     add_map_arguments(p)
