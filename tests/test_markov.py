@@ -319,7 +319,7 @@ def test_cli_refuses_a_large_state_space() -> None:
     with pytest.raises(StateSpaceTooLarge, match="more than 50 states"):
         cli(["--example", "room-6x3", "--robots", "1", "--situation", "2", "--max-states",
              "50", "--no-storm"])
-    with pytest.raises(InputError, match="robots"):
+    with pytest.raises(SystemExit):  # the shared --robots parser refuses 0 (exit 2)
         cli(["--example", "path-3", "--robots", "0"])
     with pytest.raises(InputError, match="only one of"):
         cli(["--example", "path-3", "--builtin", "paper-fig1"])
