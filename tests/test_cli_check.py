@@ -97,12 +97,8 @@ def test_bad_input_exits_2_with_one_line(
 def test_usage_errors_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
     assert run_cli(capsys, "check")[0] == 2  # neither MAP nor --builtin
     assert run_cli(capsys, "check", "x.geojson", "--builtin", "paper-fig1")[0] == 2
-    with pytest.raises(SystemExit) as info:
-        main(["check", "--builtin", "no-such-map"])
-    assert info.value.code == 2
-    with pytest.raises(SystemExit) as info:
-        main(["check", "--builtin", "paper-fig1", "--r-st", "abc"])
-    assert info.value.code == 2
+    assert main(["check", "--builtin", "no-such-map"]) == 2  # usage errors: returned
+    assert main(["check", "--builtin", "paper-fig1", "--r-st", "abc"]) == 2
 
 
 def test_missing_file_and_no_half_written_plot(
@@ -125,7 +121,7 @@ def test_console_script_help_teaches() -> None:
 
 
 @pytest.mark.parametrize("argv,message", [
-    (["run", "--builtin", "paper-fig1", "--seed", "-1"], "--seed must be >= 0"),
+    (["run", "--builtin", "paper-fig1", "--max-loops", "0"], "--max-loops must be >= 1"),
     (["run", "--builtin", "paper-fig1", "--trace", "/nonexistent/dir/t.jsonl"],
      "does not exist"),
     (["run", "--builtin", "paper-fig1", "--trace", "/tmp"], "is a directory"),

@@ -112,8 +112,9 @@ def test_report_from_a_non_editable_install_shows_verdicts_and_spec(tmp_path) ->
 
 @pytest.mark.parametrize("bad,message", [
     (["--verify-examples", "-1"], "--verify-examples must be >= 0"),
-    (["--verify-robots", "0"], "--verify-robots '0'"),
-    (["--verify-robots", "x"], "--verify-robots 'x'"),
+    (["--verify-robots", "0"], "argument --verify-robots: '0'"),
+    (["--verify-robots", "x"], "argument --verify-robots: expected robot counts"),
+    (["--verify-robots", "1,3"], "--verify-robots 1,3: counts are drawn from a range"),
     (["--verify-seed", "-2"], "--verify-seed must be >= 0"),
 ])
 def test_bad_verify_options_of_report_are_one_line_exit_2(bad, message, tmp_path, capsys

@@ -14,16 +14,16 @@ import sys
 from trisearch import __version__
 from trisearch.errors import InputError
 
-__all__ = ["main", "build_parser", "short_usage"]
+__all__ = ["main", "build_parser", "short_usage", "usage_hint"]
 
 #: Subcommand modules, each with ``register(subparsers)`` setting ``func`` on its parser.
 SUBCOMMANDS = ("check", "run", "replay", "verify", "markov", "compare", "paper", "report",
-               "params", "deviations")
+               "params", "deviations", "init-tests")
 
 EPILOG = """\
 examples:
   trisearch check --builtin paper-fig1          do the paper's assumptions hold on this map?
-  trisearch check my_building.yaml --plot v.png a ROS map; violations drawn on a picture
+  trisearch check my_building.yaml --plot v.png  a ROS map; violations drawn on a picture
   trisearch run --builtin paper-fig1 --robots 3 --plot routes.png
                                                 run S3 and draw the routes (like Figure 6)
   trisearch replay trace.jsonl                  re-run a trace (or a counterexample directory)
@@ -31,16 +31,45 @@ examples:
                                                 the paper's comparison (Figures 7-9)
   trisearch report --builtin paper-fig1 --out r/   an HTML page: map, coverage, correctness
   trisearch params                              the parameters, their defaults and sources
+  trisearch init-tests my_tests                 the pytest plugin's example test file
 
 exit status: 0 ok, 1 an assumption violated, 2 bad input or usage
 """
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # usage errors: one line, exit 2
-        self.print_usage(sys.stderr)
-        print(f"{self.prog}: error: {message}", file=sys.stderr)
+    """Every parser of the console script: no abbreviated options (``--start`` never means
+    ``--starts``), and a usage error is one line naming the option and the fix, then
+    ``see PROG --help`` (exit 2)."""
+
+    def __init__(self, *args: object, **kwargs: object) -> None:
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        print(f"{self.prog}: error: {message}{usage_hint(self, message)}; see {self.prog} "
+              f"--help", file=sys.stderr)
         raise SystemExit(2)
+
+
+def usage_hint(parser: argparse.ArgumentParser, message: str) -> str:
+    """The fix for a usage error, or "": how to pass a negative value, the option meant."""
+    import difflib
+    import re
+
+    missing = re.match(r"argument (--[\w-]+)(?:/[\w-]+)*: expected one argument", message)
+    if missing:
+        flag = missing.group(1)
+        example = "-6.3,-9.5" if flag in ("--start", "--target") else "-1"
+        return (f" (a value beginning with '-' is written {flag}={example}, with '=')")
+    unknown = re.match(r"unrecognized arguments: (\S+)", message)
+    if unknown:
+        flags = [s for a in parser._actions for s in a.option_strings
+                 if a.help != argparse.SUPPRESS]
+        close = difflib.get_close_matches(unknown.group(1).split("=")[0], flags, n=1)
+        if close:
+            return f" (did you mean {close[0]}?)"
+    return ""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -56,9 +85,9 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in SUBCOMMANDS:
         try:
-            module = importlib.import_module(f"trisearch.cli.{name}")
+            module = importlib.import_module(f"trisearch.cli.{name.replace('-', '_')}")
         except ModuleNotFoundError as exc:
-            if exc.name == f"trisearch.cli.{name}":
+            if exc.name == f"trisearch.cli.{name.replace('-', '_')}":
                 continue  # subcommand not built yet
             raise
         module.register(sub)
@@ -102,16 +131,33 @@ def _say(message: str) -> None:
         pass
 
 
+def _parse(parser: argparse.ArgumentParser, argv: list[str] | None) -> argparse.Namespace:
+    """Parse; an unknown option is said by the subcommand's parser, which knows the options
+    meant (``did you mean --robots?``)."""
+    args, extra = parser.parse_known_args(argv)
+    if extra:
+        sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+        sub.choices.get(getattr(args, "command", None) or "", parser).error(
+            f"unrecognized arguments: {' '.join(extra)}")
+    return args
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status.
 
     A closed output pipe (``trisearch ... | head``) ends the command quietly with status 141,
     as a Unix tool killed by SIGPIPE; Ctrl-C ends it with 130; an OS error on a file the
-    command was asked to read or write is one line and status 2, like any other bad input.
+    command was asked to read or write is one line and status 2, like any other bad input, and
+    so is a usage error (returned, not raised; ``--help`` and ``--version`` exit 0).
     """
     _safe_streams()
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = _parse(parser, argv)
+    except SystemExit as exc:  # a usage error (said in one line): the status, like any error
+        if exc.code == 2:
+            return 2
+        raise  # --help, --version
     args.argv = list(sys.argv[1:] if argv is None else argv)
     if not getattr(args, "func", None):
         _say(short_usage(parser))
