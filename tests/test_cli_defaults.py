@@ -337,8 +337,11 @@ def test_algorithm_and_algorithms_both_work_everywhere() -> None:
 def test_every_engine_option_offers_the_same_engines() -> None:
     from trisearch.cli.options import ENGINES
 
+    # the same two engines everywhere; ``auto`` (chosen by the map's size) where it is the
+    # default, in ``run``
     for cmd, action in _options()["engine"].items():
-        assert tuple(action.choices) == ENGINES, cmd
+        expected = ("auto", *ENGINES) if cmd == "run" else ENGINES
+        assert tuple(action.choices) == expected, cmd
 
 
 def test_every_json_and_out_option_is_the_shared_one() -> None:
