@@ -42,7 +42,7 @@ from trisearch.markov.states import StateCodec, StateKey, template
 from trisearch.params import Params
 
 __all__ = ["MarkovChain", "StateSpaceTooLarge", "build_chain", "chain_from_engine",
-           "loop_distribution"]
+           "check_chain_engine", "loop_distribution"]
 
 #: Stop reasons whose absorbing states mean "all targets detected" (Theorem 3.1).
 SUCCESS = ("targets", "explored")
@@ -78,6 +78,9 @@ class MarkovChain:
     seconds: float = 0.0
     leaves: int = 0  # loops run by the engine during exploration
     info: dict[str, object] = field(default_factory=dict)
+    #: expected seconds of a loop from each state (t_c + the slowest move, §3.3; 0 when
+    #: absorbing), when built with ``seconds=True`` (headings kept in the states); else None
+    loop_seconds: np.ndarray | None = None
 
     @property
     def n_states(self) -> int:
@@ -179,9 +182,18 @@ def _expand(restore: Callable[[StateKey], Engine], key: StateKey
     return None, leaves
 
 
+def check_chain_engine(engine: Engine, max_states: int | None) -> None:
+    """The errors both explorers give: a bad ``max_states``, an engine with faults."""
+    if max_states is not None and (isinstance(max_states, bool) or max_states < 1):
+        raise InputError(f"max_states must be a positive integer or None, got {max_states!r}")
+    if getattr(engine, "faults", None) is not None and engine.faults.active:
+        raise InputError("the exact chain has no fault model (failures and losses are drawn "
+                         "per loop, which its states do not hold): use an engine without faults")
+
+
 def chain_from_engine(engine: Engine, *, max_states: int | None = 200_000,
                       max_seconds: float | None = None, symmetry: bool = True,
-                      map_name: str | None = None,
+                      seconds: bool = False, map_name: str | None = None,
                       clock: Callable[[], float] = time.perf_counter,
                       on_progress: Callable[[int, int], None] | None = None) -> MarkovChain:
     """Explore every state reachable from ``engine``'s current state (breadth first).
@@ -192,17 +204,15 @@ def chain_from_engine(engine: Engine, *, max_states: int | None = 200_000,
     ``time.process_time`` measures CPU time, steadier on a loaded machine).  The cyclic
     garbage collector is paused meanwhile (the states are acyclic; it would rescan them all).
     ``on_progress(expanded, found)`` is called every ``PROGRESS_EVERY`` expanded states.
+    ``seconds=True`` keeps every robot's heading in the states and fills
+    :attr:`MarkovChain.loop_seconds` (the reward ``seconds``).
     """
-    if max_states is not None and (isinstance(max_states, bool) or max_states < 1):
-        raise InputError(f"max_states must be a positive integer or None, got {max_states!r}")
-    if getattr(engine, "faults", None) is not None and engine.faults.active:
-        raise InputError("the exact chain has no fault model (failures and losses are drawn "
-                         "per loop, which its states do not hold): use an engine without faults")
+    check_chain_engine(engine, max_states)
     was_enabled = gc.isenabled()
     gc.disable()
     try:
         return _explore(engine, max_states, max_seconds, symmetry, map_name, clock,
-                        on_progress)
+                        on_progress, seconds)
     finally:
         if was_enabled:
             gc.enable()
@@ -210,9 +220,10 @@ def chain_from_engine(engine: Engine, *, max_states: int | None = 200_000,
 
 def _explore(engine: Engine, max_states: int | None, max_seconds: float | None,
              symmetry: bool, map_name: str | None, clock: Callable[[], float],
-             on_progress: Callable[[int, int], None] | None = None) -> MarkovChain:
+             on_progress: Callable[[int, int], None] | None = None,
+             seconds: bool = False) -> MarkovChain:
     t0 = clock()
-    codec = StateCodec(template(engine), symmetry=symmetry)
+    codec = StateCodec(template(engine), symmetry=symmetry, keep_headings=seconds)
     key0 = codec.key(engine)
     index: dict[StateKey, int] = {key0: 0}
     states: list[StateKey] = [key0]
@@ -222,6 +233,7 @@ def _explore(engine: Engine, max_states: int | None, max_seconds: float | None,
     numer: list[int] = []
     denom: list[int] = []
     leaves_run = 0
+    loop_seconds: list[float] = []
     queue: deque[int] = deque([0])
     restore, keyf = codec.restore, codec.key
     while queue:
@@ -236,8 +248,11 @@ def _explore(engine: Engine, max_states: int | None, max_seconds: float | None,
             numer.append(1)
             denom.append(1)
             indptr.append(len(indices))
+            loop_seconds.append(0.0)
             continue
         L = math.lcm(*(d for _, d in leaves))
+        if seconds:  # order-free, so that the compiled explorer gets the same float
+            loop_seconds.append(math.fsum(eng.time * (L // d) for eng, d in leaves) / L)
         row: dict[int, int] = {}
         for eng, d in leaves:
             k = keyf(eng)
@@ -273,13 +288,15 @@ def _explore(engine: Engine, max_states: int | None, max_seconds: float | None,
         denom=np.asarray(denom, dtype=np.int64), stop=stop, algorithm=eng.variant.name,
         situation=eng.situation, robots=len(eng.robots),
         map_name=map_name or eng.world.map_name, symmetry=symmetry,
-        seconds=clock() - t0, leaves=leaves_run, info={"targets": len(eng.world.targets)})
+        seconds=clock() - t0, leaves=leaves_run, info={"targets": len(eng.world.targets)},
+        loop_seconds=np.asarray(loop_seconds) if seconds else None)
 
 
 def build_chain(search_map: SearchMap | World, params: Params | None = None, *, robots: int = 1,
                 algorithm: str | Variant = "s3", situation: int = 1,
                 starts: Sequence[Vertex] | None = None, max_states: int | None = 200_000,
                 max_seconds: float | None = None, symmetry: bool = True,
+                seconds: bool = False,
                 clock: Callable[[], float] = time.perf_counter) -> MarkovChain:
     """The chain of Theorem 3.1 for a map (or a prebuilt :class:`World`) from its start state.
 
@@ -293,4 +310,4 @@ def build_chain(search_map: SearchMap | World, params: Params | None = None, *, 
     engine = Engine(world, robots=robots, situation=situation, variant=get_variant(algorithm),
                     starts=starts)
     return chain_from_engine(engine, max_states=max_states, max_seconds=max_seconds,
-                             symmetry=symmetry, clock=clock)
+                             symmetry=symmetry, seconds=seconds, clock=clock)

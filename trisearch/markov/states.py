@@ -105,12 +105,13 @@ class StateCodec:
     prototype: Engine
     symmetry: bool = True
     targets: bool | None = None  # keep known targets in keys; None: only in situation I
+    keep_headings: bool = False  # headings in keys even when they cannot change a choice
     _sets: dict[frozenset, frozenset] = field(default_factory=dict, repr=False)
     _knowledge: dict[frozenset, Knowledge] = field(default_factory=dict, repr=False)
     headings: bool = field(init=False, default=False)
 
     def __post_init__(self) -> None:
-        self.headings = headings_matter(self.prototype)
+        self.headings = self.keep_headings or headings_matter(self.prototype)
 
     def intern(self, s: frozenset) -> frozenset:
         """The canonical object equal to ``s``."""
