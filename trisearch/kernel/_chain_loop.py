@@ -381,16 +381,18 @@ def _loop(script, nscript, taken, sizes, xs, ys, lattice, indptr, indices, key_x
 
 
 @njit(cache=True)
-def expand(st, m, n, W, Wt, symmetric, keep_heading, hcanon, rank, xs, ys, lattice, indptr,
-           indices, key_x, key_y, det_ptr, det_idx, n_targets, situation, variant, budget, r_c,
-           r_so, table, trans, move_rate, t_c, out, offsets, dens, secs):
-    """Every outcome of one loop from packed state ``st``: returns (stop code, leaves).
-
-    Leaf ``k`` is the packed successor ``out[offsets[k]:offsets[k+1]]`` reached with
-    probability ``1 / dens[k]`` in ``secs[k]`` seconds; a stop (code > 0) has no leaves.
-    Leaves are enumerated depth first over the robots' sequential draws (a later robot's
-    options may depend on the earlier draws), as markov/chain._expand does.  Returns leaves
-    = -1 when ``out`` or ``offsets`` is too small (call again with larger ones)."""
+def expand(flat, soff, nst, m, n, W, Wt, symmetric, keep_heading, hcanon, rank, xs, ys,
+           lattice, indptr, indices, key_x, key_y, det_ptr, det_idx, n_targets, situation,
+           variant, budget, r_c, r_so, table, trans, move_rate, t_c, out, offsets, dens, secs,
+           codes, counts):
+    """Every outcome of one loop from each packed state ``flat[soff[b]:soff[b+1]]``, b <
+    ``nst``: ``codes[b]`` its stop code (> 0: it stops, no leaves) and ``counts[b]`` its
+    leaves.  The leaves of all states follow one another: leaf ``k`` is the packed successor
+    ``out[offsets[k]:offsets[k+1]]`` reached with probability ``1 / dens[k]`` in ``secs[k]``
+    seconds.  Leaves are enumerated depth first over the robots' sequential draws (a later
+    robot's options may depend on the earlier draws), as markov/chain._expand does.  Returns
+    how many states were expanded: fewer than ``nst`` when ``out`` or ``offsets`` filled up
+    (call again for the rest; 0: give larger ones)."""
     pos = np.empty(m, np.int64)
     flag = np.zeros(m, np.bool_)
     heading = np.zeros(m, np.int64)
@@ -414,51 +416,59 @@ def expand(st, m, n, W, Wt, symmetric, keep_heading, hcanon, rank, xs, ys, latti
     perm = np.arange(m)
     stack = np.zeros((64, m), np.int64)
     slen = np.zeros(64, np.int64)
-    top = 1  # the empty script
     taken = np.zeros(m, np.int64)
     sizes = np.ones(m, np.int64)
     leaves = 0
     o = 0
     offsets[0] = 0
-    while top > 0:
-        top -= 1
-        ns = slen[top]
-        script = stack[top].copy()
-        _unpack(st, m, n, W, Wt, n_targets, indptr, indices, pos, flag, heading, visited,
-                bits, log, loglen, fcount, rs, route, bfs, found_loop)
-        stop, nd, sec = _loop(script, ns, taken, sizes, xs, ys, lattice, indptr, indices,
-                              key_x, key_y, det_ptr, det_idx, situation, variant, budget, r_c,
-                              r_so, table, trans, move_rate, pos, flag, heading, visited, bits,
-                              log, loglen, fcount, rs, route, bfs, found_loop, wk)
-        if stop != 0:
-            return stop, 0
-        if leaves + 1 >= offsets.shape[0] or o + m * (4 * n + 16 + W) + Wt > out.shape[0]:
-            return 0, -1
-        den = 1
-        for q in range(nd):
-            den *= sizes[q]
-        _order(perm, pos, rank, m, symmetric)
-        o = _pack(out, o, m, n, W, Wt, n_targets, perm, pos, flag, heading, hcanon,
-                  keep_heading, visited, rs, route, bfs, found_loop)
-        dens[leaves] = den
-        secs[leaves] = sec
-        leaves += 1
-        offsets[leaves] = o
-        for q in range(ns, nd):  # the fresh decisions: push their other options
-            for alt in range(1, sizes[q]):
-                if top >= stack.shape[0]:
-                    bigger = np.zeros((stack.shape[0] * 2, m), np.int64)
-                    bigger[:top] = stack[:top]
-                    stack = bigger
-                    longer = np.zeros(stack.shape[0], np.int64)
-                    longer[:top] = slen[:top]
-                    slen = longer
-                for x in range(q):
-                    stack[top, x] = taken[x]
-                stack[top, q] = alt
-                slen[top] = q + 1
-                top += 1
-    return 0, leaves
+    for b in range(nst):
+        st = flat[soff[b]:soff[b + 1]]
+        first = leaves
+        top = 1  # the empty script
+        slen[0] = 0
+        codes[b] = 0
+        while top > 0:
+            top -= 1
+            ns = slen[top]
+            script = stack[top].copy()
+            _unpack(st, m, n, W, Wt, n_targets, indptr, indices, pos, flag, heading, visited,
+                    bits, log, loglen, fcount, rs, route, bfs, found_loop)
+            stop, nd, sec = _loop(script, ns, taken, sizes, xs, ys, lattice, indptr, indices,
+                                  key_x, key_y, det_ptr, det_idx, situation, variant, budget,
+                                  r_c, r_so, table, trans, move_rate, pos, flag, heading,
+                                  visited, bits, log, loglen, fcount, rs, route, bfs,
+                                  found_loop, wk)
+            if stop != 0:
+                codes[b] = stop
+                break
+            if leaves + 1 >= offsets.shape[0] or o + m * (4 * n + 16 + W) + Wt > out.shape[0]:
+                return b  # out of room: state b and the rest in the next call
+            den = 1
+            for q in range(nd):
+                den *= sizes[q]
+            _order(perm, pos, rank, m, symmetric)
+            o = _pack(out, o, m, n, W, Wt, n_targets, perm, pos, flag, heading, hcanon,
+                      keep_heading, visited, rs, route, bfs, found_loop)
+            dens[leaves] = den
+            secs[leaves] = sec
+            leaves += 1
+            offsets[leaves] = o
+            for q in range(ns, nd):  # the fresh decisions: push their other options
+                for alt in range(1, sizes[q]):
+                    if top >= stack.shape[0]:
+                        bigger = np.zeros((stack.shape[0] * 2, m), np.int64)
+                        bigger[:top] = stack[:top]
+                        stack = bigger
+                        longer = np.zeros(stack.shape[0], np.int64)
+                        longer[:top] = slen[:top]
+                        slen = longer
+                    for x in range(q):
+                        stack[top, x] = taken[x]
+                    stack[top, q] = alt
+                    slen[top] = q + 1
+                    top += 1
+        counts[b] = leaves - first
+    return nst
 
 
 @njit(cache=True)

@@ -28,7 +28,6 @@ from __future__ import annotations
 import gc
 import math
 import time
-from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -94,18 +93,30 @@ class CompiledSpace:
                       table, trans, _move_rate(p, eng.variant), float(p.t_c))
         m = len(eng.robots)
         self.m = m
-        self.out = np.zeros(64 * m * (4 * self.n + 16 + self.W) + self.Wt + 64, np.int32)
-        self.offsets = np.zeros(65, np.int64)
-        self.dens = np.zeros(64, np.int64)
-        self.secs = np.zeros(64)
+        leaves = 4096
+        self.out = np.zeros(leaves * (m * (4 * self.n + 16 + self.W) + self.Wt), np.int32)
+        self.offsets = np.zeros(leaves + 1, np.int64)
+        self.dens = np.zeros(leaves, np.int64)
+        self.secs = np.zeros(leaves)
+        self.codes = np.zeros(0, np.int64)
+        self.counts = np.zeros(0, np.int64)
 
-    def expand(self, st: np.ndarray) -> tuple[int, int]:
-        """:func:`expand` on ``st`` (buffers grown until they fit): (stop code, leaves)."""
+    def expand(self, states: list[bytes]) -> int:
+        """:func:`expand` on as many of ``states`` as the buffers hold (grown until one
+        fits); returns how many were expanded (``codes``, ``counts`` and the leaf buffers)."""
+        lens = np.fromiter((len(x) for x in states), dtype=np.int64, count=len(states))
+        soff = np.zeros(len(states) + 1, np.int64)
+        np.cumsum(lens // 4, out=soff[1:])
+        flat = np.frombuffer(b"".join(states), dtype=np.int32)
+        if self.codes.shape[0] < len(states):
+            self.codes = np.zeros(len(states), np.int64)
+            self.counts = np.zeros(len(states), np.int64)
         while True:
-            stop, leaves = expand(st, self.m, self.n, self.W, self.Wt, *self._args, self.out,
-                                  self.offsets, self.dens, self.secs)
-            if leaves >= 0:
-                return stop, leaves
+            done = expand(flat, soff, len(states), self.m, self.n, self.W, self.Wt,
+                          *self._args, self.out, self.offsets, self.dens, self.secs,
+                          self.codes, self.counts)
+            if done > 0:
+                return done
             k = 2 * self.dens.shape[0]
             self.out = np.zeros(2 * self.out.shape[0], np.int32)
             self.offsets = np.zeros(k + 1, np.int64)
@@ -228,6 +239,8 @@ class PackedStates(Sequence):
 
 
 _STOPS = {1: "targets", 2: "explored", 3: "undetectable"}
+#: states expanded per compiled call
+BATCH = 512
 
 
 def compiled_chain_from_engine(engine: Engine, *, max_states: int | None = 200_000,
@@ -270,51 +283,58 @@ def _explore(space: CompiledSpace, engine: Engine, max_states: int | None,
     denom: list[int] = []
     loop_seconds: list[float] = []
     leaves_run = 0
-    queue: deque[int] = deque([0])
     lcm, gcd, fsum = math.lcm, math.gcd, math.fsum
-    while queue:
-        s = queue.popleft()
-        if on_progress is not None and s % PROGRESS_EVERY == 0:
-            on_progress(s, len(packed))
-        code, nl = space.expand(np.frombuffer(packed[s], dtype=np.int32))
-        leaves_run += max(1, nl)
-        if code:
-            stop.append(_STOPS[code])
-            indices.append(s)
-            numer.append(1)
-            denom.append(1)
+    s = 0  # states are numbered in BFS order: the next to expand
+    while s < len(packed):
+        done = space.expand(packed[s:s + BATCH])
+        codes, counts = space.codes[:done].tolist(), space.counts[:done].tolist()
+        offs = (space.offsets[:sum(counts) + 1] * 4).tolist()
+        dens_all = space.dens[:len(offs) - 1].tolist()
+        secs_all = space.secs[:len(offs) - 1].tolist() if seconds else []
+        buf = space.out[:space.offsets[len(offs) - 1]].tobytes()
+        k0 = 0
+        for b in range(done):
+            if on_progress is not None and s % PROGRESS_EVERY == 0:
+                on_progress(s, len(packed))
+            nl = counts[b]
+            leaves_run += max(1, nl)
+            if codes[b]:
+                stop.append(_STOPS[codes[b]])
+                indices.append(s)
+                numer.append(1)
+                denom.append(1)
+                indptr.append(len(indices))
+                loop_seconds.append(0.0)
+                s += 1
+                continue
+            stop.append(None)
+            dens = dens_all[k0:k0 + nl]
+            L = lcm(*dens)
+            row: dict[int, int] = {}
+            for k in range(k0, k0 + nl):
+                key = buf[offs[k]:offs[k + 1]]
+                t = index.get(key)
+                if t is None:
+                    t = len(packed)
+                    index[key] = t
+                    packed.append(key)
+                    if max_states is not None and t >= max_states:
+                        raise StateSpaceTooLarge(
+                            f"the chain has more than {max_states} states (explored "
+                            f"{len(stop)} of {len(packed)} found so far); raise --max-states "
+                            f"or use a smaller map or fewer robots")
+                row[t] = row.get(t, 0) + L // dens_all[k]
+            if seconds:
+                loop_seconds.append(fsum(x * (L // d) for x, d in
+                                         zip(secs_all[k0:k0 + nl], dens, strict=True)) / L)
+            k0 += nl
+            g = gcd(L, *row.values())
+            for t in sorted(row):
+                indices.append(t)
+                numer.append(row[t] // g)
+            denom.append(L // g)
             indptr.append(len(indices))
-            loop_seconds.append(0.0)
-            continue
-        stop.append(None)
-        offs = (space.offsets[:nl + 1] * 4).tolist()
-        dens = space.dens[:nl].tolist()
-        buf = space.out[:space.offsets[nl]].tobytes()
-        L = lcm(*dens)
-        row: dict[int, int] = {}
-        for k in range(nl):
-            key = buf[offs[k]:offs[k + 1]]
-            t = index.get(key)
-            if t is None:
-                t = len(packed)
-                index[key] = t
-                packed.append(key)
-                queue.append(t)
-                if max_states is not None and len(packed) > max_states:
-                    raise StateSpaceTooLarge(
-                        f"the chain has more than {max_states} states (explored "
-                        f"{len(stop)} of {len(packed)} found so far); raise --max-states or "
-                        f"use a smaller map or fewer robots")
-            row[t] = row.get(t, 0) + L // dens[k]
-        if seconds:
-            secs = space.secs[:nl].tolist()
-            loop_seconds.append(fsum(x * (L // d) for x, d in zip(secs, dens, strict=True)) / L)
-        g = gcd(L, *row.values())
-        for t in sorted(row):
-            indices.append(t)
-            numer.append(row[t] // g)
-        denom.append(L // g)
-        indptr.append(len(indices))
+            s += 1
         if max_seconds is not None and clock() - t0 > max_seconds:
             raise StateSpaceTooLarge(
                 f"exploration passed {max_seconds:g} s with {len(packed)} states found "

@@ -1,9 +1,9 @@
-"""Checks on the built chain: absorption (networkx), N = (I - Q)^-1, moments, the time law.
+"""Checks on the built chain: absorption, N = (I - Q)^-1, moments, the time law.
 
 * **Absorption**: every state that can reach an absorbing state is found by a reverse search
-  from the absorbing states (networkx).  The others are *traps*: a trap is reachable from the
-  start (every state is), so absorption then has probability < 1 and Theorem 3.1 fails for this
-  chain; the closed classes among the traps are the counterexample.
+  from the absorbing states (scipy.sparse.csgraph).  The others are *traps*: a trap is
+  reachable from the start (every state is), so absorption then has probability < 1 and
+  Theorem 3.1 fails for this chain; the closed classes among the traps are the counterexample.
 * **Expected loops and variance** (no traps): with Q the transient block of P and
   N = (I - Q)^-1, t = N 1 and Var = (2N - I) t - t*t, each from one sparse LU factorisation
   (``scipy.sparse.linalg.splu``), never by inverting.
@@ -81,18 +81,23 @@ class ChainAnalysis:
 
 
 def reachability(chain: MarkovChain) -> np.ndarray:
-    """Boolean mask: which states can reach an absorbing state (reverse search, networkx)."""
-    g = nx.DiGraph()
-    g.add_nodes_from(range(chain.n_states))
-    g.add_edges_from(chain.edges())
-    sink = -1
-    g.add_node(sink)
-    g.add_edges_from((int(s), sink) for s in np.flatnonzero(chain.absorbing))
-    good = nx.ancestors(g, sink)
-    mask = np.zeros(chain.n_states, dtype=bool)
-    if good:
-        mask[np.fromiter(good, dtype=np.int64)] = True
-    return mask
+    """Boolean mask: which states can reach an absorbing state (a breadth-first search from
+    the absorbing states over the reversed edges, scipy.sparse.csgraph: linear in the
+    transitions, for chains of 10^6 states)."""
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import breadth_first_order
+
+    n = chain.n_states
+    src = np.repeat(np.arange(n, dtype=np.int64), np.diff(chain.indptr))
+    sinks = np.flatnonzero(chain.absorbing)
+    # reversed edges t -> s, plus a virtual state n with an edge to every absorbing state
+    rows = np.concatenate([chain.indices, np.full(sinks.size, n, dtype=np.int64)])
+    cols = np.concatenate([src, sinks])
+    g = csr_matrix((np.ones(rows.size, dtype=np.int8), (rows, cols)), shape=(n + 1, n + 1))
+    order = breadth_first_order(g, n, directed=True, return_predecessors=False)
+    mask = np.zeros(n + 1, dtype=bool)
+    mask[order] = True
+    return mask[:n]
 
 
 def _trap_classes(chain: MarkovChain, traps: np.ndarray) -> list[list[int]]:
