@@ -41,7 +41,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "Storm",
         description="Explore every reachable joint state of the search on a small map, with "
         "the exact probabilities of eq. (1), and report: states, transitions, absorbing "
-        "states, whether every state can reach absorption (networkx), the absorption "
+        "states, whether every state can reach absorption, the absorption "
         "probability, the expected number of loops and its variance from the fundamental "
         "matrix, and Storm's values for the same chain side by side.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -67,14 +67,20 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="refuse when exploring takes longer than S seconds (default 120)")
     p.add_argument("--no-symmetry", action="store_true",
                    help="keep robots labelled (do not lump relabelled states)")
+    p.add_argument("--explorer", choices=("compiled", "explicit"), default="compiled",
+                   help="compiled (default: packed states, the kernel's loop, ~50 k states/s) "
+                   "or explicit (the engine's own Engine.step per outcome, the oracle; both "
+                   "build the same chain)")
     p.add_argument("--no-storm", action="store_true", help="skip the Storm cross-check")
     p.add_argument("--drn", metavar="FILE.drn", help="also write the chain in Storm's DRN format")
     p.add_argument("--property", action="append", default=[], metavar="PCTL",
                    help="a PCTL property checked by Storm's own parser and engine (repeatable), "
                    "e.g. 'P=? [F<=40 \"done\"]', 'P>=0.95 [F<=40 \"done\"]', "
                    "'R{\"loops\"}=? [F \"absorbed\"]', 'P=? [F \"collision\"]'; labels: "
-                   "init, absorbed, done, trap, collision, found_T (situation I); reward: "
-                   "loops. A property that is false (P>=p, P<p, ...) makes the exit status 1")
+                   "init, absorbed, done, trap, collision, found_T (situation I); rewards: "
+                   "loops, seconds (R{\"seconds\"}=? [F \"absorbed\"]: the expected search time; "
+                   "the chain then holds the headings). A property that is false (P>=p, "
+                   "P<p, ...) makes the exit status 1")
     p.add_argument("--export", metavar="PREFIX",
                    help="write the chain, its labels and the loops reward in an explicit format: "
                    "PREFIX.tra, .lab, .rew (Storm) or PREFIX.tra, .sta, .lab, .srew (PRISM)")
@@ -185,10 +191,15 @@ def run_markov(args: argparse.Namespace) -> int:
     if show_progress(args):  # progress (this line too) only on a terminal
         print(f"trisearch markov: exploring the chain (at most {args.max_states} states, "
               f"{args.max_seconds:g} s) ...", file=sys.stderr, flush=True)
+    from trisearch.markov.pctl import wants_seconds
+
+    explore = chain_from_engine
+    if args.explorer == "compiled":
+        from trisearch.kernel.chain import compiled_chain_from_engine as explore
     with Progress(show_progress(args), desc="markov: states expanded", unit="state") as bar:
-        chain = chain_from_engine(
+        chain = explore(
             engine, max_states=args.max_states, max_seconds=args.max_seconds,
-            symmetry=not args.no_symmetry,
+            symmetry=not args.no_symmetry, seconds=wants_seconds(args.property),
             on_progress=lambda done, found: bar(done, text=f"{found} found"))
     analysis = analyse(chain)
     props, props_hold = _pctl(args, chain)
@@ -223,6 +234,7 @@ def run_markov(args: argparse.Namespace) -> int:
         out = {
             "map": chain.map_name, "algorithm": chain.algorithm, "situation": chain.situation,
             "robots": chain.robots, "symmetry": chain.symmetry, "V_a": len(world.V_a),
+            "explorer": args.explorer,
             "ours": analysis.to_dict(), "storm": storm.to_dict() if storm else None,
             "relative_difference": {k: (v if math.isfinite(v) else "inf")
                                     for k, v in diffs.items()},
@@ -241,7 +253,7 @@ def run_markov(args: argparse.Namespace) -> int:
              f"states: {chain.n_states}   transitions: {chain.n_transitions}   absorbing "
              f"states: {chain.n_absorbing} ("
              + ", ".join(f"{k} {v}" for k, v in sorted(analysis.stop_reasons.items())) + ")",
-             "every state can reach an absorbing state (networkx): "
+             "every state can reach an absorbing state (reverse search): "
              + ("yes" if analysis.absorbing_with_probability_1 else
                 f"NO, {analysis.traps.size} trap state(s)")]
     sv = storm

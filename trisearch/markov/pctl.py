@@ -19,9 +19,12 @@ label            states
                  states do not hold the known targets, markov/states.py), e.g. ``found_0``
 ===============  ==============================================================================
 
-and the **reward** ``loops`` (1 on every non-absorbing state: ``R{"loops"}=? [F "absorbed"]``
-is the expected number of loops).  A ``seconds`` reward is not offered: a loop's length
-depends on the robots' headings, which the states hold only when they can change a choice.
+and the **rewards** ``loops`` (1 on every non-absorbing state: ``R{"loops"}=? [F "absorbed"]``
+is the expected number of loops) and ``seconds`` (the expected length of the state's loop,
+t_c + the slowest robot's rotation and translation, §3.3: ``R{"seconds"}=? [F "absorbed"]`` is
+the expected search time in seconds, ``RunResult.search_time``).  ``seconds`` needs a chain
+built with ``seconds=True``: a loop's length depends on the robots' headings, which the states
+then hold (markov/states.py); :func:`rewards` lists what a chain offers.
 
 :func:`write_explicit` writes the same chain, labels and reward in the explicit formats of
 Storm (``.tra``/``.lab``/``.rew``, read back by ``stormpy.build_model_from_explicit``) and of
@@ -45,8 +48,8 @@ from trisearch.errors import InputError
 from trisearch.markov.analysis import reachability
 from trisearch.markov.chain import SUCCESS, MarkovChain
 
-__all__ = ["PropertyValue", "check_properties", "state_labels", "to_labelled_drn",
-           "write_explicit"]
+__all__ = ["PropertyValue", "check_properties", "rewards", "state_labels", "to_labelled_drn",
+           "wants_seconds", "write_explicit"]
 
 #: the most properties one call checks (each is one Storm run)
 MAX_PROPERTIES = 100
@@ -71,29 +74,49 @@ def state_labels(chain: MarkovChain) -> dict[str, np.ndarray]:
     return labels
 
 
+def rewards(chain: MarkovChain) -> dict[str, np.ndarray]:
+    """Every reward the chain offers -> its value per state (module docstring)."""
+    out = {"loops": (~chain.absorbing).astype(float)}
+    if chain.loop_seconds is not None:
+        out["seconds"] = np.asarray(chain.loop_seconds, dtype=float)
+    return out
+
+
+def wants_seconds(formulas: Sequence[str]) -> bool:
+    """Whether a property names the ``seconds`` reward (its chain needs the headings)."""
+    return any(isinstance(f, str) and '{"seconds"}' in f.replace(" ", "") for f in formulas)
+
+
 def _shared_vertex(key: object) -> bool:
     positions = [robot[0] for robot in key[0]]  # type: ignore[index]
     return len(set(positions)) < len(positions)
 
 
 def to_labelled_drn(chain: MarkovChain) -> str:
-    """The chain in Storm's DRN format with every label and the ``loops`` reward."""
+    """The chain in Storm's DRN format with every label and every reward (:func:`rewards`)."""
     labels = state_labels(chain)
     names = list(labels)
+    rew = rewards(chain)
     lines = [f"// trisearch: Theorem 3.1 chain, {chain.algorithm} situation {chain.situation}, "
              f"{chain.robots} robot(s)", "@type: DTMC", "@parameters", "", "@reward_models",
-             "loops", "@nr_states", str(chain.n_states), "@nr_choices", str(chain.n_states),
-             "@model"]
-    absorbing = chain.absorbing
+             " ".join(rew), "@nr_states", str(chain.n_states), "@nr_choices",
+             str(chain.n_states), "@model"]
+    columns = list(rew.values())
     for s in range(chain.n_states):
         held = " ".join(name for name in names if labels[name][s])
-        lines.append(f"state {s} [{0 if absorbing[s] else 1}] {held}".rstrip())
+        values = ", ".join(_num(float(c[s])) for c in columns)
+        lines.append(f"state {s} [{values}] {held}".rstrip())
         lines.append("\taction 0")
         d = int(chain.denom[s])
         for k in range(int(chain.indptr[s]), int(chain.indptr[s + 1])):
             num = int(chain.numer[k])
             lines.append(f"\t\t{int(chain.indices[k])} : {'1' if num == d else f'{num}/{d}'}")
     return "\n".join(lines) + "\n"
+
+
+def _num(x: float) -> str:
+    """A reward as DRN text: integers bare, others as the shortest exact decimal."""
+    return str(int(x)) if x.is_integer() else repr(x)
 
 
 @dataclass(frozen=True)
@@ -123,6 +146,7 @@ def check_properties(chain: MarkovChain, formulas: Sequence[str], *,
     import stormpy.environments as envs
 
     labels = state_labels(chain)
+    offered = list(rewards(chain))
     model = build_drn_model(to_labelled_drn(chain))
     env = envs.sound()
     env.solver().native().precision = stormpy.Rational(f"{precision!r}")
@@ -130,7 +154,7 @@ def check_properties(chain: MarkovChain, formulas: Sequence[str], *,
     known = ", ".join(labels)
     out = []
     for formula in formulas:
-        prop = _parse(stormpy, _resolve_labels(formula, labels), known)
+        prop = _parse(stormpy, _resolve_labels(formula, labels, offered), known)
         try:
             res = stormpy.model_checking(model, prop, environment=env)
         except RuntimeError as exc:
@@ -143,7 +167,8 @@ def check_properties(chain: MarkovChain, formulas: Sequence[str], *,
 _QUOTED = re.compile(r'(\{?)"([^"]*)"')
 
 
-def _resolve_labels(formula: str, labels: dict[str, np.ndarray]) -> str:
+def _resolve_labels(formula: str, labels: dict[str, np.ndarray],
+                    offered: Sequence[str] = ("loops",)) -> str:
     """The formula with every label checked against ours (an unknown one is an error naming
     them), the reward name checked, and labels that no state carries written as ``false``
     (Storm knows only the labels some state carries: "collision" usually)."""
@@ -153,9 +178,12 @@ def _resolve_labels(formula: str, labels: dict[str, np.ndarray]) -> str:
     def sub(m: re.Match[str]) -> str:
         brace, name = m.group(1), m.group(2)
         if brace:
-            if name != "loops":
+            if name == "seconds" and name not in offered:
+                raise InputError(f"--property {_shown(formula)}: the reward \"seconds\" needs "
+                                 f"a chain built with its headings (seconds=True)")
+            if name not in offered:
                 raise InputError(f"--property {_shown(formula)}: unknown reward {name!r:.40}; "
-                                 f"the reward is \"loops\"")
+                                 f"the rewards are \"loops\" and \"seconds\"")
             return m.group(0)
         if name not in labels:
             raise InputError(f"--property {_shown(formula)}: unknown label {name!r:.40}; "
@@ -177,7 +205,7 @@ def _parse(stormpy, formula: str, known: str):  # type: ignore[no-untyped-def]
         why = next((x for x in lines if "error" in x.lower()), lines[0] if lines else "")
         raise InputError(f"--property {_shown(formula)}: Storm cannot parse it "
                          f"({_shown(why or 'no reason given', 160)}); "
-                         f"labels: {known}; reward: loops") from None
+                         f"labels: {known}; rewards: loops, seconds") from None
     if len(props) != 1:
         raise InputError(f"--property {_shown(formula)}: give one formula per --property")
     return props[0]
