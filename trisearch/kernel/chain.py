@@ -28,6 +28,7 @@ from __future__ import annotations
 import gc
 import math
 import time
+from array import array
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -277,11 +278,9 @@ def _explore(space: CompiledSpace, engine: Engine, max_states: int | None,
     index: dict[bytes, int] = {st0: 0}
     packed: list[bytes] = [st0]
     stop: list[str | None] = []
-    indptr = [0]
-    indices: list[int] = []
-    numer: list[int] = []
-    denom: list[int] = []
-    loop_seconds: list[float] = []
+    # the rows as C arrays of int64 (8 bytes per entry, not a Python int object each)
+    indptr, indices, numer, denom = array("q", [0]), array("q"), array("q"), array("q")
+    loop_seconds = array("d")
     leaves_run = 0
     lcm, gcd, fsum = math.lcm, math.gcd, math.fsum
     s = 0  # states are numbered in BFS order: the next to expand
@@ -308,6 +307,20 @@ def _explore(space: CompiledSpace, engine: Engine, max_states: int | None,
                 s += 1
                 continue
             stop.append(None)
+            if nl == 1:  # one outcome: probability 1
+                key = buf[offs[k0]:offs[k0 + 1]]
+                t = index.get(key)
+                if t is None:
+                    t = _new(key, index, packed, max_states, len(stop))
+                indices.append(t)
+                numer.append(1)
+                denom.append(1)
+                indptr.append(len(indices))
+                if seconds:
+                    loop_seconds.append(secs_all[k0])
+                k0 += 1
+                s += 1
+                continue
             dens = dens_all[k0:k0 + nl]
             L = lcm(*dens)
             row: dict[int, int] = {}
@@ -315,14 +328,7 @@ def _explore(space: CompiledSpace, engine: Engine, max_states: int | None,
                 key = buf[offs[k]:offs[k + 1]]
                 t = index.get(key)
                 if t is None:
-                    t = len(packed)
-                    index[key] = t
-                    packed.append(key)
-                    if max_states is not None and t >= max_states:
-                        raise StateSpaceTooLarge(
-                            f"the chain has more than {max_states} states (explored "
-                            f"{len(stop)} of {len(packed)} found so far); raise --max-states "
-                            f"or use a smaller map or fewer robots")
+                    t = _new(key, index, packed, max_states, len(stop))
                 row[t] = row.get(t, 0) + L // dens_all[k]
             if seconds:
                 loop_seconds.append(fsum(x * (L // d) for x, d in
@@ -340,16 +346,31 @@ def _explore(space: CompiledSpace, engine: Engine, max_states: int | None,
                 f"exploration passed {max_seconds:g} s with {len(packed)} states found "
                 f"({len(stop)} expanded); the chain is too large for this limit")
     mean_bytes = sum(len(p) for p in packed) / len(packed)
+    as_np = np.frombuffer
     return MarkovChain(
         states=PackedStates(space, packed),  # type: ignore[arg-type]
-        indptr=np.asarray(indptr, dtype=np.int64), indices=np.asarray(indices, dtype=np.int64),
-        numer=np.asarray(numer, dtype=np.int64), denom=np.asarray(denom, dtype=np.int64),
+        indptr=as_np(indptr, dtype=np.int64).copy(), indices=as_np(indices, dtype=np.int64).copy(),
+        numer=as_np(numer, dtype=np.int64).copy(), denom=as_np(denom, dtype=np.int64).copy(),
         stop=stop, algorithm=engine.variant.name, situation=engine.situation,
         robots=len(engine.robots), map_name=map_name or engine.world.map_name,
         symmetry=space.symmetry, seconds=clock() - t0, leaves=leaves_run,
         info={"targets": len(engine.world.targets), "explorer": "compiled",
               "state_bytes": round(mean_bytes, 1)},
-        loop_seconds=np.asarray(loop_seconds) if seconds else None)
+        loop_seconds=as_np(loop_seconds, dtype=np.float64).copy() if seconds else None)
+
+
+def _new(key: bytes, index: dict[bytes, int], packed: list[bytes], max_states: int | None,
+         expanded: int) -> int:
+    """Number a newly found state (refused past ``max_states``)."""
+    t = len(packed)
+    index[key] = t
+    packed.append(key)
+    if max_states is not None and t >= max_states:
+        raise StateSpaceTooLarge(
+            f"the chain has more than {max_states} states (explored {expanded} of "
+            f"{len(packed)} found so far); raise --max-states or use a smaller map or fewer "
+            f"robots")
+    return t
 
 
 def build_chain_compiled(search_map: SearchMap | World, params: Params | None = None, *,
