@@ -140,3 +140,41 @@ def test_markov_plot_draws_the_exact_cdf_beside_the_simulator(capsys, tmp_path) 
     assert mc["runs"] == 60 and mc["outside_band"] == 0 and 4.0 < mc["mean_loops"] < 5.0
     assert main(["markov", "--example", "path-4", "--quiet", "--plot", str(png),
                  "--mc-runs", "0"]) == 2
+
+
+def test_the_seconds_reward_is_the_expected_search_time(capsys) -> None:  # type: ignore[no-untyped-def]
+    """R{"seconds"}: Storm's value = our own linear solve over MarkovChain.loop_seconds = the
+    simulator's mean search time (within 4 standard errors); both explorers agree."""
+    import json
+    import math
+
+    import numpy as np
+    from scipy.sparse import identity
+    from scipy.sparse.linalg import spsolve
+
+    from trisearch.algorithm import simulate
+    from trisearch.kernel.chain import build_chain_compiled
+
+    m, p = example("room")
+    chain = build_chain_compiled(m, p, robots=2, algorithm="s3", situation=2, seconds=True)
+    [v] = check_properties(chain, ['R{"seconds"}=? [F "absorbed"]'])
+    t = np.flatnonzero(~chain.absorbing)
+    Q = chain.matrix()[t][:, t]
+    ours = float(np.atleast_1d(spsolve((identity(t.size, format="csc") - Q).tocsc(),
+                                       chain.loop_seconds[t]))[0])
+    assert v.value == pytest.approx(ours, rel=1e-9)
+    runs = [simulate(m, p, robots=2, algorithm="s3", situation=2, seed=s).search_time
+            for s in range(200)]
+    assert abs(np.mean(runs) - ours) < 4 * np.std(runs) / math.sqrt(len(runs))
+    without = build_chain_compiled(m, p, robots=2, algorithm="s3", situation=2)
+    with pytest.raises(InputError, match="needs a chain built with its headings"):
+        check_properties(without, ['R{"seconds"}=? [F "absorbed"]'])
+    values = []
+    for explorer in ("compiled", "explicit"):
+        assert main(["markov", "--example", "room", "--robots", "2", "--situation", "2",
+                     "--quiet", "--json", "--no-storm", "--explorer", explorer, "--property",
+                     'R{"seconds"}=? [F "absorbed"]']) == 0
+        out = json.loads(capsys.readouterr().out)
+        assert out["explorer"] == explorer
+        values.append(out["properties"][0]["value"])
+    assert values[0] == values[1] == pytest.approx(ours, rel=1e-9)
