@@ -48,6 +48,8 @@ def _budget(text: str) -> int | str | None:
 def parse(argv: list[str] | None = None) -> argparse.Namespace:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small maps only (seconds)")
+    ap.add_argument("--explorer", choices=("explicit", "compiled"), default="explicit",
+                    help="the chain explorer (both build the same chain; compiled ~15x faster)")
     ap.add_argument("--families", nargs="+", default=[f for f, _ in FAMILIES],
                     choices=[f for f, _ in FAMILIES])
     ap.add_argument("--size", type=int, default=19, help="largest |V_a| of a family map (19)")
@@ -162,11 +164,15 @@ def main(argv: list[str] | None = None) -> int:
             traps.append(rec)
             print(f"TRAP: {rec.case}", flush=True)
 
+    build = None
+    if args.explorer == "compiled":
+        from trisearch.kernel.chain import build_chain_compiled as build
     records = hunt(args.families, size=args.size, robots=args.robots,
                    situations=args.situations, budgets=args.budgets,
                    max_states=args.max_states, deadline=deadline,
                    all_starts_up_to=args.all_starts_up_to, polyhex_up_to=args.polyhex,
-                   on_record=on_record, algorithms=args.algorithms)
+                   on_record=on_record, algorithms=args.algorithms,
+                   **({"build": build} if build is not None else {}))
     rows = coverage(records)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     totals = {"maps": len({r.case.map_name for r in records}),
@@ -192,6 +198,7 @@ def main(argv: list[str] | None = None) -> int:
                    "situations": args.situations,
                    "budgets": ["none" if b is None else b for b in args.budgets],
                    "all_starts_up_to": args.all_starts_up_to, "max_states": args.max_states,
+                   "explorer": args.explorer,
                    "totals": totals, "coverage": rows, "traps": details}
         write_report(args.out, payload)
         print(f"wrote {args.out}")

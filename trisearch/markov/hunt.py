@@ -261,16 +261,17 @@ def _world(case: HuntCase, params: Params) -> World:
 
 
 def hunt_case(case: HuntCase, params: Params, *, max_states: int = 200_000,
-              keep_chain: bool = False) -> HuntRecord:
-    """Build the chain of ``case`` and count its trap states."""
+              keep_chain: bool = False, build: Callable[..., MarkovChain] = build_chain
+              ) -> HuntRecord:
+    """Build the chain of ``case`` and count its trap states.  ``build`` is the explorer
+    (markov.chain.build_chain, or kernel.chain.build_chain_compiled: the same chain)."""
     p = Params.from_mapping({**params.to_dict(), "max_bfs_checks": case.budget})
     world = _world(case, p)
     t0 = time.process_time()
     rec = HuntRecord(case)
     try:
-        chain = build_chain(world, robots=case.robots, algorithm=case.algorithm,
-                            situation=case.situation, starts=case.starts,
-                            max_states=max_states)
+        chain = build(world, robots=case.robots, algorithm=case.algorithm,
+                      situation=case.situation, starts=case.starts, max_states=max_states)
     except StateSpaceTooLarge as exc:
         rec.refused = str(exc)
         rec.seconds = time.process_time() - t0
@@ -316,8 +317,10 @@ def hunt(families: Sequence[str], *, size: int, robots: Sequence[int] = (2, 3, 4
          params: Params | None = None, max_states: int = 200_000, deadline: float | None = None,
          all_starts_up_to: int = 7, polyhex_up_to: int = 5,
          on_record: Callable[[HuntRecord], None] | None = None,
-         algorithms: Sequence[str] = ("s3",)) -> list[HuntRecord]:
-    """Run every case (until ``deadline`` on ``time.monotonic()``, if given)."""
+         algorithms: Sequence[str] = ("s3",),
+         build: Callable[..., MarkovChain] = build_chain) -> list[HuntRecord]:
+    """Run every case (until ``deadline`` on ``time.monotonic()``, if given) with the
+    explorer ``build`` (see :func:`hunt_case`)."""
     params = params or Params()
     out = []
     for case in cases(families, size, robots, situations, budgets, params,
@@ -325,7 +328,7 @@ def hunt(families: Sequence[str], *, size: int, robots: Sequence[int] = (2, 3, 4
                       algorithms=algorithms):
         if deadline is not None and time.monotonic() > deadline:
             break
-        rec = hunt_case(case, params, max_states=max_states)
+        rec = hunt_case(case, params, max_states=max_states, build=build)
         out.append(rec)
         if on_record is not None:
             on_record(rec)
