@@ -1,9 +1,10 @@
 """Theorem 3.1 exactly: the absorbing Markov chain of the search on a small map.
 
 ``build_chain`` explores every reachable joint state with the engine's own choose distributions
-(chain.py, states.py); ``analyse`` checks absorption with networkx and solves the fundamental
-matrix (analysis.py); ``storm_check`` asks the Storm model checker for the same numbers
-(storm.py, needs ``pip install stormpy``).
+(chain.py, states.py; ``trisearch.kernel.chain.build_chain_compiled`` builds the same chain on
+the compiled kernel, 15-30x faster); ``analyse`` checks absorption by a reverse search and
+solves the fundamental matrix (analysis.py); ``storm_check`` asks the Storm model checker for
+the same numbers (storm.py, needs ``pip install stormpy``).
 
 >>> from trisearch.markov import analyse, build_chain, example
 >>> a = analyse(build_chain(*example("path-4"), robots=1, algorithm="s1", situation=2))
