@@ -2,7 +2,7 @@
 
 ``build_chain`` explores every reachable joint state with the engine's own choose distributions
 (chain.py, states.py; ``trisearch.kernel.chain.build_chain_compiled`` builds the same chain on
-the compiled kernel, 15-30x faster); ``analyse`` checks absorption by a reverse search and
+the compiled kernel, ~15x faster); ``analyse`` checks absorption by a reverse search and
 solves the fundamental matrix (analysis.py); ``storm_check`` asks the Storm model checker for
 the same numbers (storm.py, needs ``pip install stormpy``).
 
