@@ -49,7 +49,8 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small maps only (seconds)")
     ap.add_argument("--explorer", choices=("explicit", "compiled"), default="explicit",
-                    help="the chain explorer (both build the same chain; compiled ~15x faster)")
+                    help="the chain explorer (both build the same chain; compiled: faster "
+                    "on large chains)")
     ap.add_argument("--families", nargs="+", default=[f for f, _ in FAMILIES],
                     choices=[f for f, _ in FAMILIES])
     ap.add_argument("--size", type=int, default=19, help="largest |V_a| of a family map (19)")
