@@ -24,6 +24,7 @@ from trisearch.cli.common import (
     param_flags,
     params_from_args,
 )
+from trisearch.cli.fault_args import add_fault_arguments, faults_from_args
 from trisearch.cli.progress import Progress, add_quiet_argument, show_progress
 from trisearch.errors import InputError
 
@@ -48,7 +49,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         epilog="examples:\n  trisearch markov --example path-4 --robots 1 --algorithm s1 "
         "--situation 2\n  trisearch markov --example hexagon --robots 2 --json\n"
         "  trisearch markov --builtin corridor --robots 2 --property 'P=? [F<=60 \"done\"]'\n"
-        "  trisearch markov --example path-4 --export chain --export-format prism\n\n"
+        "  trisearch markov --example path-4 --export chain --export-format prism\n"
+        "  trisearch markov --example hexagon --robots 2 --algorithm s3-robust --situation 2 "
+        "--fail 0@0:stay\n\n"
         "examples (--example): " + ", ".join(EXAMPLES))
     add_map_arguments(p)
     p.add_argument("--example", metavar="NAME", choices=sorted(EXAMPLES),
@@ -56,7 +59,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    + ", ".join(sorted(EXAMPLES)))
     p.add_argument("--algorithm", default="s3", choices=sorted(VARIANTS),
                    help="s3 (default: the paper's eq. (1)), s1, s2, s3-replan, s3-first-tie, "
-                   "s3-v1, s3-unordered")
+                   "s3-v1, s3-robust, s3-unordered")
     p.add_argument("--robots", type=int, default=1, metavar="N",
                    help="number of robots (1: the chain grows exponentially with the team)")
     p.add_argument("--situation", type=int, default=1, choices=(1, 2),
@@ -67,10 +70,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="refuse when exploring takes longer than S seconds (default 120)")
     p.add_argument("--no-symmetry", action="store_true",
                    help="keep robots labelled (do not lump relabelled states)")
-    p.add_argument("--explorer", choices=("compiled", "explicit"), default="compiled",
-                   help="compiled (default: packed states, the kernel's loop, ~50 k states/s) "
-                   "or explicit (the engine's own Engine.step per outcome, the oracle; both "
-                   "build the same chain)")
+    p.add_argument("--explorer", choices=("auto", "compiled", "explicit"), default="auto",
+                   help="compiled (packed states, the kernel's loop, ~50-100 k states/s) or "
+                   "explicit (the engine's own Engine.step per outcome, the oracle; both build "
+                   "the same chain); auto (default): compiled, explicit with --fail or "
+                   "s3-robust (the compiled one has neither)")
     p.add_argument("--no-storm", action="store_true", help="skip the Storm cross-check")
     p.add_argument("--drn", metavar="FILE.drn", help="also write the chain in Storm's DRN format")
     p.add_argument("--property", action="append", default=[], metavar="PCTL",
@@ -95,6 +99,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     add_quiet_argument(p)
     add_param_arguments(p)
+    add_fault_arguments(p, drawn=False)
     p.set_defaults(func=run_markov)
 
 
@@ -139,7 +144,7 @@ def _plot(args: argparse.Namespace, world, chain, analysis) -> dict | None:  # t
     from trisearch.plotting.cdf import dkw_epsilon, outside_band, plot_cdf
 
     loops = [simulate(None, world=world, algorithm=args.algorithm, robots=args.robots,
-                      situation=args.situation, seed=seed).loops
+                      situation=args.situation, seed=seed, faults=faults_from_args(args)).loops
              for seed in range(args.mc_runs)]
     title = (f"{chain.map_name}: {chain.algorithm}, {chain.robots} robot(s), situation "
              f"{chain.situation}")
@@ -186,16 +191,18 @@ def run_markov(args: argparse.Namespace) -> int:
                          f"map has only {len(world.starts)} start places")
     check_output_file(args.drn, "--drn")
     engine = Engine(world, robots=args.robots, situation=args.situation,
-                    variant=args.algorithm)
+                    variant=args.algorithm, faults=faults_from_args(args, args.robots))
     t0 = time.perf_counter()
     if show_progress(args):  # progress (this line too) only on a terminal
         print(f"trisearch markov: exploring the chain (at most {args.max_states} states, "
               f"{args.max_seconds:g} s) ...", file=sys.stderr, flush=True)
+    from trisearch.kernel.chain import compiled_chain_from_engine, compiled_refusal
     from trisearch.markov.pctl import wants_seconds
 
-    explore = chain_from_engine
-    if args.explorer == "compiled":
-        from trisearch.kernel.chain import compiled_chain_from_engine as explore
+    explorer = args.explorer
+    if explorer == "auto":
+        explorer = "explicit" if compiled_refusal(engine) else "compiled"
+    explore = compiled_chain_from_engine if explorer == "compiled" else chain_from_engine
     with Progress(show_progress(args), desc="markov: states expanded", unit="state") as bar:
         chain = explore(
             engine, max_states=args.max_states, max_seconds=args.max_seconds,
@@ -234,7 +241,8 @@ def run_markov(args: argparse.Namespace) -> int:
         out = {
             "map": chain.map_name, "algorithm": chain.algorithm, "situation": chain.situation,
             "robots": chain.robots, "symmetry": chain.symmetry, "V_a": len(world.V_a),
-            "explorer": args.explorer,
+            "explorer": explorer,
+            "faults": engine.faults.to_dict() if engine.faults.active else None,
             "ours": analysis.to_dict(), "storm": storm.to_dict() if storm else None,
             "relative_difference": {k: (v if math.isfinite(v) else "inf")
                                     for k, v in diffs.items()},
@@ -249,7 +257,8 @@ def run_markov(args: argparse.Namespace) -> int:
         return 0 if ok else 1
     sit = "I" if chain.situation == 1 else "II"
     lines = [f"map {chain.map_name}: {chain.algorithm.upper()}, {chain.robots} robot(s), "
-             f"situation {sit}, {len(world.V_a)} accessible vertices",
+             f"situation {sit}, {len(world.V_a)} accessible vertices"
+             + (f"; faults: {engine.faults.describe()}" if engine.faults.active else ""),
              f"states: {chain.n_states}   transitions: {chain.n_transitions}   absorbing "
              f"states: {chain.n_absorbing} ("
              + ", ".join(f"{k} {v}" for k, v in sorted(analysis.stop_reasons.items())) + ")",

@@ -7,7 +7,8 @@ every outcome of the loop's random draws: robot i's draw among the |support| opt
 first, as markov/chain.py replays :meth:`Engine.step`.  The loop's phases are the kernel's own
 (``_within``, ``_choosing_order``, ``_detect``, ``_share``, ``_plan``, ``_move_phase``,
 ``_search_on``, ``_visit``); only the choose step's draws are written here (the kernel's
-``run_search`` has them inline), with the loop's no-fault path only (the chain has no faults).
+``run_search`` has them inline), with the loop's no-fault path only: no failures, no
+s3-robust (no blocked vertices, no waits counted; kernel/chain.compiled_refusal).
 
 Packed state (int32, robots in key order; markov/states.py lists what a state holds)::
 
@@ -26,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from trisearch.kernel._search import (
+from trisearch.kernel._bfs import (
     _ACTIVE,
     _DEPTH,
     _DFOUND,
@@ -45,16 +46,12 @@ from trisearch.kernel._search import (
     _RS,
     _SID,
     _SUPP,
-    _choosing_order,
-    _detect,
     _is_free,
-    _move_phase,
-    _plan,
     _search_on,
-    _share,
-    _visit,
-    _within,
 )
+from trisearch.kernel._choose import _plan
+from trisearch.kernel._knowledge import _share, _visit
+from trisearch.kernel._phases import _choosing_order, _detect, _move_phase, _within
 
 __all__ = ["expand"]
 
@@ -247,7 +244,8 @@ def _loop(script, nscript, taken, sizes, xs, ys, lattice, indptr, indices, key_x
     (kernel/_search.run_search's loop body, the same phases).  Returns (stop code, number of
     decisions, the loop's seconds t_c + the slowest move); ``wk`` holds work arrays."""
     (cursor, snap, pmark, comm, ccnt, sens, scnt, order, chosen, free, vu, vv, vmax,
-     found_buf, points_i, points_j, incomplete, mode, found_robot, found_vertex, t_c) = wk
+     found_buf, points_i, points_j, incomplete, mode, found_robot, found_vertex, blog, blen,
+     t_c) = wk
     m = pos.shape[0]
     repulsion, use_bfs, ordered = variant[0], variant[1], variant[2]
     head_wait, ties_first, count_first = variant[3], variant[4], variant[5]
@@ -355,7 +353,7 @@ def _loop(script, nscript, taken, sizes, xs, ys, lattice, indptr, indices, key_x
                 rs[i, _SUPP] = 1
                 c = _plan(i, p, free, nfree, nvv, budget, head_wait, ties_first, count_first,
                           0, 0, visited, indptr, indices, flag, route, rs, bfs, found_buf, vv,
-                          incomplete)
+                          incomplete, 0, 0, blog, blen)
                 n_opt = rs[i, _SUPP]
                 if n_opt > 1:
                     v = _pick(n_opt, script, nscript, taken, sizes, d)
@@ -412,7 +410,8 @@ def expand(flat, soff, nst, m, n, W, Wt, symmetric, keep_heading, hcanon, rank, 
           np.empty(6, np.int64), np.empty(n, np.int64), np.empty(m, np.int64),
           np.empty(m, np.int64), np.zeros(m, np.bool_), np.zeros(m, np.int64),
           np.full(max(n_targets, 1), -1, np.int64)[:n_targets],
-          np.full(max(n_targets, 1), -1, np.int64)[:n_targets], t_c)
+          np.full(max(n_targets, 1), -1, np.int64)[:n_targets],
+          np.empty((0, 0), np.int32), np.zeros(m, np.int64), t_c)
     perm = np.arange(m)
     stack = np.zeros((64, m), np.int64)
     slen = np.zeros(64, np.int64)

@@ -52,7 +52,18 @@ from trisearch.markov.chain import (
 from trisearch.markov.states import StateKey, headings_matter
 from trisearch.params import Params
 
-__all__ = ["CompiledSpace", "build_chain_compiled", "compiled_chain_from_engine"]
+__all__ = ["CompiledSpace", "build_chain_compiled", "compiled_chain_from_engine",
+           "compiled_refusal"]
+
+
+def compiled_refusal(engine: Engine) -> str | None:
+    """Why the compiled explorer cannot build ``engine``'s chain (None: it can): it has no
+    failures and no s3-robust rules; markov.chain.chain_from_engine has both."""
+    if getattr(engine, "faults", None) is not None and engine.faults.active:
+        return "the compiled explorer has no failures (use the explicit one)"
+    if getattr(engine.variant, "robust", False):
+        return f"the compiled explorer has no {engine.variant.name} rules (use the explicit one)"
+    return None
 
 
 @dataclass
@@ -258,6 +269,9 @@ def compiled_chain_from_engine(engine: Engine, *, max_states: int | None = 200_0
     each state (t_c + the slowest move, §3.3).
     """
     check_chain_engine(engine, max_states)
+    why = compiled_refusal(engine)
+    if why is not None:
+        raise InputError(why)
     space = CompiledSpace(engine, symmetry=symmetry, keep_headings=seconds)
     was_enabled = gc.isenabled()
     gc.disable()
