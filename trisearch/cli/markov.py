@@ -71,7 +71,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-symmetry", action="store_true",
                    help="keep robots labelled (do not lump relabelled states)")
     p.add_argument("--explorer", choices=("auto", "compiled", "explicit"), default="auto",
-                   help="compiled (packed states, the kernel's loop, ~50-100 k states/s) or "
+                   help="compiled (packed states, the kernel's loop, ~40-110 k states/s) or "
                    "explicit (the engine's own Engine.step per outcome, the oracle; both build "
                    "the same chain); auto (default): compiled, explicit with --fail or "
                    "s3-robust (the compiled one has neither)")
