@@ -60,9 +60,10 @@ def compiled_refusal(engine: Engine) -> str | None:
     """Why the compiled explorer cannot build ``engine``'s chain (None: it can): it has no
     failures and no s3-robust rules; markov.chain.chain_from_engine has both."""
     if getattr(engine, "faults", None) is not None and engine.faults.active:
-        return "the compiled explorer has no failures (use the explicit one)"
+        return "the compiled explorer has no failures: use --explorer explicit (or auto)"
     if getattr(engine.variant, "robust", False):
-        return f"the compiled explorer has no {engine.variant.name} rules (use the explicit one)"
+        return (f"the compiled explorer has no {engine.variant.name} rules: use --explorer "
+                "explicit (or auto)")
     return None
 
 
