@@ -167,3 +167,24 @@ def test_random_small_maps(graph: tuple[tuple, int], alg: str, sit: int,
     except StateSpaceTooLarge:
         return
     assert_same_chain(a, b)
+
+
+def test_failures_and_s3_robust_are_refused_and_auto_takes_the_explicit_explorer(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    from trisearch.algorithm.faults import Faults, parse_failure
+    from trisearch.cli.main import main
+
+    m, p = example("room")
+    w = World.build(m, p, robots=2)
+    faulty = Engine(w, robots=2, situation=2, faults=Faults(failures=(parse_failure("0@1"),)))
+    with pytest.raises(InputError, match="no failures: use --explorer explicit"):
+        compiled_chain_from_engine(faulty)
+    with pytest.raises(InputError, match="no s3-robust rules"):
+        compiled_chain_from_engine(Engine(w, robots=2, situation=2, variant="s3-robust"))
+    assert main(["markov", "--example", "room", "--robots", "2", "--situation", "2", "--fail",
+                 "0@1:stay", "--no-storm", "--quiet", "--json"]) in (0, 1)  # 1: traps
+    assert json.loads(capsys.readouterr().out)["explorer"] == "explicit"
+    assert main(["markov", "--example", "room", "--robots", "2", "--situation", "2", "--fail",
+                 "0@1:stay", "--no-storm", "--quiet", "--explorer", "compiled"]) == 2
