@@ -18,7 +18,7 @@ __all__ = ["main", "build_parser", "short_usage"]
 
 #: Subcommand modules, each with ``register(subparsers)`` setting ``func`` on its parser.
 SUBCOMMANDS = ("check", "run", "replay", "verify", "markov", "compare", "paper", "report",
-               "params", "deviations")
+               "params", "deviations", "smc")
 
 EPILOG = """\
 examples:

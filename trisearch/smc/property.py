@@ -29,7 +29,7 @@ that means the same on the chain (``tests/test_smc_property.py``).
 >>> p.op, p.threshold, p.bound, p.label, p.cap
 ('>=', 0.9, 600, 'done', 600)
 >>> parse_property('P>=0.99 [G<=50 !"collision"]').storm()
-('P<=0.01 [F<=50 "collision"]', False)
+('P<=0.01 [F<=50 "collision"]', True)
 """
 
 from __future__ import annotations
@@ -109,17 +109,20 @@ class Property:
         return f'{temporal}{b} {"!" if neg else ""}"{self.label}"'
 
     def storm(self) -> tuple[str, bool]:
-        """The Storm formula meaning the same, and whether its value is the complement
-        (``P=? [G<=k !"l"]`` is ``1 - P=? [F<=k "l"]``: Storm's grammar has no bounded G)."""
-        if self.temporal == "F" or self.bound is None:
-            path = self._path(self.temporal, self.temporal == "G")
+        """The Storm formula meaning the same, and whether its path formula is the complement
+        of ours: ``G`` is written as its complement (Storm's grammar has no bounded G, and
+        its engine refuses ``G !false``, what markov/pctl.py makes of a label no state
+        carries): ``P=? [G<=k !"l"]`` is ``1 - P=? [F<=k "l"]``, ``P>=p [G<=k !"l"]`` is
+        ``P<=1-p [F<=k "l"]``."""
+        if self.temporal == "F":
+            path = self._path("F", False)
             head = self.op if self.quantitative else self.op + _num(self.threshold)
             return f"P{head} [{path}]", False
         path = self._path("F", False)
         if self.quantitative:
             return f"P=? [{path}]", True
         flipped = {">=": "<=", ">": "<", "<=": ">=", "<": ">"}[self.op]
-        return f"P{flipped}{_num(1 - float(self.threshold))} [{path}]", False  # type: ignore
+        return f"P{flipped}{_num(1 - float(self.threshold))} [{path}]", True  # type: ignore
 
 
 def _num(x: float | None) -> str:
