@@ -7,7 +7,7 @@ Dask ``--scheduler``).  Runs are computed in batches of growing size; the sequen
 the outcomes of runs 0, 1, 2, ... in index order and stops at the first index where it decides,
 so the answer never depends on which worker finished first, nor on the batch sizes, nor on
 what the store held already (a stopped check resumes from it).  Runs a batch computed beyond
-the deciding index are stored but not used.
+the deciding index are stored but not used (:mod:`trisearch.smc.runs`).
 """
 
 from __future__ import annotations
@@ -25,6 +25,7 @@ from trisearch.errors import InputError
 from trisearch.maps.model import SearchMap
 from trisearch.params import Params
 from trisearch.smc.property import Property
+from trisearch.smc.runs import RunSource
 from trisearch.smc.stats import (
     SPRT,
     clopper_pearson,
@@ -109,29 +110,6 @@ class SmcResult:
                 "computed_now": self.computed, "wall_time": self.wall_time, **self.info}
 
 
-@dataclass
-class _Runs:
-    """The run source: the sweep's store and executors, asked for runs 0..n-1."""
-
-    search_map: SearchMap
-    params: Params
-    prop: Property
-    kwargs: dict[str, Any]
-    db: Path
-    rows: list[RunRow] = field(default_factory=list)
-    computed: int = 0
-
-    def upto(self, n: int) -> list[RunRow]:
-        from trisearch.sweep.sweep import run_sweep
-
-        if n > len(self.rows):
-            out = run_sweep(self.search_map, self.params, runs=n, db=self.db,
-                            max_loops=self.prop.cap, progress=False, **self.kwargs)
-            self.computed += out.ran
-            self.rows = sorted(out.rows, key=lambda r: r.run_index)
-        return self.rows[:n]
-
-
 def check_property(search_map: SearchMap, params: Params, prop: Property, *,
                    settings: SmcSettings | None = None, algorithm: str = "s3",
                    robots: int = 3, situation: int = 1, faults: Faults | None = None,
@@ -151,12 +129,13 @@ def check_property(search_map: SearchMap, params: Params, prop: Property, *,
     """
     settings = settings or SmcSettings()
     _check_settings(settings)
-    kwargs = {"algorithms": [algorithm], "robots": [robots], "situations": [situation],
-              "jobs": jobs, "scheduler": scheduler, "engine": engine, "faults": faults}
+    _check_configuration(search_map, params, robots, jobs, engine)
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="trisearch-smc-") as tmp:
-        source = _Runs(search_map, params, prop, kwargs,
-                       Path(db) if db is not None else Path(tmp) / "smc.sqlite")
+        source = RunSource(search_map, params, algorithm, robots, situation,
+                           Path(db) if db is not None else Path(tmp) / "smc.sqlite",
+                           prop.cap, prop.label == "collision", faults, jobs, scheduler,
+                           engine)
         if settings.method(prop) == "sprt":
             result = _sprt(source, prop, settings, on_progress)
         else:
@@ -165,6 +144,21 @@ def check_property(search_map: SearchMap, params: Params, prop: Property, *,
     result.seeds = _seeds(search_map, params, faults, algorithm, robots, situation,
                           source.rows[:result.runs])
     return result
+
+
+def _check_configuration(search_map: SearchMap, params: Params, robots: int, jobs: int,
+                         engine: str) -> None:
+    """Bad starts, too many robots, --jobs or --engine: refused before any run."""
+    from trisearch.algorithm.world import World
+
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise InputError(f"--jobs must be >= 1, got {jobs!r:.40}")
+    if engine not in ("kernel", "reference"):
+        raise InputError(f"--engine must be kernel or reference, got {engine!r:.40}")
+    World.build(search_map, params, robots=robots)
+    if search_map.starts and robots > len(search_map.starts):
+        raise InputError(f"--robots: {robots} robots but the map has only "
+                         f"{len(search_map.starts)} start places")
 
 
 def _check_settings(s: SmcSettings) -> None:
@@ -194,7 +188,7 @@ def _running(m: int, n: int) -> str:
     return f"estimate {m / n:.4f} ({m}/{n})" if n else "no runs yet"
 
 
-def _sprt(source: _Runs, prop: Property, s: SmcSettings, on_progress: Progress | None
+def _sprt(source: RunSource, prop: Property, s: SmcSettings, on_progress: Progress | None
           ) -> SmcResult:
     test = SPRT(float(prop.threshold), s.delta, s.alpha, s.beta, upper=prop.upper)  # type: ignore
     decision, violation = None, None
@@ -224,7 +218,7 @@ def _sprt(source: _Runs, prop: Property, s: SmcSettings, on_progress: Progress |
                      info={"budget": s.max_runs, "llr": test.llr})
 
 
-def _estimate(source: _Runs, prop: Property, s: SmcSettings, on_progress: Progress | None
+def _estimate(source: RunSource, prop: Property, s: SmcSettings, on_progress: Progress | None
               ) -> SmcResult:
     n_total = s.fixed_runs()
     m, read, violation = 0, 0, None

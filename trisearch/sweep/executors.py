@@ -26,11 +26,14 @@ __all__ = ["execute", "pool_size"]
 PARENT_POLL = 0.5
 
 OnResult = Callable[[RunRow], None]
+#: What a worker does with one spec (picklable: a module-level function or a partial of one).
+Task = Callable[[RunContext, RunSpec], RunRow]
 
 
-def _serial(ctx: RunContext, specs: Sequence[RunSpec], on_result: OnResult) -> None:
+def _serial(ctx: RunContext, specs: Sequence[RunSpec], on_result: OnResult,
+            task: Task = run_spec) -> None:
     for spec in specs:
-        on_result(run_spec(ctx, spec))
+        on_result(task(ctx, spec))
 
 
 def pool_size(jobs: int, runs: int) -> int:
@@ -54,7 +57,8 @@ def _worker_init(parent: int) -> None:
                      name="trisearch-parent-watch").start()
 
 
-def _pool(ctx: RunContext, specs: Sequence[RunSpec], on_result: OnResult, jobs: int) -> None:
+def _pool(ctx: RunContext, specs: Sequence[RunSpec], on_result: OnResult, jobs: int,
+          task: Task = run_spec) -> None:
     # A bounded window of futures keeps memory flat on long sweeps.
     workers = pool_size(jobs, len(specs))
     window = 4 * workers
@@ -64,7 +68,7 @@ def _pool(ctx: RunContext, specs: Sequence[RunSpec], on_result: OnResult, jobs: 
         pending: set[Future[RunRow]] = set()
         it = iter(specs)
         for spec in it:
-            pending.add(pool.submit(run_spec, ctx, spec))
+            pending.add(pool.submit(task, ctx, spec))
             if len(pending) >= window:
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for f in done:
@@ -83,7 +87,8 @@ def _pool(ctx: RunContext, specs: Sequence[RunSpec], on_result: OnResult, jobs: 
     pool.shutdown(wait=True)
 
 
-def _dask(ctx: RunContext, specs: Sequence[RunSpec], on_result: OnResult, address: str) -> None:
+def _dask(ctx: RunContext, specs: Sequence[RunSpec], on_result: OnResult, address: str,
+          task: Task = run_spec) -> None:
     try:
         from distributed import Client, as_completed
     except ImportError:  # pragma: no cover - dask is an optional dependency
@@ -97,7 +102,7 @@ def _dask(ctx: RunContext, specs: Sequence[RunSpec], on_result: OnResult, addres
                          f"an address like tcp://HOST:8786") from None
     try:
         ctx_future = client.scatter(ctx, broadcast=True)
-        futures = client.map(run_spec, [ctx_future] * len(specs), list(specs), pure=False)
+        futures = client.map(task, [ctx_future] * len(specs), list(specs), pure=False)
         for f in as_completed(futures):
             on_result(f.result())
     finally:
@@ -105,13 +110,15 @@ def _dask(ctx: RunContext, specs: Sequence[RunSpec], on_result: OnResult, addres
 
 
 def execute(ctx: RunContext, specs: Sequence[RunSpec], on_result: OnResult, *, jobs: int = 1,
-            scheduler: str | None = None) -> None:
-    """Run every spec and hand each result to ``on_result`` as it finishes."""
+            scheduler: str | None = None, task: Task = run_spec) -> None:
+    """Run every spec (``task``: :func:`~trisearch.sweep.runner.run_spec`, or another
+    picklable function of (context, spec) giving a row) and hand each result to
+    ``on_result`` as it finishes."""
     if jobs < 1:
         raise InputError(f"--jobs must be >= 1, got {jobs}")
     if scheduler:
-        _dask(ctx, specs, on_result, scheduler)
+        _dask(ctx, specs, on_result, scheduler, task)
     elif pool_size(jobs, len(specs)) == 1:
-        _serial(ctx, specs, on_result)
+        _serial(ctx, specs, on_result, task)
     else:
-        _pool(ctx, specs, on_result, jobs)
+        _pool(ctx, specs, on_result, jobs, task)

@@ -12,7 +12,7 @@ from trisearch.params import Params
 from trisearch.sweep.plan import RunSpec
 from trisearch.sweep.store import RunRow
 
-__all__ = ["ALGORITHMS", "RunContext", "run_spec"]
+__all__ = ["ALGORITHMS", "RunContext", "kernel_world", "run_spec"]
 
 #: Every algorithm a sweep can run: the paper's S1-S3 on the engine, and the baselines.
 ALGORITHMS = ("s3", "s2", "s1", "lfp", "ru", "lf", "rw", "r")
@@ -54,6 +54,11 @@ def _kworld(ctx: RunContext, robots: int) -> object:
         _KWORLDS.clear() if len(_KWORLDS) > 64 else None
         _KWORLDS[key] = KernelWorld.from_world(_world(ctx, robots))  # type: ignore[arg-type]
     return _KWORLDS[key]
+
+
+def kernel_world(ctx: RunContext, robots: int) -> object:
+    """The compiled kernel's world of ``ctx`` for ``robots`` robots, built once per process."""
+    return _kworld(ctx, robots)
 
 
 def run_spec(ctx: RunContext, spec: RunSpec) -> RunRow:

@@ -278,6 +278,26 @@ class SweepStore:
                                  f"are kept, start the sweep again when there is space") from None
             raise _store_error(self.path, exc, "store a run") from None
 
+    def add_many(self, rows: Sequence[RunRow]) -> None:
+        """Store ``rows`` in one transaction (a stored key is never overwritten): for callers
+        that finish runs faster than one fsync each (``smc``: a killed check loses at most
+        the rows not yet added)."""
+        if not rows:
+            return
+        try:
+            self.conn.execute("BEGIN IMMEDIATE")
+            self.conn.executemany(
+                "INSERT OR IGNORE INTO runs VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+                [(r.algorithm, r.robots, r.situation, r.run_index, self.map_name,
+                  self.map_hash, self.params_hash, self.code_version, r.seed, r.loops,
+                  r.seconds, r.collisions, r.targets_found, r.coverage, int(r.terminated),
+                  r.wall_time) for r in rows])
+            self.conn.execute("COMMIT")
+        except sqlite3.OperationalError as exc:
+            if self.conn.in_transaction:
+                self.conn.execute("ROLLBACK")
+            raise _store_error(self.path, exc, "store runs") from None
+
     def claim(self, keys: Sequence[Key], limit: int) -> list[Key]:
         """Claim up to ``limit`` of ``keys`` (in their order) that are neither stored nor
         claimed by another live process; return them.  Claims of processes that are gone
