@@ -24,6 +24,9 @@ __all__ = ["execute", "pool_size"]
 
 #: Seconds between a worker's checks that its parent is still alive.
 PARENT_POLL = 0.5
+#: Runs per Dask task: a kernel run takes milliseconds, so one task per run spent more in
+#: the scheduler and in round trips than in the runs.
+DASK_CHUNK = 64
 
 OnResult = Callable[[RunRow], None]
 #: What a worker does with one spec (picklable: a module-level function or a partial of one).
@@ -87,6 +90,12 @@ def _pool(ctx: RunContext, specs: Sequence[RunSpec], on_result: OnResult, jobs: 
     pool.shutdown(wait=True)
 
 
+def _run_chunk(ctx: RunContext, specs: Sequence[RunSpec], task: Task = run_spec
+               ) -> list[RunRow]:
+    """Several runs in one task (Dask)."""
+    return [task(ctx, spec) for spec in specs]
+
+
 def _dask(ctx: RunContext, specs: Sequence[RunSpec], on_result: OnResult, address: str,
           task: Task = run_spec) -> None:
     try:
@@ -102,9 +111,12 @@ def _dask(ctx: RunContext, specs: Sequence[RunSpec], on_result: OnResult, addres
                          f"an address like tcp://HOST:8786") from None
     try:
         ctx_future = client.scatter(ctx, broadcast=True)
-        futures = client.map(task, [ctx_future] * len(specs), list(specs), pure=False)
-        for f in as_completed(futures):
-            on_result(f.result())
+        chunks = [list(specs[i:i + DASK_CHUNK]) for i in range(0, len(specs), DASK_CHUNK)]
+        futures = client.map(_run_chunk, [ctx_future] * len(chunks), chunks,
+                             [task] * len(chunks), pure=False)
+        for _, rows in as_completed(futures, with_results=True):
+            for row in rows:
+                on_result(row)
     finally:
         client.close()
 
