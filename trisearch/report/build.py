@@ -38,6 +38,7 @@ from trisearch.maps.model import SearchMap
 from trisearch.params import Params
 from trisearch.report import correctness, figures
 from trisearch.report.coverage import DiscCache, coverage_curve
+from trisearch.report.guarantees import compute_guarantees
 from trisearch.report.page import render_html, render_markdown
 from trisearch.report.sections import SECTIONS, THRESHOLDS, Context, page_blocks, summary_json
 
@@ -279,6 +280,7 @@ def _build(tmp: Path, search_map: SearchMap, params: Params, opts: ReportOptions
     if world is not None:
         _searches(ctx)
         _coverage_figures(ctx, images)
+        ctx.guarantees = compute_guarantees(ctx)
     _statistics(ctx, images)
     _players(ctx, tmp)
     if verification:

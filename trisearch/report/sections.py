@@ -24,6 +24,7 @@ from trisearch.report.correctness_blocks import (
     property_blocks,
     spec_blocks,
 )
+from trisearch.report.guarantees import guarantee_blocks
 from trisearch.report.numbers import fmt as _fmt
 from trisearch.report.page import (
     Code,
@@ -73,6 +74,7 @@ class Context:
     exact: dict[str, Any] = field(default_factory=dict)
     players: list[dict[str, Any]] = field(default_factory=list)
     counterexample_dirs: list[str] = field(default_factory=list)
+    guarantees: list[dict[str, Any]] = field(default_factory=list)  # report/guarantees.py
     trace: list[dict[str, Any]] | None = None
     version: str = ""
     git: str = ""
@@ -146,7 +148,8 @@ def page_blocks(ctx: Context) -> tuple[str, list[Any]]:
     blocks += summary_blocks(ctx) + map_blocks(ctx) + coverage_blocks(ctx)
     blocks += player_blocks(ctx)
     blocks += [Heading(2, "Correctness", "correctness")]
-    blocks += property_blocks(ctx) + exact_blocks(ctx) + spec_blocks(ctx)
+    blocks += property_blocks(ctx) + exact_blocks(ctx) + guarantee_blocks(ctx)
+    blocks += spec_blocks(ctx)
     blocks += provenance_blocks(ctx)
     return title, blocks
 
@@ -390,6 +393,7 @@ def summary_json(ctx: Context) -> dict[str, Any]:
             1 for t in verification["tests"] if t["outcome"] in ("failed", "error"))}
         if verification else None,
         "counterexamples": ctx.counterexample_dirs,
+        "guarantees": ctx.guarantees,
         "players": ctx.players,
         "spec": [{k: v for k, v in t.items() if k != "statement"} for t in trace]
         if trace is not None else None,
