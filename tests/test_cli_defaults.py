@@ -23,22 +23,30 @@ ROOT = Path(__file__).resolve().parent.parent
 #: dest -> {command: default} for the defaults that differ on purpose, and why.
 EXCEPTIONS: dict[str, tuple[dict[str, object], str]] = {
     "robots": ({"run": 3, "markov": 1, "verify": "1-4", "compare": "1-13", "paper": "1-13",
-                "report": "1,3", "deviations": "3,7,13"},
+                "report": "1,3", "deviations": "3,7,13", "smc": 3},
                "each command's workload: one run of the Figure 6 team; a chain exponential in "
                "robots; small counterexamples; the paper's range; a quick page; three points"),
     "situation": ({"run": 1, "markov": 1, "compare": "1", "report": 2, "verify": "1,2",
-                   "deviations": "1,2"},
+                   "deviations": "1,2", "smc": 1},
                   "report covers maps without targets; verify and deviations judge both rules"),
     "engine": ({"run": "reference", "verify": None, "compare": None, "paper": "kernel",
-                "deviations": "kernel"},
+                "deviations": "kernel", "smc": "kernel"},
                "run's trace records every choice only with the reference engine; sweeps need "
                "the compiled one; verify follows $TRISEARCH_ENGINE; compare's None is kernel, "
                "faults included"),
     "algorithms": ({"compare": "all", "verify": "s1,s2,s3", "report": "s1,s2,s3"},
                    "compare draws the paper's Figures 7-9 with the baselines"),
     "out": ({"verify": Path("verify-out"), "compare": None, "report": None,
-             "paper": Path("reports/paper"), "deviations": Path("reports/paper/deviations")},
-            "paper and deviations regenerate the committed reports; report needs --out"),
+             "paper": Path("reports/paper"), "deviations": Path("reports/paper/deviations"),
+             "smc": Path("smc-out")},
+            "paper and deviations regenerate the committed reports; report needs --out; smc "
+            "writes there only a counterexample"),
+    "runs": ({"compare": 100, "paper": 100, "deviations": 100, "smc": None},
+             "smc's --runs fixes an estimate's size; without it --half-width sets it"),
+    "db": ({"compare": Path("compare.sqlite"), "smc": None},
+           "smc keeps its runs in a temporary store unless --db is given"),
+    "property": ({"markov": [], "smc": None},
+                 "markov checks any number of properties; smc decides exactly one"),
 }
 
 #: Options whose flag spelling every command that has them must share.

@@ -100,7 +100,7 @@ def test_a_collision_run_is_a_counterexample_that_replays(capsys, tmp_path: Path
 @pytest.mark.parametrize(("args", "why"), [
     (["--property", 'P>=0.9 [F<=600 "trap"]'], "exact chain only"),
     (["--property", 'P>=0.995 [F<=600 "done"]'], "--delta"),
-    (["--property", 'P=? [F<=600 "done"]'], "--width"),
+    (["--property", 'P=? [F<=600 "done"]'], "--half-width"),
     (["--property", 'P>=0.9 [F<=600 "done"]', "--jobs", "0"], "--jobs"),
     (["--property", 'P>=0.9 [F<=600 "done"]', "--max-runs", "0"], "--max-runs"),
 ])

@@ -37,7 +37,7 @@ P>=p / P<p: Wald's sequential test (SPRT) with indifference region (p - delta, p
 it answers "fails" with probability <= --alpha when the truth is >= p + delta, "holds" with
 probability <= --beta when it is <= p - delta (for P<p the other way round), and stops as soon
 as the evidence decides; "inconclusive" when --max-runs runs did not decide.
-P=?: a fixed number of runs (--runs, or the least for --width at --confidence, by --interval).
+P=?: a fixed number of runs (--runs, or the least for --half-width at --confidence, by --interval).
 
 Run i has the seed of the sweep's run i (trisearch compare's scheme) and the runs are read in
 index order, so --jobs and --scheduler give the same answer; --db FILE stores every run (a
@@ -48,7 +48,7 @@ directory that `trisearch replay DIR` re-runs.
 EPILOG = """\
 examples:
   trisearch smc --builtin paper-fig1 --robots 3 --property 'P>=0.9 [F<=600 "done"]'
-  trisearch smc --builtin paper-fig1 --property 'P=? [F<=400 "done"]' --width 0.01 --jobs 2
+  trisearch smc --builtin paper-fig1 --property 'P=? [F<=400 "done"]' --half-width 0.01 --jobs 2
   trisearch smc floor.yaml --property 'P<=0.001 [F "collision"]' --delta 0.0005 --db smc.db
 
 exit status: 0 holds (or an estimate), 1 fails, 2 bad input or usage, 3 inconclusive
@@ -93,10 +93,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="SPRT: the run budget (100000)")
     t.add_argument("--confidence", type=_unit, default=0.99, metavar="C",
                    help="the confidence of the interval (0.99)")
-    t.add_argument("--width", type=_unit, default=None, metavar="W",
+    t.add_argument("--half-width", type=_unit, default=None, metavar="W",
                    help="estimate: the interval's half-width (sets the number of runs)")
     t.add_argument("--runs", type=int, default=None, metavar="N",
-                   help="estimate: exactly N runs (instead of --width)")
+                   help="estimate: exactly N runs (default none: --half-width sets them)")
     t.add_argument("--interval", choices=("clopper-pearson", "okamoto"),
                    default="clopper-pearson",
                    help="estimate: exact binomial interval (default) or the Chernoff-Hoeffding "
@@ -136,13 +136,13 @@ def run(args: argparse.Namespace) -> int:
     search_map = _snapped(args, search_map, params)
     if args.robots < 1:
         raise InputError(f"--robots must be >= 1, got {args.robots}")
-    if prop.quantitative and args.width is None and args.runs is None:
-        raise InputError("--property P=? [...]: give --width W (the interval's half-width) or "
+    if prop.quantitative and args.half_width is None and args.runs is None:
+        raise InputError("--property P=? [...]: give --half-width W or "
                          "--runs N")
     if prop.label == "collision":
         prepare_out_dir(args.out, flag="--out", force=args.force)
     faults = faults_from_args(args, args.robots)
-    settings = SmcSettings(args.alpha, args.beta, args.delta, args.confidence, args.width,
+    settings = SmcSettings(args.alpha, args.beta, args.delta, args.confidence, args.half_width,
                            args.runs, args.interval, args.max_runs)
     with Progress(show_progress(args), desc="smc", unit="run") as bar:
         result = check_property(

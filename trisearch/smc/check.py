@@ -70,7 +70,7 @@ class SmcSettings:
         if self.runs is not None:
             return self.runs
         if self.width is None:
-            raise InputError("P=? needs --width W (the interval's half-width) or --runs N")
+            raise InputError("P=? needs --half-width W or --runs N")
         if self.interval == "okamoto":
             return okamoto_runs(self.confidence, self.width)
         return clopper_pearson_runs(self.confidence, self.width)

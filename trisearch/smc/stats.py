@@ -54,7 +54,7 @@ def clopper_pearson(m: int, n: int, confidence: float) -> tuple[float, float]:
 
 def okamoto_runs(confidence: float, width: float) -> int:
     """Runs for P(|p̂ - p| > ``width``) <= 1 - ``confidence`` (Chernoff–Hoeffding)."""
-    c, w = _check_unit("--confidence", confidence), _check_unit("--width", width)
+    c, w = _check_unit("--confidence", confidence), _check_unit("--half-width", width)
     return math.ceil(math.log(2.0 / (1.0 - c)) / (2.0 * w * w))
 
 
