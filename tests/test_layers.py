@@ -11,13 +11,15 @@ PACKAGE = Path(__file__).resolve().parent.parent / "trisearch"
 
 #: room -> rooms it must never import (its imports, even inside functions).
 FORBIDDEN = {
-    "grid": ("cli", "plotting", "report", "sweep"),
-    "params": ("cli", "plotting", "report", "sweep"),
-    "maps": ("cli", "plotting", "report", "sweep"),
-    "accessibility": ("cli", "plotting", "report", "sweep"),
-    "assumptions": ("cli", "plotting", "report", "sweep"),
-    "algorithm": ("cli", "plotting", "report", "sweep"),
-    "sweep": ("cli", "plotting", "report"),
+    "grid": ("cli", "plotting", "report", "sweep", "smc"),
+    "params": ("cli", "plotting", "report", "sweep", "smc"),
+    "maps": ("cli", "plotting", "report", "sweep", "smc"),
+    "accessibility": ("cli", "plotting", "report", "sweep", "smc"),
+    "assumptions": ("cli", "plotting", "report", "sweep", "smc"),
+    "algorithm": ("cli", "plotting", "report", "sweep", "smc"),
+    "sweep": ("cli", "plotting", "report", "smc"),
+    # smc/ sits beside sweep/ (its store and executors); nothing in the core imports it
+    "smc": ("cli", "plotting", "report", "verify"),
     "plotting": ("cli", "report"),
     "report": ("cli",),
     # the edge every reader and writer goes through sits just above grid.py (issue 23: the
