@@ -26,14 +26,14 @@ ROOT = Path(__file__).resolve().parent.parent
 #: dest -> {command: default} for the defaults that differ on purpose, and why.
 EXCEPTIONS: dict[str, tuple[dict[str, object], str]] = {
     "robots": ({"run": 3, "markov": 1, "verify": "1-4", "compare": "1-13", "paper": "1-13",
-                "report": "1,3", "deviations": "3,7,13"},
+                "report": "1,3", "deviations": "3,7,13", "smc": 3},
                "each command's workload: one run of the Figure 6 team; a chain exponential in "
                "robots; small counterexamples; the paper's range; a quick page; three points"),
     "situation": ({"run": 1, "markov": 1, "compare": "1", "report": 2, "verify": "1,2",
-                   "deviations": "1,2"},
+                   "deviations": "1,2", "smc": 1},
                   "report covers maps without targets; verify and deviations judge both rules"),
     "engine": ({"run": "auto", "verify": None, "compare": None, "paper": "kernel",
-                "deviations": "kernel"},
+                "deviations": "kernel", "smc": "kernel"},
                "run picks by the map's size (the reference on small maps, where it is faster "
                "than the kernel's start); sweeps need "
                "the compiled one; verify follows $TRISEARCH_ENGINE; compare's None is kernel, "
@@ -41,12 +41,19 @@ EXCEPTIONS: dict[str, tuple[dict[str, object], str]] = {
     "algorithms": ({"compare": "all", "verify": "s1,s2,s3", "report": "s1,s2,s3"},
                    "compare draws the paper's Figures 7-9 with the baselines"),
     "runs": ({"compare": 100, "paper": 100, "deviations": 100, "verify": 50, "report": 5,
-              "markov": 200},
+              "markov": 200, "smc": None},
              "each command's workload: the paper's 100 runs per point; 50 examples; a page in "
-             "minutes; the ECDF beside an exact CDF"),
+             "minutes; the ECDF beside an exact CDF; smc's --runs fixes an estimate's size "
+             "(without it --half-width sets it)"),
     "out": ({"verify": Path("verify-out"), "compare": None, "report": None,
-             "paper": Path("reports/paper"), "deviations": Path("reports/paper/deviations")},
-            "paper and deviations regenerate the committed reports; report needs --out"),
+             "paper": Path("reports/paper"), "deviations": Path("reports/paper/deviations"),
+             "smc": Path("smc-out")},
+            "paper and deviations regenerate the committed reports; report needs --out; smc "
+            "writes there only a counterexample"),
+    "db": ({"compare": Path("compare.sqlite"), "smc": None},
+           "smc keeps its runs in a temporary store unless --db is given"),
+    "property": ({"markov": [], "smc": None},
+                 "markov checks any number of properties; smc decides exactly one"),
 }
 
 #: Options whose flag spelling every command that has them must share.

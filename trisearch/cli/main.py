@@ -18,7 +18,7 @@ __all__ = ["main", "build_parser", "short_usage", "usage_hint"]
 
 #: Subcommand modules, each with ``register(subparsers)`` setting ``func`` on its parser.
 SUBCOMMANDS = ("check", "run", "replay", "verify", "markov", "compare", "paper", "report",
-               "params", "deviations", "init-tests")
+               "params", "deviations", "init-tests", "smc")
 
 EPILOG = """\
 examples:

@@ -39,6 +39,7 @@ class Context:
     exact: dict[str, Any] = field(default_factory=dict)
     players: list[dict[str, Any]] = field(default_factory=list)
     counterexample_dirs: list[str] = field(default_factory=list)
+    guarantees: list[dict[str, Any]] = field(default_factory=list)  # report/guarantees.py
     trace: list[dict[str, Any]] | None = None
     version: str = ""
     git: str = ""
