@@ -216,6 +216,8 @@ def test_deviations_takes_situation_like_compare(tmp_path: Path) -> None:
 # -- every shared option on every command (issue 25) ------------------------------------------
 def _need(cmd: str) -> list[str]:
     """What a command needs besides the option tested (report's --out)."""
+    if cmd == "smc":
+        return ["--property", 'P>=0.9 [F<=600 "done"]']
     return ["--out", "r"] if cmd == "report" else []
 
 
@@ -234,9 +236,9 @@ def _usage_error(argv: list[str], capsys: pytest.CaptureFixture[str]) -> str:
 
 #: Commands taking several robot counts / situations, and the one-value ones.
 MANY_ROBOTS = ("verify", "compare", "paper", "report", "deviations")
-ONE_ROBOT = ("run", "markov")
+ONE_ROBOT = ("run", "markov", "smc")
 MANY_SITUATIONS = ("verify", "compare", "deviations")
-ONE_SITUATION = ("run", "markov", "report")
+ONE_SITUATION = ("run", "markov", "report", "smc")
 MAP_COMMANDS = ("check", "run", "verify", "markov", "compare", "report", "deviations")
 
 
@@ -256,9 +258,10 @@ def test_robots_take_a_count_a_range_and_a_list(cmd: str) -> None:
 @pytest.mark.parametrize("cmd", ONE_ROBOT)
 def test_one_robot_count_where_one_run_is_made(cmd: str, capsys: pytest.CaptureFixture[str]
                                                ) -> None:
-    assert build_parser().parse_args([cmd, "--robots", "4"]).robots == 4
+    assert build_parser().parse_args([cmd, *_need(cmd), "--robots", "4"]).robots == 4
     for text in ("1-3", "1,3"):
-        err = _usage_error([cmd, "--builtin", "paper-fig1", "--robots", text], capsys)
+        err = _usage_error([cmd, *_need(cmd), "--builtin", "paper-fig1", "--robots", text],
+                           capsys)
         assert f"{cmd} takes one robot count" in err and "use compare for several" in err
 
 
@@ -355,7 +358,7 @@ def test_every_json_and_out_option_is_the_shared_one() -> None:
     options = _options()
     assert set(options["json"]) >= {"check", "run", "verify", "markov", "compare", "params",
                                     "deviations"}
-    assert set(options["out"]) == {"verify", "compare", "paper", "report", "deviations"}
+    assert set(options["out"]) == {"verify", "compare", "paper", "report", "deviations", "smc"}
     for cmd, action in options["out"].items():
         assert "created" in action.help, cmd  # and its parents: prepare_out_dir makes them
 

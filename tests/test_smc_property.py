@@ -110,14 +110,16 @@ def test_every_formula_means_the_same_in_storm(text: str, path4) -> None:  # typ
 @pytest.mark.parametrize("text", SECONDS)
 def test_seconds_bounds_parse_in_storm_but_the_chain_has_no_seconds_reward(text: str,
                                                                            path4) -> None:  # type: ignore
-    """Storm's parser reads F{"seconds"}<=T (a reward bound); the chain offers only the
-    ``loops`` reward (a loop's length depends on headings the states do not hold), so
-    ``markov --property`` refuses it in one line, and smc alone answers it."""
+    """Storm's parser reads F{"seconds"}<=T (a reward bound); a chain built without headings
+    offers only the ``loops`` reward (a loop's length depends on headings its states do not
+    hold), so ``check_properties`` on it refuses the formula in one line (``markov
+    --property`` builds a chain with headings for it)."""
     stormpy = pytest.importorskip("stormpy")
     from trisearch.markov.pctl import _quiet_stderr, check_properties
 
     formula, _ = parse_property(text).storm()
     with _quiet_stderr():
         assert len(stormpy.parse_properties(formula)) == 1
-    with pytest.raises(InputError, match="unknown reward 'seconds'"):
+    with pytest.raises(InputError,
+                       match="the reward \"seconds\" needs a chain built with its headings"):
         check_properties(path4[1], [formula])

@@ -162,7 +162,7 @@ def _count(lo: int) -> Callable[[str], int]:
     return runs
 
 
-def add_runs(parser: argparse.ArgumentParser | argparse._ArgumentGroup, *, default: int,
+def add_runs(parser: argparse.ArgumentParser | argparse._ArgumentGroup, *, default: int | None,
              help: str, old: Sequence[str] = (), minimum: int = 1) -> None:
     """``--runs N``: how many seeded runs (examples, seeds 0..N-1); ``old`` spellings are
     hidden aliases."""

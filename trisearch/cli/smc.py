@@ -17,6 +17,15 @@ from trisearch.cli.common import (
     starts_targets_from_args,
 )
 from trisearch.cli.fault_args import add_fault_arguments, faults_from_args
+from trisearch.cli.options import (
+    add_algorithms,
+    add_engine,
+    add_json,
+    add_out,
+    add_robots,
+    add_runs,
+    add_situations,
+)
 from trisearch.cli.progress import Progress, add_quiet_argument, show_progress
 from trisearch.errors import InputError
 from trisearch.verdict import EXIT_CODES, Verdict
@@ -77,10 +86,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_start_target_arguments(p)
     p.add_argument("--property", required=True, metavar="FORMULA",
                    help='e.g. \'P>=0.95 [F<=2000 "done"]\' (see above)')
-    p.add_argument("--algorithm", default="s3", choices=ALGORITHMS,
+    add_algorithms(p, default="s3", many=False, command="smc", choices=ALGORITHMS,
                    help="s3 (default), s2, s1, or a baseline")
-    p.add_argument("--robots", type=int, default=3, metavar="N", help="number of robots (3)")
-    p.add_argument("--situation", type=int, default=1, choices=(1, 2),
+    add_robots(p, default=3, many=False, command="smc", help="number of robots (3)")
+    add_situations(p, default=1, many=False, command="smc",
                    help="1: number of targets known, stop by eq. (2); 2: unknown, eq. (3)")
     t = p.add_argument_group("the test")
     t.add_argument("--alpha", type=_unit, default=0.01, metavar="A",
@@ -95,8 +104,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="the confidence of the interval (0.99)")
     t.add_argument("--half-width", type=_unit, default=None, metavar="W",
                    help="estimate: the interval's half-width (sets the number of runs)")
-    t.add_argument("--runs", type=int, default=None, metavar="N",
-                   help="estimate: exactly N runs (default none: --half-width sets them)")
+    add_runs(t, default=None,
+             help="estimate: exactly N runs (default none: --half-width sets them)")
     t.add_argument("--interval", choices=("clopper-pearson", "okamoto"),
                    default="clopper-pearson",
                    help="estimate: exact binomial interval (default) or the Chernoff-Hoeffding "
@@ -108,13 +117,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     x.add_argument("--db", type=Path, default=None, metavar="FILE",
                    help="the sweep store to keep every run in and resume from (default: a "
                    "temporary one)")
-    x.add_argument("--engine", choices=("kernel", "reference"), default="kernel",
-                   help="kernel (default, compiled) or reference: the same runs")
-    x.add_argument("--out", type=Path, default=Path("smc-out"), metavar="DIR",
-                   help="where a counterexample goes (a run with a collision; smc-out)")
-    x.add_argument("--force", action="store_true",
-                   help="write into --out even if it holds files trisearch did not write")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    add_engine(x, default="kernel",
+               help="kernel (default, compiled) or reference: the same runs")
+    add_out(x, default=Path("smc-out"),
+            help="where a counterexample goes (a run with a collision; smc-out; created, "
+            "with its parents)",
+            force_help="write into --out even if it holds files trisearch did not write")
+    add_json(p, help="print the result as JSON")
     add_quiet_argument(p)
     add_param_arguments(p)
     add_fault_arguments(p)
