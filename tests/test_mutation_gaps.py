@@ -656,7 +656,9 @@ def test_verify_map_defaults_draw_both_situations_and_the_seed_decides(tmp_path)
         out: list[str] = []
         verify_map(space, robots=(1, 1), algorithms=("s3",), examples=6, seed=seed,
                    out=tmp_path / str(seed), progress=out.append, write_worst=False)
-        return out
+        # each example is announced ("example k: running ...") and then reported
+        assert len([s for s in out if ": running " in s]) == 6
+        return [s for s in out if ": running " not in s]
 
     first = lines(1)
     assert len(first) == 6
