@@ -30,6 +30,7 @@ import fnmatch
 import json
 import os
 import random
+import secrets
 import shutil
 import subprocess
 import sys
@@ -39,6 +40,9 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+
+_KERNEL_TESTS = ["tests/test_kernel.py", "tests/test_kernel_faults.py",
+                 "tests/test_kernel_summary.py", "properties/test_differential.py"]
 
 #: The modules the issue names, and the tests that guard each (run with -x against a mutant).
 TESTS: dict[str, list[str]] = {
@@ -75,7 +79,40 @@ TESTS: dict[str, list[str]] = {
                                            "tests/test_check_real_maps.py"],
     "trisearch/markov/chain.py": ["tests/test_markov.py", "tests/test_mutation_gaps.py",
                                   "properties/test_markov_properties.py"],
+    "trisearch/algorithm/knowledge.py": ["tests/test_engine_run.py", "tests/test_engine_bfs.py",
+                                         "properties/test_absorption.py"],
+    "trisearch/algorithm/communication.py": ["tests/test_engine_run.py",
+                                             "tests/test_faults.py",
+                                             "properties/test_absorption.py"],
+    "trisearch/algorithm/motion.py": ["tests/test_engine_motion.py", "tests/test_clearance.py",
+                                      "tests/test_engine_run.py",
+                                      "tests/test_mutation_gaps.py"],
+    "trisearch/algorithm/clearance.py": ["tests/test_clearance.py", "tests/test_faults.py",
+                                         "tests/test_engine_run.py"],
+    # the kernel is tested through the differential property (kernel == reference); its
+    # mutants run with NUMBA_DISABLE_JIT=1 (see run_mutant)
+    "trisearch/kernel/_search.py": _KERNEL_TESTS,
+    "trisearch/kernel/_motion.py": _KERNEL_TESTS,
 }
+
+#: the modules a ``--fresh`` sample draws from (issue 27): algorithm/ (choose, bfs, loop and
+#: its helpers, faults, clearance), the kernel's search, verify/, 2.4, 2.8, the Markov chain
+FRESH_MODULES = [
+    "trisearch/algorithm/choose.py", "trisearch/algorithm/bfs.py",
+    "trisearch/algorithm/loop.py", "trisearch/algorithm/stop.py",
+    "trisearch/algorithm/priority.py", "trisearch/algorithm/repulsion.py",
+    "trisearch/algorithm/checks.py", "trisearch/algorithm/knowledge.py",
+    "trisearch/algorithm/communication.py", "trisearch/algorithm/motion.py",
+    "trisearch/algorithm/faults.py", "trisearch/algorithm/clearance.py",
+    "trisearch/kernel/_search.py", "trisearch/kernel/_motion.py",
+    "trisearch/verify/onmap.py", "trisearch/verify/checks.py",
+    "trisearch/verify/continuous.py", "trisearch/verify/cases.py",
+    "trisearch/assumptions/passage.py", "trisearch/assumptions/curvature.py",
+    "trisearch/markov/chain.py",
+]
+#: the suite's per-test timeout (pyproject.toml, pytest-timeout): a hang fails the suite only
+#: through it, so a mutant's short per-test timeout is confirmed against it (see _confirm_hang)
+SUITE_TIMEOUT = 300
 
 _CMP_SWAP = {ast.Lt: ast.LtE, ast.LtE: ast.Lt, ast.Gt: ast.GtE, ast.GtE: ast.Gt,
              ast.Eq: ast.NotEq, ast.NotEq: ast.Eq, ast.In: ast.NotIn, ast.NotIn: ast.In,
@@ -94,9 +131,10 @@ class Mutant:
     kind: str
     before: str
     after: str
-    outcome: str = ""  # killed / survived / timeout / skipped
+    outcome: str = ""  # killed / survived / timeout (a confirmed hang) / slow / skipped
     seconds: float = 0.0
     note: str = ""  # e.g. the code at the point was fixed after this mutant revealed a bug
+    judgement: str = ""  # a survivor, judged by hand: "equivalent: why" or "gap: what kind"
 
 
 class _Points(ast.NodeVisitor):
@@ -234,63 +272,149 @@ def make_mutant(source: str, point: tuple[int, str, int]) -> tuple[str, str, str
 
 
 def _copy_tree(dest: Path) -> None:
+    """The package, its tests and data; numba's cache (``*.nbi``/``*.nbc``, mtimes kept) goes
+    too, so that a mutant outside the kernel does not recompile it (a kernel mutant runs with
+    the JIT off, so a stale cache of a caller cannot hide it)."""
     for name in ("trisearch", "tests", "properties", "examples", "reports", "spec"):
         shutil.copytree(ROOT / name, dest / name, ignore=shutil.ignore_patterns(
-            "__pycache__", "*.sqlite*", "paper"))
+            "*.pyc", "*.sqlite*", "paper"))
     for name in ("conftest.py", "pyproject.toml", "README.md"):
         shutil.copy2(ROOT / name, dest / name)
 
 
+def _env(work: Path, module: str) -> dict[str, str]:
+    env = dict(os.environ, PYTHONPATH=str(work), PYTHONDONTWRITEBYTECODE="1",
+               TRISEARCH_COUNTEREXAMPLES=str(work / "ce"))
+    if module.startswith("trisearch/kernel/"):
+        env["NUMBA_DISABLE_JIT"] = "1"  # the mutated kernel runs as the Python it is written in
+    return env
+
+
+def _pytest(work: Path, module: str, tests: list[str], timeout: int,
+            wall: float) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider",
+                           "-n", "0", f"--timeout={timeout}", *tests], cwd=work,
+                          env=_env(work, module), capture_output=True, text=True, timeout=wall)
+
+
+def _timed_out(stdout: str) -> list[str]:
+    """The test ids pytest-timeout stopped (the ``-ra`` summary lines)."""
+    return [line.split()[1] for line in stdout.splitlines()
+            if line.startswith("FAILED ") and "Timeout" in line]
+
+
 def run_mutant(work: Path, m: Mutant, source: str, tests: list[str], timeout: int) -> None:
-    """Write the mutant into ``work``, run its tests, restore the module; set the outcome."""
+    """Write the mutant into ``work``, run its tests, restore the module; set the outcome.
+
+    A failing test or an error kills the mutant.  A test stopped by the short per-test
+    ``timeout`` kills it only if the suite would fail too: that test is run again alone with
+    the suite's own timeout (:data:`SUITE_TIMEOUT`); if it fails or times out again the outcome
+    is ``timeout`` (a hang the suite catches), if it passes the mutant is ``slow`` (it only makes
+    the test slower: the suite passes, so it counts as a survivor)."""
     target = work / m.module
     original = target.read_text()
     target.write_text(source)
-    env = dict(os.environ, PYTHONPATH=str(work), PYTHONDONTWRITEBYTECODE="1",
-               TRISEARCH_COUNTEREXAMPLES=str(work / "ce"))
     t0 = time.perf_counter()
     try:
-        proc = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p",
-                               "no:cacheprovider", f"--timeout={timeout}", *tests],
-                              cwd=work, env=env, capture_output=True, text=True,
-                              timeout=timeout * 4)
+        proc = _pytest(work, m.module, tests, timeout, wall=timeout * 6)
+        hung = _timed_out(proc.stdout)
         if proc.returncode == 0:
             m.outcome = "survived"
-        elif proc.returncode in (1, 2, 3):
-            m.outcome = "timeout" if "Timeout" in proc.stdout else "killed"
+        elif hung:
+            m.outcome = _confirm_hang(work, m, hung[0])
         else:
             m.outcome = "killed"
     except subprocess.TimeoutExpired:
         m.outcome = "timeout"
+        m.note = f"the test run exceeded {timeout * 6} s of wall time in all"
     finally:
         target.write_text(original)
     m.seconds = round(time.perf_counter() - t0, 1)
 
 
-def _baseline(work: Path, tests: list[str], timeout: int) -> list[str]:
-    """Run the tests on the unmutated code.  Tests that fail there would count every mutant as
-    killed: they are deselected from every mutant's run, and listed."""
-    env = dict(os.environ, PYTHONPATH=str(work), PYTHONDONTWRITEBYTECODE="1",
-               TRISEARCH_COUNTEREXAMPLES=str(work / "ce"))
-    proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-rf", "-p", "no:cacheprovider",
-                           f"--timeout={timeout}", *tests], cwd=work, env=env,
-                          capture_output=True, text=True)
-    failing = [line.split()[1] for line in proc.stdout.splitlines()
-               if line.startswith("FAILED ")]
-    if proc.returncode != 0 and not failing:
-        sys.exit("mutation.py: the unmutated code does not run its tests:\n"
-                 + "\n".join(proc.stdout.splitlines()[-15:]))
-    print(f"baseline: the unmutated code passes {len(tests)} test files"
-          + (f" except {len(failing)} test(s), deselected: {', '.join(failing)}" if failing
-             else ""), flush=True)
-    return failing
+def _confirm_hang(work: Path, m: Mutant, test: str) -> str:
+    try:
+        proc = _pytest(work, m.module, [test], SUITE_TIMEOUT, wall=SUITE_TIMEOUT * 1.5)
+    except subprocess.TimeoutExpired:
+        proc = None
+    if proc is not None and proc.returncode == 0:
+        m.note = f"{test} timed out at the short timeout but passes within {SUITE_TIMEOUT} s"
+        return "slow"
+    how = "timed out" if proc is None or _timed_out(proc.stdout) else "failed"
+    m.note = f"{test} {how} again with the suite's {SUITE_TIMEOUT} s timeout"
+    return "timeout"
+
+
+def _baseline(work: Path, modules: list[str], timeout: int) -> dict[str, list[str]]:
+    """Run the tests on the unmutated code, once per environment (the kernel's mutants run with
+    the JIT off).  Tests that fail there would count every mutant as killed: they are
+    deselected from every mutant's run of that environment, and listed."""
+    groups: dict[bool, set[str]] = {}
+    for mod in modules:
+        groups.setdefault(mod.startswith("trisearch/kernel/"), set()).update(TESTS[mod])
+    broken: dict[bool, list[str]] = {}
+    for kernel, tests in groups.items():
+        mod = "trisearch/kernel/" if kernel else ""
+        t0 = time.perf_counter()
+        proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-rf", "-p",
+                               "no:cacheprovider", "-n", "0", f"--timeout={timeout}",
+                               *sorted(tests)], cwd=work, env=_env(work, mod),
+                              capture_output=True, text=True)
+        failing = [line.split()[1] for line in proc.stdout.splitlines()
+                   if line.startswith("FAILED ")]
+        if proc.returncode != 0 and not failing:
+            sys.exit("mutation.py: the unmutated code does not run its tests:\n"
+                     + "\n".join(proc.stdout.splitlines()[-15:]))
+        broken[kernel] = failing
+        print(f"baseline{' (NUMBA_DISABLE_JIT=1)' if kernel else ''}: the unmutated code "
+              f"passes {len(tests)} test files in {time.perf_counter() - t0:.0f} s"
+              + (f" except {len(failing)} test(s), deselected: {', '.join(failing)}"
+                 if failing else ""), flush=True)
+    return {mod: broken[mod.startswith("trisearch/kernel/")] for mod in modules}
+
+
+def used_seeds() -> list[int]:
+    """Every seed a recorded result used: the ``seed``/``used_seeds`` fields of
+    ``benchmarks/mutation-results*.json`` and the ``--seed`` of their commands."""
+    seeds: set[int] = set()
+    for f in sorted((ROOT / "benchmarks").glob("mutation-results*.json")):
+        d = json.loads(f.read_text())
+        seeds.update(int(x) for x in d.get("used_seeds", []))
+        if d.get("seed") is not None:
+            seeds.add(int(d["seed"]))
+        words = d.get("command", "").split()
+        seeds.update(int(words[i + 1]) for i, w in enumerate(words[:-1]) if w == "--seed")
+    return sorted(seeds)
+
+
+def _fresh_seed(used: list[int]) -> int:
+    """A seed no recorded run used, drawn from the OS (so no one can have written tests for
+    it in advance); it is written down before the first mutant runs."""
+    while True:
+        seed = secrets.randbelow(10**6)
+        if seed not in used:
+            return seed
+
+
+def _record(path: Path, args: argparse.Namespace, mutants: list[Mutant],
+            rows: list[dict] | None, used: list[int]) -> None:
+    path.write_text(json.dumps({
+        "command": " ".join(sys.argv), "seed": args.seed, "fresh": bool(args.fresh),
+        "used_seeds": sorted(set(used) | {args.seed}), "sample_per_module": args.sample,
+        "per_test_timeout": args.timeout, "suite_timeout": SUITE_TIMEOUT,
+        "table": rows or [], "mutants": [asdict(m) for m in mutants]}, indent=1))
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sample", type=int, default=0, help="mutants per module (0: all)")
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--modules", nargs="*", default=["*"], metavar="GLOB")
+    ap.add_argument("--fresh", action="store_true",
+                    help="draw a seed never used by a recorded result (benchmarks/"
+                    "mutation-results*.json), sample FRESH_MODULES (3 per module unless "
+                    "--sample), and record the seed in --json (default benchmarks/"
+                    "mutation-results-seed<S>.json) before the first mutant runs")
+    ap.add_argument("--modules", nargs="*", default=None, metavar="GLOB")
     ap.add_argument("--timeout", type=int, default=60, help="per-test timeout (s)")
     ap.add_argument("--json", type=Path, help="write every mutant and the table here")
     ap.add_argument("--list", action="store_true", help="only count mutation points")
@@ -302,8 +426,20 @@ def main() -> None:
                     "point, same index) is re-run as the mutant now at its point")
     args = ap.parse_args()
     if args.rerun:
+        args.modules = args.modules or ["*"]
         return _rerun(args)
-    modules = [m for m in TESTS if any(fnmatch.fnmatch(m, g) or g in m for g in args.modules)]
+    used = used_seeds()
+    if args.fresh:
+        if "--seed" in sys.argv:
+            sys.exit("mutation.py: --fresh draws its own seed; drop --seed")
+        args.seed = _fresh_seed(used)
+        args.sample = args.sample or 3
+        args.json = args.json or ROOT / "benchmarks" / f"mutation-results-seed{args.seed}.json"
+        print(f"fresh seed {args.seed} (used before: {', '.join(map(str, used))}); "
+              f"results in {args.json}", flush=True)
+    pool = FRESH_MODULES if args.fresh else list(TESTS)
+    globs = args.modules or ["*"]
+    modules = [m for m in pool if any(fnmatch.fnmatch(m, g) or g in m for g in globs)]
     rng = random.Random(args.seed)
     plan: list[tuple[Mutant, str]] = []
     for mod in modules:
@@ -322,26 +458,30 @@ def main() -> None:
             plan.append((m, new))
     if args.list:
         return
+    if args.json:
+        _record(args.json, args, [m for m, _ in plan], None, used)  # the seed is used now
     with tempfile.TemporaryDirectory(prefix="trisearch-mutants-") as tmp:
         work = Path(tmp)
         _copy_tree(work)
-        broken = _baseline(work, sorted({t for m, _ in plan for t in TESTS[m.module]}),
-                           args.timeout)
-        deselect = [f"--deselect={t}" for t in broken]
+        broken = _baseline(work, modules, args.timeout)
         for n, (m, new) in enumerate(plan, 1):
             if m.outcome != "skipped":
-                run_mutant(work, m, new, TESTS[m.module] + deselect, args.timeout)
-            print(f"[{n}/{len(plan)}] {m.outcome:8} {m.module}:{m.line} {m.kind}: {m.after[:90]}",
-                  flush=True)
-    _table([m for m, _ in plan], args)
+                run_mutant(work, m, new, TESTS[m.module]
+                           + [f"--deselect={t}" for t in broken[m.module]], args.timeout)
+            print(f"[{n}/{len(plan)}] {m.outcome:8} {m.seconds:6.1f}s {m.module}:{m.line} "
+                  f"{m.kind}: {m.after[:90]}", flush=True)
+            if args.json:
+                _record(args.json, args, [m for m, _ in plan], None, used)
+    _table([m for m, _ in plan], args, used)
 
 
 def _rerun(args: argparse.Namespace) -> None:
-    old = [Mutant(**m) for m in json.loads(args.rerun.read_text())["mutants"]]
+    data = json.loads(args.rerun.read_text())
+    old = [Mutant(**m) for m in data["mutants"]]
     plan: list[tuple[Mutant, str]] = []
     for m in old:
-        if m.outcome == "survived" and any(fnmatch.fnmatch(m.module, g) or g in m.module
-                                           for g in args.modules):
+        if m.outcome in ("survived", "slow") and any(fnmatch.fnmatch(m.module, g) or g in m.module
+                                                     for g in args.modules):
             src = (ROOT / m.module).read_text()
             point = mutation_points(src)[m.index]
             new, before, after = make_mutant(src, point)
@@ -354,39 +494,54 @@ def _rerun(args: argparse.Namespace) -> None:
                 m.note = f"code fixed after this mutant; re-run as {after[:120]!r}"
                 print(f"fixed point {m.module}:{m.line}: now {after[:90]}", flush=True)
             plan.append((m, new))
+    args.seed, args.fresh = data.get("seed"), data.get("fresh", False)
+    args.sample = data.get("sample_per_module", 0)
+    used = data.get("used_seeds", [])
     with tempfile.TemporaryDirectory(prefix="trisearch-mutants-") as tmp:
         work = Path(tmp)
         _copy_tree(work)
-        broken = _baseline(work, sorted({t for m, _ in plan for t in TESTS[m.module]}),
-                           args.timeout)
+        broken = _baseline(work, sorted({m.module for m, _ in plan}), args.timeout)
         for n, (m, new) in enumerate(plan, 1):
-            run_mutant(work, m, new, TESTS[m.module] + [f"--deselect={t}" for t in broken],
-                       args.timeout)
+            run_mutant(work, m, new, TESTS[m.module]
+                       + [f"--deselect={t}" for t in broken[m.module]], args.timeout)
             print(f"[{n}/{len(plan)}] {m.outcome:8} {m.module}:{m.line} {m.kind}: "
                   f"{m.after[:90]}", flush=True)
-    _table(old, args)
+    if args.json:
+        args.before = data.get("before", data.get("table"))
+    _table(old, args, used)
 
 
-def _table(mutants: list[Mutant], args: argparse.Namespace) -> None:
+def _table(mutants: list[Mutant], args: argparse.Namespace, used: list[int]) -> None:
+    """Per module: run, killed, timeout (a hang the suite's timeout catches), survived (slow
+    included), equivalent (survivors judged so, ``judgement`` starting with "equivalent"), and
+    the score killed / non-equivalent."""
     rows = []
     print(f"\n{'module':<38} {'run':>4} {'killed':>6} {'timeout':>7} {'survived':>8} "
-          f"{'score':>6}")
-    for mod in dict.fromkeys(m.module for m in mutants):
-        ms = [m for m in mutants if m.module == mod and m.outcome != "skipped"]
+          f"{'equiv':>5} {'score':>6}")
+    groups = list(dict.fromkeys(m.module for m in mutants)) + ["all"]
+    for mod in groups:
+        ms = [m for m in mutants if (mod == "all" or m.module == mod) and m.outcome != "skipped"]
         k = sum(m.outcome == "killed" for m in ms)
         t = sum(m.outcome == "timeout" for m in ms)
-        s = sum(m.outcome == "survived" for m in ms)
-        score = 100.0 * (k + t) / len(ms) if ms else float("nan")
+        s = sum(m.outcome in ("survived", "slow") for m in ms)
+        e = sum(m.outcome in ("survived", "slow") and m.judgement.startswith("equivalent")
+                for m in ms)
+        score = 100.0 * (k + t) / (len(ms) - e) if len(ms) > e else float("nan")
         rows.append({"module": mod, "run": len(ms), "killed": k, "timeout": t, "survived": s,
-                     "score_pct": round(score, 1)})
-        print(f"{mod:<38} {len(ms):>4} {k:>6} {t:>7} {s:>8} {score:>5.1f}%")
+                     "equivalent": e, "score_pct": round(score, 1)})
+        print(f"{mod:<38} {len(ms):>4} {k:>6} {t:>7} {s:>8} {e:>5} {score:>5.1f}%")
     print("\nsurvivors (a test gap, or equivalent: judge each):")
     for m in mutants:
-        if m.outcome == "survived":
-            print(f"  {m.module}:{m.line} [{m.kind}] {m.before[:70]!r} -> {m.after[:70]!r}")
+        if m.outcome in ("survived", "slow"):
+            print(f"  {m.module}:{m.line} [{m.kind}] {m.before[:70]!r} -> {m.after[:70]!r}"
+                  + (f" ({m.outcome})" if m.outcome == "slow" else "")
+                  + (f"  -- {m.judgement}" if m.judgement else ""))
     if args.json:
-        args.json.write_text(json.dumps({"command": " ".join(sys.argv), "table": rows,
-                                         "mutants": [asdict(m) for m in mutants]}, indent=1))
+        _record(args.json, args, mutants, rows, used)
+        if getattr(args, "before", None):  # a re-run keeps the first run's table
+            data = json.loads(args.json.read_text())
+            data["before"] = args.before
+            args.json.write_text(json.dumps(data, indent=1))
 
 
 if __name__ == "__main__":

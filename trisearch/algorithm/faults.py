@@ -115,9 +115,13 @@ class Faults:
                                                repr=False)
 
     def __post_init__(self) -> None:
+        if not isinstance(self.failures, (tuple, list)):
+            raise InputError(f"failures must be a tuple of RobotFailure objects, got "
+                             f"{_shown(self.failures)}")
+        for k, f in enumerate(self.failures):
+            if not isinstance(f, RobotFailure):
+                raise InputError(f"failures[{k}] must be a RobotFailure, got {_shown(f)}")
         fs = tuple(sorted(self.failures))
-        if any(not isinstance(f, RobotFailure) for f in fs):
-            raise InputError("failures must be RobotFailure objects")
         object.__setattr__(self, "failures", fs)
         object.__setattr__(self, "fail_rate", _probability(self.fail_rate, "fail rate"))
         object.__setattr__(self, "message_loss",
