@@ -303,33 +303,87 @@ def _timed_out(stdout: str) -> list[str]:
             if line.startswith("FAILED ") and "Timeout" in line]
 
 
-def run_mutant(work: Path, m: Mutant, source: str, tests: list[str], timeout: int) -> None:
+def _failed(stdout: str) -> list[str]:
+    """The test ids that failed or errored (the ``-ra`` summary lines)."""
+    return [line.split()[1] for line in stdout.splitlines()
+            if line.startswith(("FAILED ", "ERROR ")) and len(line.split()) > 1]
+
+
+class Baseline:
+    """Which tests pass on the unmutated code, asked lazily: a mutant counts as killed only by
+    a test that passes without it.  A test that fails (or times out) on the unmutated code is
+    deselected from every later run of its environment (the kernel's mutants run with the JIT
+    off), and listed."""
+
+    def __init__(self, work: Path, timeout: int) -> None:
+        self.work, self.timeout = work, timeout
+        self.passes: dict[tuple[bool, str], bool] = {}
+
+    def ok(self, module: str, test: str) -> bool:
+        key = (module.startswith("trisearch/kernel/"), test)
+        if key not in self.passes:
+            try:
+                proc = _pytest(self.work, module, [test], self.timeout, wall=self.timeout * 2)
+                self.passes[key] = proc.returncode == 0
+            except subprocess.TimeoutExpired:
+                self.passes[key] = False
+            if not self.passes[key]:
+                print(f"baseline: {test} fails on the unmutated code"
+                      f"{' (NUMBA_DISABLE_JIT=1)' if key[0] else ''}: deselected", flush=True)
+        return self.passes[key]
+
+    def deselect(self, module: str) -> list[str]:
+        kernel = module.startswith("trisearch/kernel/")
+        return [f"--deselect={t}" for (k, t), ok in self.passes.items() if k == kernel and not ok]
+
+    def broken(self) -> list[str]:
+        return sorted(f"{t}{' (JIT off)' if k else ''}" for (k, t), ok in self.passes.items()
+                      if not ok)
+
+
+def run_mutant(work: Path, m: Mutant, source: str, tests: list[str], timeout: int,
+               base: Baseline) -> None:
     """Write the mutant into ``work``, run its tests, restore the module; set the outcome.
 
-    A failing test or an error kills the mutant.  A test stopped by the short per-test
-    ``timeout`` kills it only if the suite would fail too: that test is run again alone with
-    the suite's own timeout (:data:`SUITE_TIMEOUT`); if it fails or times out again the outcome
-    is ``timeout`` (a hang the suite catches), if it passes the mutant is ``slow`` (it only makes
-    the test slower: the suite passes, so it counts as a survivor)."""
+    A failing test or an error kills the mutant, if that test passes on the unmutated code
+    (else it is deselected and the mutant's tests run again).  A test stopped by the short
+    per-test ``timeout`` kills it only if the suite would fail too: that test is run again
+    alone with the suite's own timeout (:data:`SUITE_TIMEOUT`); if it fails or times out again
+    the outcome is ``timeout`` (a hang the suite catches), if it passes the mutant is ``slow``
+    (it only makes the test slower: the suite passes, so it counts as a survivor)."""
     target = work / m.module
     original = target.read_text()
-    target.write_text(source)
     t0 = time.perf_counter()
+    slow: list[str] = []  # tests this mutant only slows down: the suite runs them to the end
     try:
-        proc = _pytest(work, m.module, tests, timeout, wall=timeout * 6)
-        hung = _timed_out(proc.stdout)
-        if proc.returncode == 0:
-            m.outcome = "survived"
-        elif hung:
-            m.outcome = _confirm_hang(work, m, hung[0])
-        else:
-            m.outcome = "killed"
-    except subprocess.TimeoutExpired:
-        m.outcome = "timeout"
-        m.note = f"the test run exceeded {timeout * 6} s of wall time in all"
+        while True:
+            target.write_text(source)
+            try:
+                proc = _pytest(work, m.module, tests + base.deselect(m.module)
+                               + [f"--deselect={t}" for t in slow], timeout, wall=timeout * 6)
+            except subprocess.TimeoutExpired:
+                m.outcome = "timeout"
+                m.note = f"the test run exceeded {timeout * 6} s of wall time in all"
+                return
+            if proc.returncode == 0:
+                m.outcome = "slow" if slow else "survived"
+                return
+            if proc.returncode in (4, 5):  # usage error / nothing collected: the driver's fault
+                sys.exit("mutation.py: pytest could not run the tests:\n" + proc.stdout[-2000:])
+            hung, failed = _timed_out(proc.stdout), _failed(proc.stdout)
+            if hung:
+                m.outcome = _confirm_hang(work, m, hung[0])
+                if m.outcome == "slow":
+                    slow.append(hung[0])
+                    continue
+            else:
+                m.outcome, m.note = "killed", f"by {failed[0] if failed else '(collection)'}"
+            target.write_text(original)
+            if not failed or base.ok(m.module, failed[0]):
+                return
     finally:
         target.write_text(original)
-    m.seconds = round(time.perf_counter() - t0, 1)
+        m.seconds = round(time.perf_counter() - t0, 1)
 
 
 def _confirm_hang(work: Path, m: Mutant, test: str) -> str:
@@ -343,34 +397,6 @@ def _confirm_hang(work: Path, m: Mutant, test: str) -> str:
     how = "timed out" if proc is None or _timed_out(proc.stdout) else "failed"
     m.note = f"{test} {how} again with the suite's {SUITE_TIMEOUT} s timeout"
     return "timeout"
-
-
-def _baseline(work: Path, modules: list[str], timeout: int) -> dict[str, list[str]]:
-    """Run the tests on the unmutated code, once per environment (the kernel's mutants run with
-    the JIT off).  Tests that fail there would count every mutant as killed: they are
-    deselected from every mutant's run of that environment, and listed."""
-    groups: dict[bool, set[str]] = {}
-    for mod in modules:
-        groups.setdefault(mod.startswith("trisearch/kernel/"), set()).update(TESTS[mod])
-    broken: dict[bool, list[str]] = {}
-    for kernel, tests in groups.items():
-        mod = "trisearch/kernel/" if kernel else ""
-        t0 = time.perf_counter()
-        proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-rf", "-p",
-                               "no:cacheprovider", "-n", "0", f"--timeout={timeout}",
-                               *sorted(tests)], cwd=work, env=_env(work, mod),
-                              capture_output=True, text=True)
-        failing = [line.split()[1] for line in proc.stdout.splitlines()
-                   if line.startswith("FAILED ")]
-        if proc.returncode != 0 and not failing:
-            sys.exit("mutation.py: the unmutated code does not run its tests:\n"
-                     + "\n".join(proc.stdout.splitlines()[-15:]))
-        broken[kernel] = failing
-        print(f"baseline{' (NUMBA_DISABLE_JIT=1)' if kernel else ''}: the unmutated code "
-              f"passes {len(tests)} test files in {time.perf_counter() - t0:.0f} s"
-              + (f" except {len(failing)} test(s), deselected: {', '.join(failing)}"
-                 if failing else ""), flush=True)
-    return {mod: broken[mod.startswith("trisearch/kernel/")] for mod in modules}
 
 
 def used_seeds() -> list[int]:
@@ -402,6 +428,7 @@ def _record(path: Path, args: argparse.Namespace, mutants: list[Mutant],
         "command": " ".join(sys.argv), "seed": args.seed, "fresh": bool(args.fresh),
         "used_seeds": sorted(set(used) | {args.seed}), "sample_per_module": args.sample,
         "per_test_timeout": args.timeout, "suite_timeout": SUITE_TIMEOUT,
+        "deselected": getattr(args, "broken", []),
         "table": rows or [], "mutants": [asdict(m) for m in mutants]}, indent=1))
 
 
@@ -463,15 +490,15 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="trisearch-mutants-") as tmp:
         work = Path(tmp)
         _copy_tree(work)
-        broken = _baseline(work, modules, args.timeout)
+        base = Baseline(work, args.timeout)
         for n, (m, new) in enumerate(plan, 1):
             if m.outcome != "skipped":
-                run_mutant(work, m, new, TESTS[m.module]
-                           + [f"--deselect={t}" for t in broken[m.module]], args.timeout)
+                run_mutant(work, m, new, TESTS[m.module], args.timeout, base)
             print(f"[{n}/{len(plan)}] {m.outcome:8} {m.seconds:6.1f}s {m.module}:{m.line} "
                   f"{m.kind}: {m.after[:90]}", flush=True)
             if args.json:
                 _record(args.json, args, [m for m, _ in plan], None, used)
+        args.broken = base.broken()
     _table([m for m, _ in plan], args, used)
 
 
@@ -500,12 +527,12 @@ def _rerun(args: argparse.Namespace) -> None:
     with tempfile.TemporaryDirectory(prefix="trisearch-mutants-") as tmp:
         work = Path(tmp)
         _copy_tree(work)
-        broken = _baseline(work, sorted({m.module for m, _ in plan}), args.timeout)
+        base = Baseline(work, args.timeout)
         for n, (m, new) in enumerate(plan, 1):
-            run_mutant(work, m, new, TESTS[m.module]
-                       + [f"--deselect={t}" for t in broken[m.module]], args.timeout)
+            run_mutant(work, m, new, TESTS[m.module], args.timeout, base)
             print(f"[{n}/{len(plan)}] {m.outcome:8} {m.module}:{m.line} {m.kind}: "
                   f"{m.after[:90]}", flush=True)
+        args.broken = base.broken()
     if args.json:
         args.before = data.get("before", data.get("table"))
     _table(old, args, used)
