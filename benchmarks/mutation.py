@@ -401,7 +401,8 @@ def _confirm_hang(work: Path, m: Mutant, test: str) -> str:
 
 def used_seeds() -> list[int]:
     """Every seed a recorded result used: the ``seed``/``used_seeds`` fields of
-    ``benchmarks/mutation-results*.json`` and the ``--seed`` of their commands."""
+    ``benchmarks/mutation-results*.json`` and the ``--seed`` of their commands (the first two
+    results, seeds 2026 and 2027, were recorded before ``seed`` was; their fields were added)."""
     seeds: set[int] = set()
     for f in sorted((ROOT / "benchmarks").glob("mutation-results*.json")):
         d = json.loads(f.read_text())
