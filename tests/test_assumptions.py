@@ -480,3 +480,61 @@ def test_tb3_sandbox_with_burger_params_and_yaml_loader() -> None:
     assert got["coverage"].holds
     for r in a:
         json.dumps(r.to_json(), allow_nan=False)
+
+
+def _speckled(n: int = 11, side: float = 0.04, pitch: float = 0.5) -> Polygon:
+    """A square with n x n small square holes (a speckled raster map): n^2 > 100 holes."""
+    outer = box(0, 0, n * pitch + 1, n * pitch + 1)
+    holes = [box(0.5 + i * pitch, 0.5 + j * pitch, 0.5 + i * pitch + side,
+                 0.5 + j * pitch + side) for i in range(n) for j in range(n)]
+    return Polygon(outer.exterior, [h.exterior for h in holes])
+
+
+def _speckled_free_space():  # type: ignore[no-untyped-def]
+    from shapely.ops import unary_union
+
+    # a component with 121 holes, a hole-free room, and a strip narrower than w everywhere
+    return unary_union([_speckled(side=0.1, pitch=1.65), box(25, 0, 27, 2),
+                        box(30, 0, 30.3, 2)])
+
+
+@pytest.mark.parametrize("r", [0.2, 0.3, 0.8])
+def test_2_4_piecewise_erosion_of_many_holes_is_the_erosion(r: float) -> None:
+    """Above _ERODE_HOLES holes A_d is eroded piecewise (outer ring eroded, holes dilated):
+    the same set, in the same pieces, as GEOS eroding it at once."""
+    from trisearch.assumptions import passage
+    from trisearch.assumptions.geometry import polygons_of
+
+    fs = _speckled_free_space()
+    assert sum(len(c.interiors) for c in polygons_of(fs)) > passage._ERODE_HOLES
+    pieces = passage._eroded(fs, r)
+    direct = polygons_of(fs.buffer(-r, quad_segs=16))
+    assert len(pieces) == len(direct)
+    assert shapely.union_all(pieces).symmetric_difference(
+        shapely.union_all(direct)).area < 1e-9
+    assert sorted(round(p.area, 9) for p in pieces) == sorted(round(p.area, 9) for p in direct)
+
+
+def test_2_4_necks_of_a_map_with_many_holes_match_the_direct_erosion(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """The necks found through the piecewise erosion are those the direct erosion finds: the
+    hole-free room has none, the narrow strip is narrower than w everywhere, and the speckled
+    part falls apart into one island per cell between its holes (the holes dilated by
+    w/2 = 0.8 m overlap along the 1.65 m pitch, not across the diagonals)."""
+    from trisearch.assumptions import passage
+
+    fs = _speckled_free_space()
+    w = passage.passage_width(Params())
+    piecewise = [why for _, why in passage._erosion_necks(fs, w)]
+    monkeypatch.setattr(passage, "_ERODE_HOLES", 10**9)  # GEOS erodes at once
+    direct = [why for _, why in passage._erosion_necks(fs, w)]
+    # the same necks; which of the equal islands is the one not cut off depends on the order
+    # the erosion lists them, so the cuts are compared by count
+    assert len(piecewise) == len(direct)
+    assert [y for y in piecewise if "cuts" not in y] == [y for y in direct if "cuts" not in y]
+    narrow = [why for why in piecewise if "narrower than w everywhere" in why]
+    assert narrow == ["the part of A_d at (30.15, 1) is narrower than w everywhere (no disc of "
+                      "diameter w fits)"]
+    cuts = [why for why in piecewise if "cuts it near" in why]
+    islands = 10 * 10 + 1  # the cells between the holes, and the wider rim on two sides
+    assert len(cuts) == islands - 1 and len(piecewise) == islands

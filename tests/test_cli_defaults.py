@@ -165,27 +165,6 @@ def test_check_json_is_untouched_by_progress_on_a_terminal(
     assert "check" in captured.err  # the bar was drawn, on stderr
 
 
-def test_markov_reports_states_through_its_callback() -> None:
-    from trisearch.algorithm.loop import Engine
-    from trisearch.algorithm.world import World
-    from trisearch.markov import chain as chain_mod
-    from trisearch.markov import chain_from_engine
-    from trisearch.markov.examples import example
-
-    search_map, params = example("hexagon")
-    engine = Engine(World.build(search_map, params, robots=2), robots=2, situation=1,
-                    variant="s3")
-    seen: list[tuple[int, int]] = []
-    every = chain_mod.PROGRESS_EVERY
-    try:
-        chain_mod.PROGRESS_EVERY = 1
-        chain = chain_from_engine(engine, on_progress=lambda d, f: seen.append((d, f)))
-    finally:
-        chain_mod.PROGRESS_EVERY = every
-    assert seen and seen[-1][1] <= chain.n_states
-    assert [d for d, _ in seen] == sorted(d for d, _ in seen)
-
-
 def test_deviations_takes_situation_like_compare(tmp_path: Path) -> None:
     parser = build_parser()
     new = parser.parse_args(["deviations", "--situation", "2"])

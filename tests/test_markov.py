@@ -463,3 +463,29 @@ def test_the_s3_replan_livelock_does_not_survive_the_papers_breadth_counting() -
         b = analyse(chain, distribution=False)
         assert not b.trap_classes and b.absorption_probability == pytest.approx(1.0, abs=1e-12)
     assert storm_check(chain).absorption_probability == pytest.approx(1.0, abs=1e-9)
+
+
+def _found_before(chain, s: int) -> int:  # type: ignore[no-untyped-def]
+    """States known when state ``s`` is expanded: states are numbered in the order found (BFS),
+    so they are ``s`` itself and every target of the rows of states 0..s-1."""
+    earlier = chain.indices[:chain.indptr[s]]
+    return max(s + 1, int(earlier.max()) + 1 if len(earlier) else 1)
+
+
+@pytest.mark.parametrize(("name", "every"), [("strip", 1), ("strip", 4), ("room-6x3", 1),
+                                             ("room-6x3", 500)])
+def test_markov_progress_is_reported_at_every_interval_with_exact_counts(
+        name: str, every: int, monkeypatch: pytest.MonkeyPatch) -> None:
+    """on_progress(expanded, found) at every PROGRESS_EVERY-th state, to the last one, with the
+    counts the chain itself implies (not only "non-empty and sorted")."""
+    from trisearch.markov import chain as chain_mod
+    from trisearch.markov.examples import example
+
+    search_map, params = example(name)
+    engine = Engine(World.build(search_map, params, robots=1), robots=1, situation=1,
+                    variant="s3")
+    seen: list[tuple[int, int]] = []
+    monkeypatch.setattr(chain_mod, "PROGRESS_EVERY", every)
+    chain = chain_from_engine(engine, on_progress=lambda d, f: seen.append((d, f)))
+    assert chain.n_states > 2 * every  # more than one interval
+    assert seen == [(s, _found_before(chain, s)) for s in range(0, chain.n_states, every)]
