@@ -1,7 +1,8 @@
 """Mutation testing of the core: how many deliberately broken programs does the suite catch?
 
-    python benchmarks/mutation.py [--sample N] [--seed S] [--modules GLOB ...] [--timeout T]
-                                  [--json FILE] [--list] [--rerun FILE [--fixed]]
+    python benchmarks/mutation.py [--sample N] [--seed S | --fresh] [--modules GLOB ...]
+                                  [--timeout T] [--json FILE] [--list]
+                                  [--rerun FILE [--fixed]] [--resume FILE]
 
 Our own AST mutator (no extra dependency).  For each module it finds every *mutation point*
 (one small change each): a comparison operator swapped (``<``/``<=``, ``>``/``>=``,
@@ -18,7 +19,19 @@ per-test timeout: a failing test, an error or a timeout *kills* the mutant.  A m
 source is unchanged after unparsing is skipped.  Survivors are listed with their line and the
 changed code, to be judged (a test gap, or an equivalent mutant) and recorded.
 
-The score is killed / run per module; the table goes to stdout and, with ``--json``, to a file.
+The score is killed / non-equivalent per module (survivors judged equivalent by hand carry
+``judgement: "equivalent: why"`` in the JSON); the table goes to stdout and, with ``--json``, to
+a file.
+
+``--fresh`` is the honest measurement (issue 27): it draws a seed no recorded result used
+(``benchmarks/mutation-results*.json`` keep their seeds), samples 3 mutants per module of
+:data:`FRESH_MODULES` and writes the seed down before the first mutant runs, so the score it
+prints is the suite's on mutants no test was written against.  Kernel mutants run with
+``NUMBA_DISABLE_JIT=1`` (the Python the kernel is written in; the JIT would reuse a caller's
+stale cache).  A hang: the per-test ``--timeout`` is short; a test it stops is run again alone
+with the suite's 300 s timeout, and the mutant counts as killed (``timeout``) only if it fails
+or times out there too, else it is ``slow`` and counts as a survivor.  A kill counts only by a
+test that passes on the unmutated code.
 """
 
 from __future__ import annotations
@@ -428,6 +441,7 @@ def _record(path: Path, args: argparse.Namespace, mutants: list[Mutant],
     path.write_text(json.dumps({
         "command": " ".join(sys.argv), "seed": args.seed, "fresh": bool(args.fresh),
         "used_seeds": sorted(set(used) | {args.seed}), "sample_per_module": args.sample,
+        "modules": list(dict.fromkeys(m.module for m in mutants)),
         "per_test_timeout": args.timeout, "suite_timeout": SUITE_TIMEOUT,
         "deselected": getattr(args, "broken", []),
         "table": rows or [], "mutants": [asdict(m) for m in mutants]}, indent=1))
@@ -449,6 +463,9 @@ def main() -> None:
     ap.add_argument("--rerun", type=Path, metavar="FILE.json",
                     help="re-run only the survivors of an earlier --json result (after tests "
                     "were added) and print the combined table")
+    ap.add_argument("--resume", type=Path, metavar="FILE.json",
+                    help="finish an interrupted run: the same seed, sample and modules as "
+                    "FILE records; mutants with an outcome are kept, the rest are run")
     ap.add_argument("--fixed", action="store_true",
                     help="with --rerun: a survivor whose code was fixed since (same kind of "
                     "point, same index) is re-run as the mutant now at its point")
@@ -457,7 +474,16 @@ def main() -> None:
         args.modules = args.modules or ["*"]
         return _rerun(args)
     used = used_seeds()
-    if args.fresh:
+    done: dict[tuple[str, int], Mutant] = {}
+    if args.resume:
+        data = json.loads(args.resume.read_text())
+        args.seed, args.fresh = data["seed"], data.get("fresh", False)
+        args.sample, args.json = data.get("sample_per_module", 0), args.resume
+        args.timeout = data.get("per_test_timeout", args.timeout)
+        done = {(m["module"], m["index"]): Mutant(**m) for m in data["mutants"] if m["outcome"]}
+        print(f"resuming seed {args.seed}: {len(done)} of {len(data['mutants'])} mutants done",
+              flush=True)
+    elif args.fresh:
         if "--seed" in sys.argv:
             sys.exit("mutation.py: --fresh draws its own seed; drop --seed")
         args.seed = _fresh_seed(used)
@@ -466,6 +492,8 @@ def main() -> None:
         print(f"fresh seed {args.seed} (used before: {', '.join(map(str, used))}); "
               f"results in {args.json}", flush=True)
     pool = FRESH_MODULES if args.fresh else list(TESTS)
+    if args.resume and data.get("modules"):
+        pool, args.modules = data["modules"], None
     globs = args.modules or ["*"]
     modules = [m for m in pool if any(fnmatch.fnmatch(m, g) or g in m for g in globs)]
     rng = random.Random(args.seed)
@@ -483,6 +511,11 @@ def main() -> None:
             m = Mutant(mod, k, points[k][2], points[k][1], before, after)
             if not new:
                 m.outcome = "skipped"
+            if (mod, k) in done:
+                if done[mod, k].after != m.after:
+                    sys.exit(f"mutation.py: {mod} changed since {args.resume}; the sample "
+                             f"cannot be resumed")
+                m = done[mod, k]
             plan.append((m, new))
     if args.list:
         return
@@ -493,6 +526,8 @@ def main() -> None:
         _copy_tree(work)
         base = Baseline(work, args.timeout)
         for n, (m, new) in enumerate(plan, 1):
+            if (m.module, m.index) in done:
+                continue
             if m.outcome != "skipped":
                 run_mutant(work, m, new, TESTS[m.module], args.timeout, base)
             print(f"[{n}/{len(plan)}] {m.outcome:8} {m.seconds:6.1f}s {m.module}:{m.line} "
