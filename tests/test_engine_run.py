@@ -239,3 +239,18 @@ def test_independent_collision_count_by_hand() -> None:
     follow = discrete_collisions([[a, b], [b, c]])
     assert follow == {"same_vertex": 0, "swap": 0, "follow": 1, "total": 0}
     assert discrete_collisions([[a, a], [b, b]])["total"] == 0
+
+
+def test_the_loop_cap_cuts_the_run_exactly_there() -> None:
+    """A hang is a failure: the run's loop is bounded by its cap.  A run capped at K loops is
+    the uncapped run cut after loop K (same paths up to K), not terminated unless K is where
+    the run ends anyway."""
+    fig1 = load_builtin("paper-fig1")
+    full = simulate(fig1, Params(), algorithm="s3", robots=2, situation=1, seed=3)
+    assert full.terminated and full.loops > 10
+    for cap in (1, 5, full.loops - 1, full.loops):
+        cut = simulate(fig1, Params(), algorithm="s3", robots=2, situation=1, seed=3,
+                       max_loops=cap)
+        assert (cut.loops, cut.max_loops, cut.terminated) == (cap, cap, cap == full.loops)
+        assert cut.reason == (full.reason if cap == full.loops else "loop cap reached")
+        assert cut.paths == [p[:cap + 1] for p in full.paths]
