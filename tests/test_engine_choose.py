@@ -253,3 +253,20 @@ def test_choosing_order_sorts_robots() -> None:
 def test_unknown_variant_is_an_input_error() -> None:
     with pytest.raises(InputError, match="unknown algorithm"):
         get_variant("s4")
+
+
+def test_a_view_built_without_a_flag_has_it_down() -> None:
+    """f_i(0) = false (§3.2): a view built without ``flag`` has the flag down, so a route it
+    carries is not followed (the BFS plans afresh); every optional input's default pinned."""
+    bare = ChoiceView(position=C, free=RING, visited={C}, adjacency=ADJ)
+    assert (bare.flag, bare.repulsion_points, bare.route, bare.progress, bare.budget) == (
+        False, (), (), None, None)
+    s3 = get_variant("s3")
+    visited = {C, *RING}
+    far = sorted(RING2)[0]
+    near = next(w for w in RING if far in ADJ[w])
+    default = choose(view(visited=visited, route=(near, far)), s3)
+    assert default == choose(view(visited=visited, route=(near, far), flag=False), s3)
+    assert default.branch == "route" and set(default.support) == set(RING)  # every ring2 tie
+    up = choose(view(visited=visited, route=(near, far), flag=True), s3)
+    assert (up.support, up.branch, up.flag, up.route) == ((near,), "route", True, (far,))
