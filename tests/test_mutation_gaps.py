@@ -140,6 +140,8 @@ def test_bfs_budget_is_kept_across_resumed_searches(budget: int) -> None:
         status, progress = res.status, res.progress
     assert res.route == full.route and sum(used) == full.checks
     assert len(used) == math.ceil(full.checks / budget)
+    # the finished search's tally is the checks of every call (BfsProgress.checks)
+    assert progress.checks == full.progress.checks == full.checks == 10
 
 
 @settings(max_examples=12, database=None)
