@@ -126,6 +126,8 @@ FRESH_MODULES = [
 #: the suite's per-test timeout (pyproject.toml, pytest-timeout): a hang fails the suite only
 #: through it, so a mutant's short per-test timeout is confirmed against it (see _confirm_hang)
 SUITE_TIMEOUT = 300
+#: wall-time limit of one mutant's test run in all (each test has its own timeout besides)
+WALL = 3 * 3600
 
 _CMP_SWAP = {ast.Lt: ast.LtE, ast.LtE: ast.Lt, ast.Gt: ast.GtE, ast.GtE: ast.Gt,
              ast.Eq: ast.NotEq, ast.NotEq: ast.Eq, ast.In: ast.NotIn, ast.NotIn: ast.In,
@@ -144,7 +146,8 @@ class Mutant:
     kind: str
     before: str
     after: str
-    outcome: str = ""  # killed / survived / timeout (a confirmed hang) / slow / skipped
+    outcome: str = ""  # killed / survived / timeout (a confirmed hang) / slow / skipped /
+    # unclear (the whole run passed its wall-time limit: not decided)
     seconds: float = 0.0
     note: str = ""  # e.g. the code at the point was fixed after this mutant revealed a bug
     judgement: str = ""  # a survivor, judged by hand: "equivalent: why" or "gap: what kind"
@@ -373,10 +376,12 @@ def run_mutant(work: Path, m: Mutant, source: str, tests: list[str], timeout: in
             target.write_text(source)
             try:
                 proc = _pytest(work, m.module, tests + base.deselect(m.module)
-                               + [f"--deselect={t}" for t in slow], timeout, wall=timeout * 6)
+                               + [f"--deselect={t}" for t in slow], timeout, wall=WALL)
             except subprocess.TimeoutExpired:
-                m.outcome = "timeout"
-                m.note = f"the test run exceeded {timeout * 6} s of wall time in all"
+                # no test was stopped by its own timeout: the files are only slow in all (a
+                # loaded machine), which the suite survives; undecided, --resume runs it again
+                m.outcome = "unclear"
+                m.note = f"the test run exceeded {WALL} s of wall time in all"
                 return
             if proc.returncode == 0:
                 m.outcome = "slow" if slow else "survived"
@@ -480,7 +485,8 @@ def main() -> None:
         args.seed, args.fresh = data["seed"], data.get("fresh", False)
         args.sample, args.json = data.get("sample_per_module", 0), args.resume
         args.timeout = data.get("per_test_timeout", args.timeout)
-        done = {(m["module"], m["index"]): Mutant(**m) for m in data["mutants"] if m["outcome"]}
+        done = {(m["module"], m["index"]): Mutant(**m) for m in data["mutants"]
+                if m["outcome"] and m["outcome"] != "unclear"}
         print(f"resuming seed {args.seed}: {len(done)} of {len(data['mutants'])} mutants done",
               flush=True)
     elif args.fresh:
@@ -583,7 +589,8 @@ def _table(mutants: list[Mutant], args: argparse.Namespace, used: list[int]) -> 
           f"{'equiv':>5} {'score':>6}")
     groups = list(dict.fromkeys(m.module for m in mutants)) + ["all"]
     for mod in groups:
-        ms = [m for m in mutants if (mod == "all" or m.module == mod) and m.outcome != "skipped"]
+        ms = [m for m in mutants if (mod == "all" or m.module == mod)
+              and m.outcome not in ("skipped", "unclear", "")]
         k = sum(m.outcome == "killed" for m in ms)
         t = sum(m.outcome == "timeout" for m in ms)
         s = sum(m.outcome in ("survived", "slow") for m in ms)
@@ -593,6 +600,9 @@ def _table(mutants: list[Mutant], args: argparse.Namespace, used: list[int]) -> 
         rows.append({"module": mod, "run": len(ms), "killed": k, "timeout": t, "survived": s,
                      "equivalent": e, "score_pct": round(score, 1)})
         print(f"{mod:<38} {len(ms):>4} {k:>6} {t:>7} {s:>8} {e:>5} {score:>5.1f}%")
+    pending = [m for m in mutants if m.outcome in ("unclear", "")]
+    if pending:
+        print(f"not decided (not in the score; --resume runs them): {len(pending)}")
     print("\nsurvivors (a test gap, or equivalent: judge each):")
     for m in mutants:
         if m.outcome in ("survived", "slow"):
