@@ -254,3 +254,18 @@ def test_the_loop_cap_cuts_the_run_exactly_there() -> None:
         assert (cut.loops, cut.max_loops, cut.terminated) == (cap, cap, cap == full.loops)
         assert cut.reason == (full.reason if cap == full.loops else "loop cap reached")
         assert cut.paths == [p[:cap + 1] for p in full.paths]
+
+
+@pytest.mark.parametrize("order", [(0, 1, 2), (1, 0, 2), (2, 1, 0)])
+def test_a_robot_that_stays_does_not_hide_the_others_collisions(order: tuple[int, ...]) -> None:
+    """A robot staying put is skipped, and every robot after it is still examined: a swap of
+    two robots and a follow-in are counted wherever the staying robot is in the order."""
+    from trisearch.algorithm.checks import discrete_collisions
+
+    a, b, c, d, e = (0, 0), (1, 0), (2, 0), (5, 0), (6, 0)
+    swap = {0: [a, a], 1: [b, c], 2: [c, b]}  # robot 0 stays, 1 and 2 swap
+    got = discrete_collisions([swap[i] for i in order])
+    assert got == {"same_vertex": 0, "swap": 1, "follow": 0, "total": 1}
+    follow = {0: [a, a], 1: [d, e], 2: [e, (7, 0)]}  # 1 follows 2 in
+    got = discrete_collisions([follow[i] for i in order])
+    assert got == {"same_vertex": 0, "swap": 0, "follow": 1, "total": 0}
