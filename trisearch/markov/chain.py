@@ -165,7 +165,7 @@ def _expand(restore: Callable[[StateKey], Engine], key: StateKey
 
         rec = eng.step(chooser)
         if rec.stop is not None:
-            if script:
+            if script:  # pragma: no cover - a loop replays its draws deterministically
                 raise RuntimeError("a replayed loop stopped after its first run did not")
             return rec.stop, []
         den = math.prod(sizes)
