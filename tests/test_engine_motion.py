@@ -87,3 +87,14 @@ def test_staying_has_no_motion_and_loop_waits_for_the_slowest() -> None:
     go = plan_move((0.0, 0.0), (1.0, 0.0), math.pi, P)
     assert loop_duration([stay, go], P.t_c) == pytest.approx(P.t_c + go.t_rot + go.t_trans)
     assert loop_duration([stay], P.t_c) == P.t_c
+
+
+@pytest.mark.parametrize(("heading", "direction"), [(math.pi, 0.0), (0.0, -math.pi),
+                                                    (math.pi / 2, -math.pi / 2),
+                                                    (3 * math.pi, 0.0)])
+def test_a_half_turn_is_plus_pi_never_minus_pi(heading: float, direction: float) -> None:
+    """turn_angle's range is (-pi, pi]: a half turn either way is +pi exactly, and just short
+    of a half turn the other way stays negative."""
+    assert turn_angle(heading, direction) == math.pi
+    assert turn_angle(heading, direction - 1e-9) == pytest.approx(math.pi - 1e-9, abs=1e-15)
+    assert turn_angle(heading, direction + 1e-9) == pytest.approx(-math.pi + 1e-9, abs=1e-15)
