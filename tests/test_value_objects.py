@@ -104,3 +104,16 @@ def test_the_edges_of_the_valid_range_are_accepted(make: Any, kwargs: dict[str, 
             assert type(getattr(obj, name)) is float
         else:
             assert getattr(obj, name) is value or getattr(obj, name) == value
+
+
+def test_faults_takes_its_four_documented_arguments_only() -> None:
+    """The per-robot index is derived, never passed: Faults has exactly the four documented
+    fields in its constructor, and the index follows the failures given."""
+    import inspect
+
+    assert list(inspect.signature(Faults).parameters) == ["failures", "fail_rate", "rate_mode",
+                                                          "message_loss"]
+    with pytest.raises(TypeError):
+        Faults((), 0.0, "stay", 0.0, {})  # type: ignore[call-arg]
+    f = Faults((RobotFailure(2, 4, "vanish"),))
+    assert [f.failing(0, k, r) for k in (3, 4) for r in (1, 2)] == [None, None, None, "vanish"]
