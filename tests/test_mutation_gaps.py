@@ -908,3 +908,23 @@ def test_2_8_raster_smallest_visible_turn_is_scale_free() -> None:
         assert f"more than about {deg:.0f} " in res.detail
         seen.append(deg)
     assert seen[0] == pytest.approx(seen[1]) and 5 < seen[0] < 60
+
+
+def test_check_discrete_collisions_names_the_loop_robots_and_vertex() -> None:
+    """The messages say exactly which loop the move started in (k - 1 for positions k-1 -> k),
+    which robots, and where: a swap in the loop from position 1 to 2, a follow-in in the loop
+    from position 2 to 3."""
+    from types import SimpleNamespace
+
+    from trisearch.verify.checks import check_discrete_collisions
+
+    paths = [[(0, 0), (0, 0), (1, 0), (1, 0)],
+             [(5, 0), (1, 0), (0, 0), (0, 0)],
+             [(8, 0), (8, 0), (9, 0), (8, 0)],
+             [(7, 0), (7, 0), (8, 0), (9, 0)]]
+    out = check_discrete_collisions(None, SimpleNamespace(paths=paths, fault_report=None))
+    assert out == ["loop 1: robot 0 swap by robot 1 at (1, 0)",
+                   "loop 1: robot 1 swap by robot 0 at (0, 0)",
+                   "loop 1: robot 3 enters a vertex being left by robot 2 at (8, 0)",
+                   "loop 2: robot 2 swap by robot 3 at (8, 0)",
+                   "loop 2: robot 3 swap by robot 2 at (9, 0)"]
