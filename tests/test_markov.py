@@ -489,3 +489,20 @@ def test_markov_progress_is_reported_at_every_interval_with_exact_counts(
     chain = chain_from_engine(engine, on_progress=lambda d, f: seen.append((d, f)))
     assert chain.n_states > 2 * every  # more than one interval
     assert seen == [(s, _found_before(chain, s)) for s in range(0, chain.n_states, every)]
+
+
+@pytest.mark.parametrize("enabled", [True, False])
+def test_chain_leaves_the_garbage_collector_as_it_found_it(enabled: bool) -> None:
+    """The exploration pauses the cyclic collector and restores its state afterwards."""
+    import gc
+
+    from trisearch.markov.examples import example
+
+    search_map, params = example("strip")
+    was = gc.isenabled()
+    try:
+        gc.enable() if enabled else gc.disable()
+        assert build_chain(search_map, params, robots=1).n_states == 21
+        assert gc.isenabled() is enabled
+    finally:
+        gc.enable() if was else gc.disable()
