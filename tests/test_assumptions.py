@@ -528,8 +528,10 @@ def test_2_4_necks_of_a_map_with_many_holes_match_the_direct_erosion(
     piecewise = [why for _, why in passage._erosion_necks(fs, w)]
     monkeypatch.setattr(passage, "_ERODE_HOLES", 10**9)  # GEOS erodes at once
     direct = [why for _, why in passage._erosion_necks(fs, w)]
-    # the same necks; which of the equal islands is the one not cut off depends on the order
-    # the erosion lists them, so the cuts are compared by count
+    # the same number of necks: pieces of equal area are ordered by position and equally near
+    # pieces by that order (passage._piece_order, _nearest_piece), not by the order each
+    # erosion happens to list them in; which of two equally near islands a cut is drawn to
+    # can still differ where rounding reorders them, so the cuts are compared by count
     assert len(piecewise) == len(direct)
     assert [y for y in piecewise if "cuts" not in y] == [y for y in direct if "cuts" not in y]
     narrow = [why for why in piecewise if "narrower than w everywhere" in why]
@@ -537,4 +539,6 @@ def test_2_4_necks_of_a_map_with_many_holes_match_the_direct_erosion(
                       "diameter w fits)"]
     cuts = [why for why in piecewise if "cuts it near" in why]
     islands = 10 * 10 + 1  # the cells between the holes, and the wider rim on two sides
-    assert len(cuts) == islands - 1 and len(piecewise) == islands
+    # every island but the largest names a cut to its nearest; two islands that name each
+    # other are one cut, not two (one such pair here)
+    assert len(set(cuts)) == len(cuts) == islands - 2 and len(piecewise) == islands - 1

@@ -427,6 +427,23 @@ def _eroded(fs: BaseGeometry, r: float) -> list[BaseGeometry]:
     return out
 
 
+def _piece_order(piece: BaseGeometry) -> tuple[float, float, float]:
+    """Largest first; equal areas (to 1e-8 m², the rounding by which the piecewise and the
+    direct erosion differ) by their lowest, then leftmost bound, so both forms list the
+    pieces in one order."""
+    x0, y0, _, _ = piece.bounds
+    return (-round(piece.area, 8), round(y0, 6), round(x0, 6))
+
+
+def _nearest_piece(tree: shapely.STRtree, pieces: list[BaseGeometry], j: int) -> int:
+    """The piece nearest ``pieces[j]`` (another one); of pieces as near to 1e-9 m (equal gaps
+    on a regular map, which rounding would otherwise decide), the first in ``pieces``."""
+    (near,) = tree.query_nearest(pieces[j], exclusive=True, all_matches=False)
+    d = pieces[j].distance(pieces[int(near)])
+    ties = tree.query(pieces[j], predicate="dwithin", distance=d + 1e-9)
+    return int(min(i for i in ties if int(i) != j))
+
+
 def _erosion_necks(fs: BaseGeometry, w: float) -> list[tuple[BaseGeometry, str]]:
     """Places where eroding A_d by w/2 splits a component or makes it vanish."""
     out: list[tuple[BaseGeometry, str]] = []
@@ -447,15 +464,15 @@ def _erosion_necks(fs: BaseGeometry, w: float) -> list[tuple[BaseGeometry, str]]
             continue
         if len(mine) == 1:
             continue
-        mine.sort(key=lambda e: -e.area)
+        mine.sort(key=_piece_order)
         tree = shapely.STRtree(mine)
         cuts: set[tuple[int, int]] = set()  # two pieces nearest each other: one cut, not two
         for j in range(1, len(mine)):
-            near = [int(i) for i in tree.query_nearest(mine[j], exclusive=True, all_matches=False)]
-            if (min(j, near[0]), max(j, near[0])) in cuts:
+            near = _nearest_piece(tree, mine, j)
+            if (min(j, near), max(j, near)) in cuts:
                 continue
-            cuts.add((min(j, near[0]), max(j, near[0])))
-            line = shapely.shortest_line(mine[j], mine[near[0]])
+            cuts.add((min(j, near), max(j, near)))
+            line = shapely.shortest_line(mine[j], mine[near])
             c = line.centroid
             out.append((line, f"eroding A_d by w/2 cuts it near {fmt_xy(c.x, c.y)} (a neck "
                               f"narrower than w)"))
