@@ -149,7 +149,6 @@ def _bfs_run(r, left, count_first, ties_first, visited, indptr, indices, rs, bfs
 def _take_route(r, seed, k, flag, route, rs, bfs, found_buf):
     """choose._new_route: draw one of the nearest unvisited vertices found, store its route
     (the father chain, reversed, without the origin) and return its first step."""
-    father = bfs[r, _FATHER]
     depth = bfs[r, _DEPTH]
     queue = bfs[r, _QUEUE]
     c = 0
@@ -161,6 +160,17 @@ def _take_route(r, seed, k, flag, route, rs, bfs, found_buf):
     target = found_buf[nb_draw_index(seed, k, r, c, 0)]
     rs[r, _SUPP] = c
     rs[r, _RVER] += 1
+    first = _route_to(r, target, route, rs, bfs)
+    rs[r, _ACTIVE] = 0
+    flag[r] = True
+    return first
+
+
+@njit(cache=True)
+def _route_to(r, target, route, rs, bfs):
+    """Store robot ``r``'s route to ``target`` (the father chain of its search, reversed,
+    without the origin) and return its first step."""
+    father = bfs[r, _FATHER]
     n = 0
     v = target
     while father[v] >= 0:
@@ -172,8 +182,6 @@ def _take_route(r, seed, k, flag, route, rs, bfs, found_buf):
         v = father[v]
     rs[r, _RHEAD] = 1
     rs[r, _RLEN] = n
-    rs[r, _ACTIVE] = 0
-    flag[r] = True
     return route[r, 0]
 
 

@@ -47,6 +47,7 @@ from trisearch.kernel._bfs import (
     _SID,
     _SUPP,
     _is_free,
+    _route_to,
     _search_on,
 )
 from trisearch.kernel._choose import _plan
@@ -205,25 +206,6 @@ def _pack(out, o, m, n, W, Wt, ntg, perm, pos, flag, heading, hcanon, keep_headi
         if found_loop[t] >= 0:
             out[o + (t >> 5)] |= np.int32(1) << np.int32(t & 31)
     return o + Wt
-
-
-@njit(cache=True)
-def _route_to(r, target, route, rs, bfs):
-    """The route to ``target`` (father chain, reversed, without the origin), as
-    kernel/_search._take_route stores it; returns its first step."""
-    father = bfs[r, _FATHER]
-    n = 0
-    v = target
-    while father[v] >= 0:
-        n += 1
-        v = father[v]
-    v = target
-    for q in range(n - 1, -1, -1):
-        route[r, q] = v
-        v = father[v]
-    rs[r, _RHEAD] = 1
-    rs[r, _RLEN] = n
-    return route[r, 0]
 
 
 @njit(cache=True, inline="always")
