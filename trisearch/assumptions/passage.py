@@ -46,6 +46,7 @@ passage.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 import shapely
@@ -60,6 +61,7 @@ from trisearch.assumptions.geometry import (
     polygons_of,
     rings_left_inside,
 )
+from trisearch.assumptions.local import LocalCovers
 from trisearch.assumptions.result import AssumptionResult, Highlight, fmt_len, fmt_xy
 from trisearch.maps.model import SearchMap
 from trisearch.params import Params
@@ -78,6 +80,8 @@ _PIECE_TURN = math.pi / 6.0
 #: Search radii tried in turn, as fractions of the reach; facing candidates tried per sample.
 _ROUNDS = tuple(2.0 ** -k for k in range(7, -1, -1))  # 1/128, 1/64, ..., 1
 _TRIES = 4
+#: Chords are tested for lying in A_d in tiles of _TILE x w (see LocalCovers).
+_TILE = 0.5
 #: Above this many holes, A_d is eroded piecewise (see _eroded).
 _ERODE_HOLES = 100
 
@@ -163,11 +167,12 @@ def facing_chords(
     rank[shapely.STRtree(segs).query(shapely.box(*shapely.total_bounds(segs)))] = np.arange(n)
     s["rank"], s["segs"] = rank, segs
     shapely.prepare(fs)
+    covers = LocalCovers(fs, _TILE * w).covers
     todo = np.arange(n)
     for k, frac in enumerate(_ROUNDS):
         last = k == len(_ROUNDS) - 1
         pi, q, d, qring = _candidates(fs, s, pieces, todo, reach * frac, w, final=last)
-        chosen, tried = _first_visible(fs, s["p"], pi, q, n)
+        chosen, tried = _first_visible(covers, s["p"], pi, q, n)
         found = todo[chosen[todo] >= 0]
         out_q[found], out_ring[found] = q[chosen[found]], qring[chosen[found]]
         settled = (chosen[todo] >= 0) | (tried[todo] >= _TRIES) | last
@@ -301,10 +306,10 @@ def _crossing(fs: BaseGeometry, p: np.ndarray, pi: np.ndarray, q: np.ndarray,
         passed += np.bincount(owner[live], minlength=len(passed))
 
 
-def _first_visible(fs: BaseGeometry, p: np.ndarray, pi: np.ndarray, q: np.ndarray,
-                   n: int) -> tuple[np.ndarray, np.ndarray]:
+def _first_visible(covers: Callable[[np.ndarray], np.ndarray], p: np.ndarray, pi: np.ndarray,
+                   q: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
     """Per sample: the first of its candidates (sorted, at most ``_TRIES`` tried) whose chord
-    ``fs`` covers, or -1; and how many candidates it has."""
+    A_d covers (``covers(lines)``), or -1; and how many candidates it has."""
     alive = np.ones(len(pi), dtype=bool)
     done = np.zeros(n, dtype=bool)
     best = np.full(n, -1)
@@ -314,7 +319,7 @@ def _first_visible(fs: BaseGeometry, p: np.ndarray, pi: np.ndarray, q: np.ndarra
             break
         first = idx[np.r_[True, pi[idx][1:] != pi[idx][:-1]]]
         lines = shapely.linestrings(np.stack([p[pi[first]], q[first]], axis=1))
-        vis = shapely.covers(fs, lines)
+        vis = covers(lines)
         done[pi[first[vis]]] = True
         best[pi[first[vis]]] = first[vis]
         alive[first[~vis]] = False
@@ -347,7 +352,8 @@ def _facing_chords_reference(
         return empty
     order = np.lexsort((d, pi))
     pi, q, d, qring = pi[order], q[order], d[order], qring[order]
-    best, _ = _first_visible(fs, p, pi, q, len(p))  # the visibility step is not pruned
+    # the visibility step is not pruned, and asks GEOS of the whole A_d
+    best, _ = _first_visible(lambda lines: shapely.covers(fs, lines), p, pi, q, len(p))
     ok = best >= 0
     rings = np.column_stack([s["ring"][ok], qring[best[ok]]])
     return p[ok], q[best[ok]], rings

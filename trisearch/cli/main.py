@@ -72,8 +72,9 @@ def usage_hint(parser: argparse.ArgumentParser, message: str) -> str:
     return ""
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every available subcommand."""
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser with every available subcommand (or only the subcommand ``only``:
+    ``trisearch check MAP`` then does not import the engines the other commands load)."""
     parser = _Parser(
         prog="trisearch",
         description="Yang's distributed multi-robot search (S3) on the triangular grid: "
@@ -83,7 +84,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"trisearch {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for name in SUBCOMMANDS:
+    for name in SUBCOMMANDS if only is None else (only,):
         try:
             module = importlib.import_module(f"trisearch.cli.{name.replace('-', '_')}")
         except ModuleNotFoundError as exc:
@@ -151,14 +152,15 @@ def main(argv: list[str] | None = None) -> int:
     so is a usage error (returned, not raised; ``--help`` and ``--version`` exit 0).
     """
     _safe_streams()
-    parser = build_parser()
+    words = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(words[0] if words and words[0] in SUBCOMMANDS else None)
     try:
         args = _parse(parser, argv)
     except SystemExit as exc:  # a usage error (said in one line): the status, like any error
         if exc.code == 2:
             return 2
         raise  # --help, --version
-    args.argv = list(sys.argv[1:] if argv is None else argv)
+    args.argv = words
     if not getattr(args, "func", None):
         _say(short_usage(parser))
         return 2

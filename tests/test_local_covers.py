@@ -1,0 +1,66 @@
+"""``LocalCovers`` answers exactly as ``shapely.covers`` on the whole free space.
+
+2.4 asks whether A_d covers each chord (both ends on the boundary) of polygons with thousands
+of holes; ``LocalCovers`` asks GEOS of copies that keep only the holes near each group of
+chords.  The answers must be the same, bit for bit, including the chords whose ends lie a
+rounding error outside A_d.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import shapely
+
+from trisearch.assumptions.local import _FEW_HOLES, LocalCovers
+
+
+def _speckled(seed: int, n: int = 40, fraction: float = 0.15) -> shapely.Polygon:
+    """A square of n x n unit pixels with ``fraction`` of its inner pixels occupied."""
+    rng = np.random.default_rng(seed)
+    occ = rng.random((n, n)) < fraction
+    occ[0, :] = occ[-1, :] = occ[:, 0] = occ[:, -1] = False
+    r, c = np.nonzero(occ)
+    holes = shapely.union_all(shapely.box(c, r, c + 1, r + 1))
+    return shapely.box(0, 0, n, n).difference(holes)
+
+
+def _chords(fs: shapely.Geometry, seed: int, k: int = 3000) -> np.ndarray:
+    """Segments from boundary points to other boundary points (and a few random ones)."""
+    rng = np.random.default_rng(seed)
+    bd = fs.boundary
+    t = rng.random((k, 2)) * bd.length
+    a = shapely.get_coordinates(shapely.line_interpolate_point(bd, t[:, 0]))
+    b = shapely.get_coordinates(shapely.line_interpolate_point(bd, t[:, 1]))
+    near = a + rng.normal(scale=1.5, size=a.shape)  # short chords, the kind 2.4 asks about
+    b[: k // 2] = near[: k // 2]
+    return shapely.linestrings(np.stack([a, b], axis=1))
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+@pytest.mark.parametrize("tile", [0.5, 2.0, 8.0])
+def test_local_covers_is_shapely_covers(seed: int, tile: float) -> None:
+    fs = _speckled(seed)
+    assert len(fs.interiors) > _FEW_HOLES  # the local path, not the whole polygon
+    lines = _chords(fs, seed)
+    want = shapely.covers(fs, lines)
+    got = LocalCovers(fs, tile).covers(lines)
+    assert 0.05 < want.mean() < 0.95  # both answers occur
+    np.testing.assert_array_equal(got, want)
+
+
+def test_islands_in_holes_and_few_holes() -> None:
+    """A MultiPolygon (an island inside a hole of another part), and the whole-polygon path."""
+    big = _speckled(2)
+    island = shapely.box(100, 100, 120, 120).difference(shapely.box(105, 105, 115, 115))
+    inner = shapely.box(108, 108, 112, 112)
+    fs = shapely.MultiPolygon([big, island, inner])
+    lines = np.concatenate([_chords(big, 3, 1000), _chords(island, 4, 500),
+                            _chords(shapely.MultiPolygon([island, inner]), 5, 500)])
+    np.testing.assert_array_equal(LocalCovers(fs, 1.0).covers(lines), shapely.covers(fs, lines))
+    few = shapely.box(0, 0, 10, 10).difference(shapely.box(4, 4, 5, 5))
+    lines = _chords(few, 6, 200)
+    lc = LocalCovers(few, 1.0)
+    assert lc.whole
+    np.testing.assert_array_equal(lc.covers(lines), shapely.covers(few, lines))
+    assert len(lc.covers(np.array([], dtype=object))) == 0
