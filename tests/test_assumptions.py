@@ -502,12 +502,12 @@ def _speckled_free_space():  # type: ignore[no-untyped-def]
 def test_2_4_piecewise_erosion_of_many_holes_is_the_erosion(r: float) -> None:
     """Above _ERODE_HOLES holes A_d is eroded piecewise (outer ring eroded, holes dilated):
     the same set, in the same pieces, as GEOS eroding it at once."""
-    from trisearch.assumptions import passage
+    from trisearch.assumptions import erosion
     from trisearch.assumptions.geometry import polygons_of
 
     fs = _speckled_free_space()
-    assert sum(len(c.interiors) for c in polygons_of(fs)) > passage._ERODE_HOLES
-    pieces = passage._eroded(fs, r)
+    assert sum(len(c.interiors) for c in polygons_of(fs)) > erosion._ERODE_HOLES
+    pieces = erosion._eroded(fs, r)
     direct = polygons_of(fs.buffer(-r, quad_segs=16))
     assert len(pieces) == len(direct)
     assert shapely.union_all(pieces).symmetric_difference(
@@ -521,15 +521,15 @@ def test_2_4_necks_of_a_map_with_many_holes_match_the_direct_erosion(
     hole-free room has none, the narrow strip is narrower than w everywhere, and the speckled
     part falls apart into one island per cell between its holes (the holes dilated by
     w/2 = 0.8 m overlap along the 1.65 m pitch, not across the diagonals)."""
-    from trisearch.assumptions import passage
+    from trisearch.assumptions import erosion, passage
 
     fs = _speckled_free_space()
     w = passage.passage_width(Params())
-    piecewise = [why for _, why in passage._erosion_necks(fs, w)]
-    monkeypatch.setattr(passage, "_ERODE_HOLES", 10**9)  # GEOS erodes at once
-    direct = [why for _, why in passage._erosion_necks(fs, w)]
+    piecewise = [why for _, why in erosion._erosion_necks(fs, w)]
+    monkeypatch.setattr(erosion, "_ERODE_HOLES", 10**9)  # GEOS erodes at once
+    direct = [why for _, why in erosion._erosion_necks(fs, w)]
     # the same number of necks: pieces of equal area are ordered by position and equally near
-    # pieces by that order (passage._piece_order, _nearest_piece), not by the order each
+    # pieces by that order (erosion._piece_order, _nearest_piece), not by the order each
     # erosion happens to list them in; which of two equally near islands a cut is drawn to
     # can still differ where rounding reorders them, so the cuts are compared by count
     assert len(piecewise) == len(direct)

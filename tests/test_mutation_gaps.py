@@ -18,7 +18,7 @@ from shapely.geometry import LineString, Point, Polygon, box
 
 from trisearch.algorithm import ReplayError, replay, simulate, trace_lines
 from trisearch.algorithm.bfs import bfs_route
-from trisearch.assumptions import passage
+from trisearch.assumptions import erosion, passage
 from trisearch.assumptions.curvature import _turns_left_somewhere, radius_profile
 from trisearch.maps import load_builtin
 from trisearch.maps.model import SearchMap
@@ -398,7 +398,7 @@ def test_erosion_necks_one_per_cut(rooms: int) -> None:
     w = passage.passage_width(Params())
     parts = [box(10 * k, 0, 10 * k + 5, 5) for k in range(rooms)]
     parts += [box(10 * k + 5, 2, 10 * k + 10, 2 + 0.5 * w) for k in range(rooms - 1)]
-    necks = passage._erosion_necks(unary_union(parts), w)
+    necks = erosion._erosion_necks(unary_union(parts), w)
     assert len(necks) == rooms - 1
     assert all("cuts it near" in why for _, why in necks)
 

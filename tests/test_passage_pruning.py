@@ -102,3 +102,28 @@ def test_prune_angle_is_where_a_bend_can_first_face_itself() -> None:
     """2 arccos(1/KAPPA), less the rounding margin: 120 degrees for KAPPA = 2."""
     assert ps._PRUNE_TURN == pytest.approx(2 * math.acos(1 / ps.KAPPA), abs=1e-5)
     assert ps._PRUNE_TURN < 2 * math.acos(1 / ps.KAPPA)
+
+
+def test_the_pruning_threshold_scales_with_w() -> None:
+    """A piece of one ring is pruned when all of it lies within MIN_DETOUR x w of the sample
+    along the ring.  With w = 0.3 a dead-end slot 0.1 m wide and 1 m deep (about 2.1 m of
+    ring) is a passage: its walls face each other and both forms find the chords across it (a
+    threshold of MIN_DETOUR / w = 3.3 m would prune the whole slot)."""
+    w = 0.3
+    fs = free_space(SearchMap(area=dense(box(0, 0, 4, 4).union(box(2, 4, 2.1, 5)), 0.02)))
+    got = ps.facing_chords(fs, w, 2 * w)
+    assert _same(got, ps._facing_chords_reference(fs, w, 2 * w))
+    p, q, rings = got
+    across = (rings[:, 0] == rings[:, 1]) & np.isclose(np.hypot(*(p - q).T), 0.1)
+    assert across.sum() >= 10  # both walls of the slot, sampled every w/4 or finer
+
+
+def test_no_rings_give_no_samples_and_no_chords() -> None:
+    """An empty free space (and a ring of one repeated point) has no samples: every array of
+    the sampling is empty with the right shape, and facing_chords returns three empty arrays."""
+    for rings in ([], [np.zeros((4, 2))]):
+        s = ps._sample_rings(rings, 0.1)
+        assert s["p"].shape == (0, 2) and s["a"].shape == (0, 2) and s["b"].shape == (0, 2)
+        assert len(s["ring"]) == len(s["arc"]) == len(s["ring_len"]) == 0
+    p, q, rings = ps.facing_chords(Polygon(), 1.6, 3.2)
+    assert p.shape == (0, 2) and q.shape == (0, 2) and rings.shape == (0, 2)

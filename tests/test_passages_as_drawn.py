@@ -13,7 +13,7 @@ from shapely.geometry import Point, box
 from shapely.geometry.base import BaseGeometry
 from shapely.ops import unary_union
 
-from trisearch.assumptions import check_2_4, gaps
+from trisearch.assumptions import check_2_4, erosion, gaps
 from trisearch.assumptions import passage as ps
 from trisearch.assumptions.geometry import drawn_free_space, free_space
 from trisearch.maps import load_builtin
@@ -54,7 +54,7 @@ def pockets() -> BaseGeometry:
 
 
 def test_a_neck_between_two_pieces_nearest_each_other_is_listed_once() -> None:
-    necks = ps._erosion_necks(pockets(), ps.passage_width(Params()))
+    necks = erosion._erosion_necks(pockets(), ps.passage_width(Params()))
     centres = [(round(g.centroid.x, 9), round(g.centroid.y, 9)) for g, _ in necks]
     assert len(centres) == len(set(centres)) >= 1
 

@@ -18,9 +18,8 @@ from trisearch.accessibility import accessibility
 from trisearch.errors import MapError
 from trisearch.maps import load_map
 from trisearch.maps.builtin import tb3_sandbox
+from trisearch.maps.outline import _label_runs, _runs
 from trisearch.maps.rosmap import (
-    _label_runs,
-    _runs,
     free_cells,
     load_rosmap,
     occupancy_grid,

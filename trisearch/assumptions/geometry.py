@@ -34,7 +34,7 @@ def free_space(search_map: SearchMap) -> BaseGeometry:
     """A_d of the map; repaired with ``make_valid`` if the input geometry is invalid."""
     try:
         fs = search_map.free_space
-        if fs.is_valid:
+        if search_map.free_space_is_valid:
             return fs
     except shapely.errors.GEOSException:
         pass

@@ -49,6 +49,7 @@ class LocalCovers:
         self.holes = np.asarray(holes, dtype=object)
         self.hole_owner = np.asarray(owner, dtype=int)
         self.hole_tree = shapely.STRtree(shapely.polygons(self.holes))
+        self._cache: dict[tuple[int, ...], BaseGeometry] = {}
 
     def covers(self, lines: np.ndarray) -> np.ndarray:
         """Whether ``fs`` covers each of ``lines`` (an array of LineStrings)."""
@@ -57,14 +58,25 @@ class LocalCovers:
             return np.asarray(shapely.covers(self.fs, lines), dtype=bool).reshape(len(lines))
         bounds = shapely.bounds(lines)
         cell = np.floor(bounds / self.tile)  # the cells of both corners
-        _, group = np.unique(cell, axis=0, return_inverse=True)
+        keys, group = np.unique(cell, axis=0, return_inverse=True)
         group = group.reshape(-1)
         order = np.argsort(group, kind="stable")
         cuts = np.flatnonzero(np.diff(group[order])) + 1
         out = np.zeros(len(lines), dtype=bool)
-        for idx in np.split(order, cuts):
-            out[idx] = shapely.covers(self._near(bounds[idx]), lines[idx])
+        for key, idx in zip(keys, np.split(order, cuts), strict=True):
+            out[idx] = shapely.covers(self._cell_fs(key), lines[idx])
         return out
+
+    def _cell_fs(self, key: np.ndarray) -> BaseGeometry:
+        """The local copy of ``fs`` for the segments whose bounding boxes have their corners in
+        cells ``key[:2]`` and ``key[2:]`` (kept: the same cells come back in later rounds)."""
+        k = tuple(int(c) for c in key)
+        if k not in self._cache:
+            m = 0.01 * self.tile  # a margin for the rounding of bounds / tile
+            box = np.array([[k[0] * self.tile - m, k[1] * self.tile - m,
+                             (k[2] + 1) * self.tile + m, (k[3] + 1) * self.tile + m]])
+            self._cache[k] = self._near(box)
+        return self._cache[k]
 
     def _near(self, bounds: np.ndarray) -> BaseGeometry:
         """``fs`` near the box around ``bounds``: each component whose shell's bounding box

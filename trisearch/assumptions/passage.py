@@ -19,7 +19,7 @@ the width is measured between any two parts of the boundary of A_d that *face ea
   distance between two polygonal chains is always attained at a vertex of one of them).
   Ass. 2.4 holds when W_pass > w (strictly, as the paper says "wider than").
 
-As an independent second test, A_d is eroded by a disc of radius ``w/2`` (shapely buffer): if the
+As an independent second test (:mod:`.erosion`), A_d is eroded by a disc of radius ``w/2``: if the
 erosion of a component of A_d falls apart, or vanishes, a disc of diameter w cannot pass
 somewhere, which is a neck narrower than w.  Such a place is reported too if the facing-pair test
 has not already found it.
@@ -54,11 +54,11 @@ from shapely.geometry import LineString
 from shapely.geometry.base import BaseGeometry
 
 from trisearch.accessibility import Accessibility
+from trisearch.assumptions.erosion import _erosion_necks
 from trisearch.assumptions.gaps import passages
 from trisearch.assumptions.geometry import (
     drawn_free_space,
     outer_rings,
-    polygons_of,
     rings_left_inside,
 )
 from trisearch.assumptions.local import LocalCovers
@@ -82,8 +82,6 @@ _ROUNDS = tuple(2.0 ** -k for k in range(7, -1, -1))  # 1/128, 1/64, ..., 1
 _TRIES = 4
 #: Chords are tested for lying in A_d in tiles of _TILE x w (see LocalCovers).
 _TILE = 0.5
-#: Above this many holes, A_d is eroded piecewise (see _eroded).
-_ERODE_HOLES = 100
 
 
 def passage_width(params: Params) -> float:
@@ -411,78 +409,6 @@ def grid_bound_2_4(fs: BaseGeometry, params: Params, res: float | None, *,
             return bound
         a = bound
     return a
-
-
-def _eroded(fs: BaseGeometry, r: float) -> list[BaseGeometry]:
-    """The pieces of ``fs`` eroded by a disc of radius ``r``: per component, its outer ring
-    eroded less its holes dilated (Minkowski: a disc fits in a polygon with holes iff it fits
-    in the outer ring and misses every hole).  The same set as ``fs.buffer(-r)``, built from
-    small buffers and a cascaded union: GEOS buffering a polygon with thousands of holes (a
-    speckled raster map) at once takes minutes.  With at most ``_ERODE_HOLES`` holes, GEOS
-    buffers ``fs`` at once, as it always did (the two differ by rounding, ~1e-10 m)."""
-    comps = polygons_of(fs)
-    if sum(len(c.interiors) for c in comps) <= _ERODE_HOLES:
-        return polygons_of(fs.buffer(-r, quad_segs=16))
-    out: list[BaseGeometry] = []
-    for comp in comps:
-        core = shapely.Polygon(comp.exterior).buffer(-r, quad_segs=16)
-        if len(comp.interiors) and not core.is_empty:
-            holes = shapely.buffer(shapely.polygons(list(comp.interiors)), r, quad_segs=16)
-            core = core.difference(shapely.union_all(holes))
-        out.extend(polygons_of(core))
-    return out
-
-
-def _piece_order(piece: BaseGeometry) -> tuple[float, float, float]:
-    """Largest first; equal areas (to 1e-8 m², the rounding by which the piecewise and the
-    direct erosion differ) by their lowest, then leftmost bound, so both forms list the
-    pieces in one order."""
-    x0, y0, _, _ = piece.bounds
-    return (-round(piece.area, 8), round(y0, 6), round(x0, 6))
-
-
-def _nearest_piece(tree: shapely.STRtree, pieces: list[BaseGeometry], j: int) -> int:
-    """The piece nearest ``pieces[j]`` (another one); of pieces as near to 1e-9 m (equal gaps
-    on a regular map, which rounding would otherwise decide), the first in ``pieces``."""
-    (near,) = tree.query_nearest(pieces[j], exclusive=True, all_matches=False)
-    d = pieces[j].distance(pieces[int(near)])
-    ties = tree.query(pieces[j], predicate="dwithin", distance=d + 1e-9)
-    return int(min(i for i in ties if int(i) != j))
-
-
-def _erosion_necks(fs: BaseGeometry, w: float) -> list[tuple[BaseGeometry, str]]:
-    """Places where eroding A_d by w/2 splits a component or makes it vanish."""
-    out: list[tuple[BaseGeometry, str]] = []
-    tiny = 1e-9 * w * w
-    eroded = [e for e in _eroded(fs, w / 2.0) if e.area > tiny]
-    comps = polygons_of(fs)
-    owner = np.full(len(eroded), -1)
-    if eroded:
-        reps = shapely.point_on_surface(np.asarray(eroded, dtype=object))
-        ei, ci = shapely.STRtree(comps).query(reps, predicate="within")
-        owner[ei] = ci
-    for k, comp in enumerate(comps):
-        mine = [eroded[i] for i in np.flatnonzero(owner == k)]
-        if not mine:
-            c = comp.representative_point()
-            out.append((comp, f"the part of A_d at {fmt_xy(c.x, c.y)} is narrower than w "
-                              f"everywhere (no disc of diameter w fits)"))
-            continue
-        if len(mine) == 1:
-            continue
-        mine.sort(key=_piece_order)
-        tree = shapely.STRtree(mine)
-        cuts: set[tuple[int, int]] = set()  # two pieces nearest each other: one cut, not two
-        for j in range(1, len(mine)):
-            near = _nearest_piece(tree, mine, j)
-            if (min(j, near), max(j, near)) in cuts:
-                continue
-            cuts.add((min(j, near), max(j, near)))
-            line = shapely.shortest_line(mine[j], mine[near])
-            c = line.centroid
-            out.append((line, f"eroding A_d by w/2 cuts it near {fmt_xy(c.x, c.y)} (a neck "
-                              f"narrower than w)"))
-    return out
 
 
 def _narrowest(p: np.ndarray, q: np.ndarray, d: np.ndarray, bad: np.ndarray,

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 
+import numpy as np
 import shapely
 from shapely.geometry import MultiPolygon, Point, Polygon
 from shapely.geometry.base import BaseGeometry
@@ -43,6 +44,16 @@ def check_polygon(geom: BaseGeometry, where: str) -> None:
         raise MapError(f"{where}: invalid polygon ({explain_validity(geom)})")
     if geom.area <= 0:
         raise MapError(f"{where}: polygon has zero area")
+
+
+def _all_polygons_fine(geoms: np.ndarray) -> bool:
+    """Whether :func:`check_polygon` would pass every one of ``geoms`` (asked at once)."""
+    if not len(geoms):
+        return True
+    coords = shapely.get_coordinates(geoms)
+    return bool(np.isin(shapely.get_type_id(geoms), (3, 6)).all()
+                and not shapely.is_empty(geoms).any() and np.isfinite(coords).all()
+                and shapely.is_valid(geoms).all() and (shapely.area(geoms) > 0).all())
 
 
 @dataclass(frozen=True)
@@ -97,6 +108,11 @@ class SearchMap:
             return self.area
         return self.area.difference(self.obstacle_union)
 
+    @cached_property
+    def free_space_is_valid(self) -> bool:
+        """Whether :attr:`free_space` is a valid polygon (asked once; every check needs it)."""
+        return bool(self.free_space.is_valid)
+
     def grid(self, a: float) -> TriGrid:
         """The shared T grid of side ``a`` (Ass. 2.2)."""
         if self.grid_origin is not None:
@@ -136,14 +152,14 @@ class SearchMap:
         if isinstance(self.area, MultiPolygon):
             raise MapError(f"{src}area: A must be one connected polygon (Ass. 2.1), "
                            f"got {len(self.area.geoms)} parts")
-        for k, ob in enumerate(self.obstacles):
-            check_polygon(ob, f"{src}{self.obstacle_label(k)}")
-        tree = shapely.STRtree(list(self.obstacles))
-        for k, ob in enumerate(self.obstacles):
-            for m in tree.query(ob, predicate="intersects"):
-                m = int(m)
-                if m <= k:
-                    continue
+        obs = np.asarray(self.obstacles, dtype=object)
+        if not _all_polygons_fine(obs):  # the loop names the first bad one
+            for k, ob in enumerate(self.obstacles):
+                check_polygon(ob, f"{src}{self.obstacle_label(k)}")
+        for k, m in zip(*shapely.STRtree(obs).query(obs, predicate="intersects"), strict=True):
+            k, m = int(k), int(m)
+            if m > k:
+                ob = self.obstacles[k]
                 inter = ob.intersection(self.obstacles[m])
                 if inter.area > 1e-12 * max(ob.area, 1.0):
                     c = inter.representative_point()
