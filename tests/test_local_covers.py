@@ -37,14 +37,13 @@ def _chords(fs: shapely.Geometry, seed: int, k: int = 3000) -> np.ndarray:
     return shapely.linestrings(np.stack([a, b], axis=1))
 
 
-@pytest.mark.parametrize("seed", [0, 1])
-@pytest.mark.parametrize("tile", [0.5, 2.0, 8.0])
-def test_local_covers_is_shapely_covers(seed: int, tile: float) -> None:
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_local_covers_is_shapely_covers(seed: int) -> None:
     fs = _speckled(seed)
     assert len(fs.interiors) > _FEW_HOLES  # the local path, not the whole polygon
     lines = _chords(fs, seed)
     want = shapely.covers(fs, lines)
-    got = LocalCovers(fs, tile).covers(lines)
+    got = LocalCovers(fs).covers(lines)
     assert 0.05 < want.mean() < 0.95  # both answers occur
     np.testing.assert_array_equal(got, want)
 
@@ -57,10 +56,15 @@ def test_islands_in_holes_and_few_holes() -> None:
     fs = shapely.MultiPolygon([big, island, inner])
     lines = np.concatenate([_chords(big, 3, 1000), _chords(island, 4, 500),
                             _chords(shapely.MultiPolygon([island, inner]), 5, 500)])
-    np.testing.assert_array_equal(LocalCovers(fs, 1.0).covers(lines), shapely.covers(fs, lines))
+    np.testing.assert_array_equal(LocalCovers(fs).covers(lines), shapely.covers(fs, lines))
+    # two parts that touch at a corner: a segment through it lies in A_d, in no single part
+    fs = shapely.MultiPolygon([big, shapely.box(100, 0, 101, 1), shapely.box(101, 1, 102, 2)])
+    through = shapely.linestrings([[(100.5, 0.5), (101.5, 1.5)], [(100.5, 0.5), (101.5, 1.6)]])
+    assert LocalCovers(fs).covers(through).tolist() == [True, False]
+    assert shapely.covers(fs, through).tolist() == [True, False]
     few = shapely.box(0, 0, 10, 10).difference(shapely.box(4, 4, 5, 5))
     lines = _chords(few, 6, 200)
-    lc = LocalCovers(few, 1.0)
+    lc = LocalCovers(few)
     assert lc.whole
     np.testing.assert_array_equal(lc.covers(lines), shapely.covers(few, lines))
     assert len(lc.covers(np.array([], dtype=object))) == 0

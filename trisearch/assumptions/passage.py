@@ -80,8 +80,6 @@ _PIECE_TURN = math.pi / 6.0
 #: Search radii tried in turn, as fractions of the reach; facing candidates tried per sample.
 _ROUNDS = tuple(2.0 ** -k for k in range(7, -1, -1))  # 1/128, 1/64, ..., 1
 _TRIES = 4
-#: Chords are tested for lying in A_d in tiles of _TILE x w (see LocalCovers).
-_TILE = 0.5
 
 
 def passage_width(params: Params) -> float:
@@ -165,7 +163,7 @@ def facing_chords(
     rank[shapely.STRtree(segs).query(shapely.box(*shapely.total_bounds(segs)))] = np.arange(n)
     s["rank"], s["segs"] = rank, segs
     shapely.prepare(fs)
-    covers = LocalCovers(fs, _TILE * w).covers
+    covers = LocalCovers(fs).covers
     todo = np.arange(n)
     for k, frac in enumerate(_ROUNDS):
         last = k == len(_ROUNDS) - 1
