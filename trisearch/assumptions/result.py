@@ -14,6 +14,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
+import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
 
@@ -40,6 +41,15 @@ def _clean_number(value: Number | None) -> Number | None:
 def geometry_json(geom: BaseGeometry) -> dict[str, Any]:
     """A GeoJSON geometry dictionary (lists, not tuples; no NaN) for a shapely geometry."""
     return json.loads(shapely.to_geojson(geom))
+
+
+def geometries_json(geoms: Sequence[BaseGeometry]) -> list[dict[str, Any]]:
+    """:func:`geometry_json` of each of ``geoms``, written and read at once (thousands of
+    witnesses on a speckled map)."""
+    if not len(geoms):
+        return []
+    texts = shapely.to_geojson(np.asarray(geoms, dtype=object))
+    return json.loads("[" + ",".join(texts.tolist()) + "]")
 
 
 def fmt_xy(x: float, y: float) -> str:
@@ -124,7 +134,7 @@ class AssumptionResult:
             "within_tolerance": bool(self.within_tolerance),
             "unit": self.unit,
             "witness_count": len(self.witnesses),
-            "witnesses": [geometry_json(g) for g in self.witnesses],
+            "witnesses": geometries_json(self.witnesses),
             "places": [dict(p) for p in self.places],
             "to_change": self.to_change or None,
             "highlights": [h.to_json() for h in self.highlights],
