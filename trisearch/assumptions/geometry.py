@@ -99,7 +99,19 @@ def outer_rings(geom: BaseGeometry) -> list[bool]:
     return [outer for _, outer in _rings(geom)]
 
 
+#: The last geometry :func:`_rings` read and its rings (2.4 asks three times of one A_d).
+_LAST: list[tuple[BaseGeometry, list[tuple[np.ndarray, bool]]]] = []
+
+
 def _rings(geom: BaseGeometry) -> list[tuple[np.ndarray, bool]]:
+    if _LAST and _LAST[0][0] is geom:  # geometries are immutable
+        return list(_LAST[0][1])
+    out = _read_rings(geom)
+    _LAST[:] = [(geom, out)]
+    return list(out)
+
+
+def _read_rings(geom: BaseGeometry) -> list[tuple[np.ndarray, bool]]:
     out: list[tuple[np.ndarray, bool]] = []
     for poly in polygons_of(geom):
         p = orient(poly, 1.0)

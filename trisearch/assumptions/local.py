@@ -42,10 +42,15 @@ class LocalCovers:
         if self.whole:
             return
         self.shells = shapely.polygons([c.exterior for c in comps])
+        self.shells_raw = shapely.polygons([c.exterior for c in comps])  # not prepared
+        self.shell_rings = shapely.linestrings([c.exterior.coords for c in comps])
         shapely.prepare(self.shells)
+        shapely.prepare(self.shell_rings)
         self.shell_tree = shapely.STRtree(self.shells)
         self.holes = shapely.polygons([h for c in comps for h in c.interiors])
+        self.holes_raw = shapely.polygons([h for c in comps for h in c.interiors])
         self.hole_owner = np.repeat(np.arange(len(comps)), [len(c.interiors) for c in comps])
+        shapely.prepare(self.holes)
         self.hole_tree = shapely.STRtree(self.holes)
 
     def covers(self, lines: np.ndarray) -> np.ndarray:
@@ -55,10 +60,15 @@ class LocalCovers:
             return np.asarray(shapely.covers(self.fs, lines), dtype=bool).reshape(len(lines))
         n, parts = len(lines), len(self.shells)
         li, ki = self.shell_tree.query(lines)  # by bounding box
+        # a segment that meets no shell ring lies wholly inside or outside (the prepared test
+        # is exact there); one that meets it is asked of the shell unprepared (GEOS's prepared
+        # covers can differ from its full test where a segment passes through a vertex)
         inside = shapely.covers(self.shells[ki], lines[li])
+        edge = shapely.intersects(self.shell_rings[ki], lines[li])
+        inside[edge] = shapely.covers(self.shells_raw[ki[edge]], lines[li[edge]])
         lj, hj = self.hole_tree.query(lines)
-        hit = shapely.intersects(lines[lj], self.holes[hj])
-        hit[hit] = ~shapely.touches(lines[lj[hit]], self.holes[hj[hit]])  # into its interior
+        hit = shapely.intersects(self.holes[hj], lines[lj])
+        hit[hit] = ~shapely.touches(self.holes_raw[hj[hit]], lines[lj[hit]])  # into it
         entered = lj[hit] * parts + self.hole_owner[hj[hit]]  # (segment, part) pairs
         ok = inside & ~np.isin(li * parts + ki, entered)
         out = np.zeros(n, dtype=bool)

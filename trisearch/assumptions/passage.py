@@ -251,7 +251,12 @@ def _candidates(fs: BaseGeometry, s: dict[str, np.ndarray], pc: dict[str, np.nda
     """Facing candidates ``(sample, q, d, ring of q)`` of the samples ``todo`` within
     ``radius`` (less 1e-9 relative unless ``final``), sorted by sample, distance, tree order."""
     p = s["p"]
-    ti, g = pc["tree"].query(shapely.points(p[todo]), predicate="dwithin", distance=radius)
+    # Pieces whose bounding boxes meet a square of side 2 radius around the sample: every
+    # piece within radius (and more; the distances below decide, the same as GEOS's, which
+    # is the least over a piece's sub-segments)
+    r = radius * (1.0 + 1e-9)
+    x, y = p[todo, 0], p[todo, 1]
+    ti, g = pc["tree"].query(shapely.box(x - r, y - r, x + r, y + r))
     i = todo[ti]
     keep = ~_cannot_face(s, pc, i, g, w)
     i, g = i[keep], g[keep]
@@ -358,15 +363,20 @@ def _facing_chords_reference(
 def _ring_names(fs: BaseGeometry, search_map: SearchMap) -> list[str]:
     """A name for each ring of ``rings_left_inside(fs)``: the obstacles it bounds, and the wall
     for an outer ring (a ring that bounds no obstacle is a hole of A: the wall too)."""
-    rings = [LineString(c) for c in rings_left_inside(fs)]
+    coords = rings_left_inside(fs)
+    rings = shapely.linestrings(np.vstack(coords), indices=np.repeat(
+        np.arange(len(coords)), [len(c) for c in coords])) if coords else np.zeros(0, object)
     obs = list(search_map.obstacles)
-    tree = shapely.STRtree(obs) if obs else None
+    hits: list[list[int]] = [[] for _ in rings]
+    if obs and len(rings):
+        ri, k = shapely.STRtree(obs).query(rings, predicate="intersects")
+        near = shapely.distance(shapely.boundary(np.asarray(obs, dtype=object)[k]), rings[ri])
+        keep = near < 1e-9 * np.maximum(1.0, shapely.length(rings[ri]))
+        for r, o in sorted(zip(ri[keep].tolist(), k[keep].tolist(), strict=True)):
+            hits[r].append(o)
     out = []
-    for ring, outer in zip(rings, outer_rings(fs), strict=True):
-        hit = [] if tree is None else sorted(
-            int(k) for k in tree.query(ring, predicate="intersects"))
-        hit = [k for k in hit if obs[k].boundary.distance(ring) < 1e-9 * max(1.0, ring.length)]
-        parts = [search_map.obstacle_label(k) for k in hit]
+    for hit, outer in zip(hits, outer_rings(fs), strict=True):
+        parts = [search_map.obstacle_label(o) for o in hit]
         out.append(" + ".join((["the wall (boundary of A)"] if outer or not hit else []) + parts))
     return out
 
