@@ -18,7 +18,8 @@
 
 Each map is checked by ``trisearch check MAP --json --quiet`` in a fresh subprocess; the figures
 are the child's wall time, CPU time (user + system) and peak resident memory (``ru_maxrss`` of
-``RUSAGE_CHILDREN``, which is the child's own peak because only one child runs at a time).  The
+``RUSAGE_CHILDREN``, which is the child's own peak because only one child runs at a time), and
+the machine's 1-minute load average just before the run (a loaded machine inflates CPU time).  The
 verdicts (which checks hold) are printed too, so a faster run that changes them shows at once.
 """
 
@@ -26,6 +27,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import resource
 import subprocess
 import sys
@@ -140,10 +142,13 @@ def main(argv: list[str]) -> int:
         return 2
     with tempfile.TemporaryDirectory() as tmp:
         for name in names:
-            r = measure(MAPS[name](Path(tmp)), ARGS.get(name))
+            path = MAPS[name](Path(tmp))
+            load = os.getloadavg()[0]  # the machine's 1-minute load before the run
+            r = measure(path, ARGS.get(name))
             bad = ",".join(k for k, v in r["verdicts"].items() if not v) or "-"  # type: ignore[union-attr]
             print(f"{name:8} wall {r['wall_s']:6.2f} s  cpu {r['cpu_s']:6.2f} s  "
-                  f"peak {r['peak_mb']:7.1f} MB  exit {r['exit']}  violated {bad}", flush=True)
+                  f"peak {r['peak_mb']:7.1f} MB  exit {r['exit']}  violated {bad}  "
+                  f"load {load:.2f}", flush=True)
     return 0
 
 

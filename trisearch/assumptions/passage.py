@@ -165,7 +165,7 @@ def facing_chords(
     shapely.prepare(fs)
     covers = LocalCovers(fs).covers
     todo = np.arange(n)
-    for k, frac in enumerate(_ROUNDS):
+    for k, frac in enumerate(_ROUNDS):  # pragma: no branch - the last round settles all
         last = k == len(_ROUNDS) - 1
         pi, q, d, qring = _candidates(fs, s, pieces, todo, reach * frac, w, final=last)
         chosen, tried = _first_visible(covers, s["p"], pi, q, n)
