@@ -19,7 +19,7 @@ the width is measured between any two parts of the boundary of A_d that *face ea
   distance between two polygonal chains is always attained at a vertex of one of them).
   Ass. 2.4 holds when W_pass > w (strictly, as the paper says "wider than").
 
-As an independent second test, A_d is eroded by a disc of radius ``w/2`` (shapely buffer): if the
+As an independent second test (:mod:`.erosion`), A_d is eroded by a disc of radius ``w/2``: if the
 erosion of a component of A_d falls apart, or vanishes, a disc of diameter w cannot pass
 somewhere, which is a neck narrower than w.  Such a place is reported too if the facing-pair test
 has not already found it.
@@ -46,6 +46,7 @@ passage.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 import shapely
@@ -53,13 +54,14 @@ from shapely.geometry import LineString
 from shapely.geometry.base import BaseGeometry
 
 from trisearch.accessibility import Accessibility
+from trisearch.assumptions.erosion import _erosion_necks
 from trisearch.assumptions.gaps import passages
 from trisearch.assumptions.geometry import (
     drawn_free_space,
     outer_rings,
-    polygons_of,
     rings_left_inside,
 )
+from trisearch.assumptions.local import LocalCovers
 from trisearch.assumptions.result import AssumptionResult, Highlight, fmt_len, fmt_xy
 from trisearch.maps.model import SearchMap
 from trisearch.params import Params
@@ -78,8 +80,6 @@ _PIECE_TURN = math.pi / 6.0
 #: Search radii tried in turn, as fractions of the reach; facing candidates tried per sample.
 _ROUNDS = tuple(2.0 ** -k for k in range(7, -1, -1))  # 1/128, 1/64, ..., 1
 _TRIES = 4
-#: Above this many holes, A_d is eroded piecewise (see _eroded).
-_ERODE_HOLES = 100
 
 
 def passage_width(params: Params) -> float:
@@ -163,11 +163,12 @@ def facing_chords(
     rank[shapely.STRtree(segs).query(shapely.box(*shapely.total_bounds(segs)))] = np.arange(n)
     s["rank"], s["segs"] = rank, segs
     shapely.prepare(fs)
+    covers = LocalCovers(fs).covers
     todo = np.arange(n)
-    for k, frac in enumerate(_ROUNDS):
+    for k, frac in enumerate(_ROUNDS):  # pragma: no branch - the last round settles all
         last = k == len(_ROUNDS) - 1
         pi, q, d, qring = _candidates(fs, s, pieces, todo, reach * frac, w, final=last)
-        chosen, tried = _first_visible(fs, s["p"], pi, q, n)
+        chosen, tried = _first_visible(covers, s["p"], pi, q, n)
         found = todo[chosen[todo] >= 0]
         out_q[found], out_ring[found] = q[chosen[found]], qring[chosen[found]]
         settled = (chosen[todo] >= 0) | (tried[todo] >= _TRIES) | last
@@ -250,7 +251,12 @@ def _candidates(fs: BaseGeometry, s: dict[str, np.ndarray], pc: dict[str, np.nda
     """Facing candidates ``(sample, q, d, ring of q)`` of the samples ``todo`` within
     ``radius`` (less 1e-9 relative unless ``final``), sorted by sample, distance, tree order."""
     p = s["p"]
-    ti, g = pc["tree"].query(shapely.points(p[todo]), predicate="dwithin", distance=radius)
+    # Pieces whose bounding boxes meet a square of side 2 radius around the sample: every
+    # piece within radius (and more; the distances below decide, the same as GEOS's, which
+    # is the least over a piece's sub-segments)
+    r = radius * (1.0 + 1e-9)
+    x, y = p[todo, 0], p[todo, 1]
+    ti, g = pc["tree"].query(shapely.box(x - r, y - r, x + r, y + r))
     i = todo[ti]
     keep = ~_cannot_face(s, pc, i, g, w)
     i, g = i[keep], g[keep]
@@ -301,10 +307,10 @@ def _crossing(fs: BaseGeometry, p: np.ndarray, pi: np.ndarray, q: np.ndarray,
         passed += np.bincount(owner[live], minlength=len(passed))
 
 
-def _first_visible(fs: BaseGeometry, p: np.ndarray, pi: np.ndarray, q: np.ndarray,
-                   n: int) -> tuple[np.ndarray, np.ndarray]:
+def _first_visible(covers: Callable[[np.ndarray], np.ndarray], p: np.ndarray, pi: np.ndarray,
+                   q: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
     """Per sample: the first of its candidates (sorted, at most ``_TRIES`` tried) whose chord
-    ``fs`` covers, or -1; and how many candidates it has."""
+    A_d covers (``covers(lines)``), or -1; and how many candidates it has."""
     alive = np.ones(len(pi), dtype=bool)
     done = np.zeros(n, dtype=bool)
     best = np.full(n, -1)
@@ -314,7 +320,7 @@ def _first_visible(fs: BaseGeometry, p: np.ndarray, pi: np.ndarray, q: np.ndarra
             break
         first = idx[np.r_[True, pi[idx][1:] != pi[idx][:-1]]]
         lines = shapely.linestrings(np.stack([p[pi[first]], q[first]], axis=1))
-        vis = shapely.covers(fs, lines)
+        vis = covers(lines)
         done[pi[first[vis]]] = True
         best[pi[first[vis]]] = first[vis]
         alive[first[~vis]] = False
@@ -347,7 +353,8 @@ def _facing_chords_reference(
         return empty
     order = np.lexsort((d, pi))
     pi, q, d, qring = pi[order], q[order], d[order], qring[order]
-    best, _ = _first_visible(fs, p, pi, q, len(p))  # the visibility step is not pruned
+    # the visibility step is not pruned, and asks GEOS of the whole A_d
+    best, _ = _first_visible(lambda lines: shapely.covers(fs, lines), p, pi, q, len(p))
     ok = best >= 0
     rings = np.column_stack([s["ring"][ok], qring[best[ok]]])
     return p[ok], q[best[ok]], rings
@@ -356,15 +363,20 @@ def _facing_chords_reference(
 def _ring_names(fs: BaseGeometry, search_map: SearchMap) -> list[str]:
     """A name for each ring of ``rings_left_inside(fs)``: the obstacles it bounds, and the wall
     for an outer ring (a ring that bounds no obstacle is a hole of A: the wall too)."""
-    rings = [LineString(c) for c in rings_left_inside(fs)]
+    coords = rings_left_inside(fs)
+    rings = shapely.linestrings(np.vstack(coords), indices=np.repeat(
+        np.arange(len(coords)), [len(c) for c in coords])) if coords else np.zeros(0, object)
     obs = list(search_map.obstacles)
-    tree = shapely.STRtree(obs) if obs else None
+    hits: list[list[int]] = [[] for _ in rings]
+    if obs and len(rings):
+        ri, k = shapely.STRtree(obs).query(rings, predicate="intersects")
+        near = shapely.distance(shapely.boundary(np.asarray(obs, dtype=object)[k]), rings[ri])
+        keep = near < 1e-9 * np.maximum(1.0, shapely.length(rings[ri]))
+        for r, o in sorted(zip(ri[keep].tolist(), k[keep].tolist(), strict=True)):
+            hits[r].append(o)
     out = []
-    for ring, outer in zip(rings, outer_rings(fs), strict=True):
-        hit = [] if tree is None else sorted(
-            int(k) for k in tree.query(ring, predicate="intersects"))
-        hit = [k for k in hit if obs[k].boundary.distance(ring) < 1e-9 * max(1.0, ring.length)]
-        parts = [search_map.obstacle_label(k) for k in hit]
+    for hit, outer in zip(hits, outer_rings(fs), strict=True):
+        parts = [search_map.obstacle_label(o) for o in hit]
         out.append(" + ".join((["the wall (boundary of A)"] if outer or not hit else []) + parts))
     return out
 
@@ -405,78 +417,6 @@ def grid_bound_2_4(fs: BaseGeometry, params: Params, res: float | None, *,
             return bound
         a = bound
     return a
-
-
-def _eroded(fs: BaseGeometry, r: float) -> list[BaseGeometry]:
-    """The pieces of ``fs`` eroded by a disc of radius ``r``: per component, its outer ring
-    eroded less its holes dilated (Minkowski: a disc fits in a polygon with holes iff it fits
-    in the outer ring and misses every hole).  The same set as ``fs.buffer(-r)``, built from
-    small buffers and a cascaded union: GEOS buffering a polygon with thousands of holes (a
-    speckled raster map) at once takes minutes.  With at most ``_ERODE_HOLES`` holes, GEOS
-    buffers ``fs`` at once, as it always did (the two differ by rounding, ~1e-10 m)."""
-    comps = polygons_of(fs)
-    if sum(len(c.interiors) for c in comps) <= _ERODE_HOLES:
-        return polygons_of(fs.buffer(-r, quad_segs=16))
-    out: list[BaseGeometry] = []
-    for comp in comps:
-        core = shapely.Polygon(comp.exterior).buffer(-r, quad_segs=16)
-        if len(comp.interiors) and not core.is_empty:
-            holes = shapely.buffer(shapely.polygons(list(comp.interiors)), r, quad_segs=16)
-            core = core.difference(shapely.union_all(holes))
-        out.extend(polygons_of(core))
-    return out
-
-
-def _piece_order(piece: BaseGeometry) -> tuple[float, float, float]:
-    """Largest first; equal areas (to 1e-8 m², the rounding by which the piecewise and the
-    direct erosion differ) by their lowest, then leftmost bound, so both forms list the
-    pieces in one order."""
-    x0, y0, _, _ = piece.bounds
-    return (-round(piece.area, 8), round(y0, 6), round(x0, 6))
-
-
-def _nearest_piece(tree: shapely.STRtree, pieces: list[BaseGeometry], j: int) -> int:
-    """The piece nearest ``pieces[j]`` (another one); of pieces as near to 1e-9 m (equal gaps
-    on a regular map, which rounding would otherwise decide), the first in ``pieces``."""
-    (near,) = tree.query_nearest(pieces[j], exclusive=True, all_matches=False)
-    d = pieces[j].distance(pieces[int(near)])
-    ties = tree.query(pieces[j], predicate="dwithin", distance=d + 1e-9)
-    return int(min(i for i in ties if int(i) != j))
-
-
-def _erosion_necks(fs: BaseGeometry, w: float) -> list[tuple[BaseGeometry, str]]:
-    """Places where eroding A_d by w/2 splits a component or makes it vanish."""
-    out: list[tuple[BaseGeometry, str]] = []
-    tiny = 1e-9 * w * w
-    eroded = [e for e in _eroded(fs, w / 2.0) if e.area > tiny]
-    comps = polygons_of(fs)
-    owner = np.full(len(eroded), -1)
-    if eroded:
-        reps = shapely.point_on_surface(np.asarray(eroded, dtype=object))
-        ei, ci = shapely.STRtree(comps).query(reps, predicate="within")
-        owner[ei] = ci
-    for k, comp in enumerate(comps):
-        mine = [eroded[i] for i in np.flatnonzero(owner == k)]
-        if not mine:
-            c = comp.representative_point()
-            out.append((comp, f"the part of A_d at {fmt_xy(c.x, c.y)} is narrower than w "
-                              f"everywhere (no disc of diameter w fits)"))
-            continue
-        if len(mine) == 1:
-            continue
-        mine.sort(key=_piece_order)
-        tree = shapely.STRtree(mine)
-        cuts: set[tuple[int, int]] = set()  # two pieces nearest each other: one cut, not two
-        for j in range(1, len(mine)):
-            near = _nearest_piece(tree, mine, j)
-            if (min(j, near), max(j, near)) in cuts:
-                continue
-            cuts.add((min(j, near), max(j, near)))
-            line = shapely.shortest_line(mine[j], mine[near])
-            c = line.centroid
-            out.append((line, f"eroding A_d by w/2 cuts it near {fmt_xy(c.x, c.y)} (a neck "
-                              f"narrower than w)"))
-    return out
 
 
 def _narrowest(p: np.ndarray, q: np.ndarray, d: np.ndarray, bad: np.ndarray,
