@@ -1,7 +1,7 @@
 """What faults do to the search: terminated runs, collisions and loops, per fault scenario.
 
     python benchmarks/faults.py [--runs 100] [--jobs 2] [--max-loops 5000] [--json FILE]
-                                [--engine kernel|reference]
+                                [--engine kernel|reference] [--algorithms s3,s3-replan,s3-robust]
 
 On the built-in maps paper-fig1 and corridor (two rooms, a one-lane corridor, every assumption
 holds on it), with
@@ -137,9 +137,17 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", type=Path)
     ap.add_argument("--engine", choices=("kernel", "reference"), default="kernel",
                     help="kernel (default: compiled, the same runs) or reference")
+    ap.add_argument("--algorithms", default=",".join(ALGORITHMS),
+                    help="comma-separated subset of " + ", ".join(ALGORITHMS)
+                    + " (default all; issue 21's 2 400 runs: --runs 50 --algorithms s3,s3-replan)")
     args = ap.parse_args(argv)
+    algorithms = tuple(a for a in args.algorithms.split(",") if a)
+    bad = [a for a in algorithms if a not in ALGORITHMS]
+    if bad or not algorithms:
+        ap.error(f"--algorithms: unknown algorithm {bad[0] if bad else '(none)'!r}; "
+                 f"choose from {', '.join(ALGORITHMS)}")
     jobs = [(m, s, a, sit, args.runs, args.max_loops, args.engine) for m in MAPS
-            for s in SCENARIOS for a in ALGORITHMS for sit in (1, 2)]
+            for s in SCENARIOS for a in algorithms for sit in (1, 2)]
     t0 = time.perf_counter()
     if args.engine == "kernel":
         from trisearch.kernel import warm_up

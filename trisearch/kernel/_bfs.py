@@ -7,6 +7,7 @@ vertices are flagged by ``_FOUND`` in ``depth``.  Scalar per-robot state is one 
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 from trisearch.kernel._draws import nb_draw_index
@@ -151,7 +152,7 @@ def _take_route(r, seed, k, flag, route, rs, bfs, found_buf):
     (the father chain, reversed, without the origin) and return its first step."""
     depth = bfs[r, _DEPTH]
     queue = bfs[r, _QUEUE]
-    c = 0
+    c = np.int64(0)  # not 0: see kernel/_search.py (Literal[int] compiles)
     for q in range(rs[r, _QFOUND], rs[r, _QHEAD]):
         w = queue[q]
         if depth[w] & _FOUND:

@@ -141,7 +141,7 @@ def candidate_pairs(xs, ys, P, threshold, touch, gone):
     ks = np.empty(1024, np.int64)
     ps = np.empty(1024, np.int64)
     bs = np.empty(1024, np.float64)
-    n = 0
+    n = np.int64(0)  # not 0: a Literal[int](0) argument compiles _collect twice
     upper2 = np.inf
     for k in range(n_loops):
         _cells(xs, ys, P, k, m, cs, cx, cy, order)
@@ -152,7 +152,7 @@ def candidate_pairs(xs, ys, P, threshold, touch, gone):
         ks, ps, bs, n = _collect(xs, ys, P, k, m, c, pi, pj, limit, length, ks, ps, bs, n)
     upper = np.sqrt(upper2)
     if not (upper + 2.0 * amax + touch + 1e-9 < cs):  # far apart: every pair is a candidate
-        c = 0
+        c = np.int64(0)
         for i in range(m):
             for j in range(i + 1, m):
                 pi[c] = i
@@ -162,7 +162,7 @@ def candidate_pairs(xs, ys, P, threshold, touch, gone):
             upper2 = _attained2(xs, ys, P, k, c, pi, pj, gone, upper2)
         upper = np.sqrt(upper2)
         limit = max(upper, threshold) + touch
-        n = 0
+        n = np.int64(0)
         for k in range(n_loops):
             _lengths(xs, ys, P, k, m, length)
             ks, ps, bs, n = _collect(xs, ys, P, k, m, c, pi, pj, limit, length, ks, ps, bs, n)

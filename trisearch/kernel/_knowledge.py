@@ -88,4 +88,4 @@ def _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount, indp
         loglen[i] = end
     for i in range(m):
         for q in range(snap[i], loglen[i]):
-            _settle(i, log[i, q], visited, bits, fcount, indptr, indices)
+            _settle(i, np.int64(log[i, q]), visited, bits, fcount, indptr, indices)

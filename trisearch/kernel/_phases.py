@@ -27,10 +27,11 @@ from trisearch.kernel._motion import nb_move_step
 __all__: list[str] = []
 
 # the draw streams of algorithm/faults.py (FAIL_STREAM, LOSS_STREAM), tested equal
-_FAIL_STREAM = 1 << 32
-_LOSS_POSITION = 2 << 32
-_LOSS_MAP = 3 << 32
-_LOSS_CHOICE = 4 << 32
+# (np.int64, not int: numba would compile a callee once per literal value)
+_FAIL_STREAM = np.int64(1 << 32)
+_LOSS_POSITION = np.int64(2 << 32)
+_LOSS_MAP = np.int64(3 << 32)
+_LOSS_CHOICE = np.int64(4 << 32)
 
 
 @njit(cache=True)

@@ -11,6 +11,7 @@ a robot whose blocked set grows drops its search (``_drop``).
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 from trisearch.kernel._bfs import _ACTIVE, _RHEAD, _RLEN, _WAIT
@@ -72,7 +73,7 @@ def _share_blocked(m, comm, ccnt, blocked, blog, blen, bsnap, grew, visited, bit
         for a in range(ccnt[i]):
             j = comm[i, a]
             for q in range(bsnap[j]):
-                if _block(i, blog[j, q], blocked, blog, blen, visited, bits, log, loglen,
+                if _block(i, np.int64(blog[j, q]), blocked, blog, blen, visited, bits, log, loglen,
                           fcount, indptr, indices):
                     grew[i] = True
 

@@ -36,7 +36,6 @@ from numba import njit
 
 from trisearch.kernel._bfs import (
     _ACTIVE,
-    _MARK,
     _RHEAD,
     _RLEN,
     _RS,
@@ -75,7 +74,7 @@ FAIL_CODES = {1: "stay", 2: "vanish"}
 def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx, n_targets,
                starts, situation, variant, budget, r_c, r_so, seed, max_loops, table, trans,
                move_rate, fail_loop, fail_mode, fail_rate, rate_mode, loss, fixed_from, t_c,
-               silent_loops):
+               silent_loops, visited, bits, log, bfs, route):
     """loop.Engine.run: run one search; returns (positions per loop [loops+1, m], stop code,
     found_loop, found_robot, found_vertex, mode, failed_at, messages lost, search time,
     distance per robot, vertices stood on).  The search time is loop.Engine's ``time``: t_c
@@ -89,21 +88,19 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     robot with probability ``fail_rate`` per loop in mode ``rate_mode``, every ad-hoc message
     is lost with probability ``loss``; from loop ``fixed_from`` on (-1: never) a fixed point
     of the loop stops the search as ``deadlock``.  ``silent_loops``: L of s3-robust
-    (Variant.silent_loops, kernel/_robust.py; 0: off)."""
+    (Variant.silent_loops, kernel/_robust.py; 0: off).  ``visited``, ``bits`` (zeros),
+    ``log``, ``bfs`` (its marks zero) and ``route``: the per-robot arrays of the module
+    docstring, made by the caller (engine.workspace: numpy's zeros leave untouched pages
+    unallocated, numba's fill them, so at 10^6 vertices only the pages a robot's searches
+    reach count)."""
     n = xs.shape[0]
     m = starts.shape[0]
-    visited = np.zeros((m, n), np.uint8)
-    bits = np.zeros((m, (n + 63) // 64), np.uint64)
     pmark = np.zeros(n, np.int64)
-    log = np.empty((m, n), np.int32)
     loglen = np.zeros(m, np.int64)
     fcount = np.zeros(m, np.int64)
     cursor = np.zeros((m, m), np.int64)
     snap = np.zeros(m, np.int64)
-    bfs = np.empty((m, 4, n), np.int32)
-    bfs[:, _MARK, :] = 0
     rs = np.zeros((m, _RS), np.int64)
-    route = np.empty((m, n), np.int32)
     flag = np.zeros(m, np.bool_)
     pos = starts.copy()
     comm = np.empty((m, m), np.int64)
@@ -143,7 +140,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     ms = m if fixed_from >= 0 else 0
     sig = np.zeros((ms, 11), np.int64)
     sfound = np.empty((ms, n if ms > 0 else 0), np.int64)
-    have_sig = False
+    have_sig = np.bool_(False)  # not False: a Literal[bool] compiles _signature twice
     fixed = False
     forced = True
     cap = 1024
@@ -175,16 +172,21 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     heading = np.zeros(m, np.int64)  # 0: the initial heading; 1 + d: lattice direction d
     incomplete = np.zeros(m, np.bool_)
     vmax = np.empty(6, np.int64)
-    k = 0
+    # counters passed to calls start as np.int64: a plain 0 is typed Literal[int](0) in
+    # numba's first inference pass and compiles every callee a second time (cold start)
+    k = np.int64(0)
     stop = 0
-    known = 0
+    known = np.int64(0)
     while True:
-        if k >= cap:
+        if k >= cap:  # element loops: a slice assignment compiles numba's broadcasting
             bigger = np.empty((cap * 2, m), np.int64)
-            bigger[:cap] = hist
+            for q in range(cap):
+                for r in range(m):
+                    bigger[q, r] = hist[q, r]
             hist = bigger
             cap *= 2
-        hist[k] = pos
+        for r in range(m):
+            hist[k, r] = pos[r]
         if faulty:
             _fail_start(k, m, seed, fail_loop, fail_mode, fail_rate, rate_mode, mode,
                         failed_at)
@@ -259,7 +261,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
         for a in range(nw):
             i = order[a]
             p = pos[i]
-            nfree = 0
+            nfree = np.int64(0)
             for e in range(indptr[p], indptr[p + 1]):
                 w = indices[e]
                 ok = True
@@ -302,8 +304,8 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
             rs[i, _WAIT] = 0  # s3-robust: the waits in a row end unless _plan waits again
             c = p  # |N_s| = 0: stay, keep flag, route and search
             if nfree > 0:
-                nvu = 0
-                nvv = 0
+                nvu = np.int64(0)
+                nvv = np.int64(0)
                 for a2 in range(nfree):
                     w = free[a2]
                     if visited[i, w]:
@@ -324,14 +326,14 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                         si += points_i[b]
                         sj += points_j[b]
                     best = -1
-                    nbest = 0
+                    nbest = np.int64(0)
                     for a2 in range(nvu):
                         di = npts * lattice[vu[a2], 0] - si
                         dj = npts * lattice[vu[a2], 1] - sj
                         d = di * di + di * dj + dj * dj
                         if d > best:
                             best = d
-                            nbest = 0
+                            nbest = np.int64(0)
                         if d == best:
                             vmax[nbest] = vu[a2]
                             nbest += 1
@@ -386,5 +388,5 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
             have_sig = True
             fixed = forced and same and not pending
         k += 1
-    return (hist[:k + 1].copy(), stop, found_loop, found_robot, found_vertex, mode, failed_at,
+    return (hist[:k + 1], stop, found_loop, found_robot, found_vertex, mode, failed_at,
             lost, search_time, dist, nstood)

@@ -273,6 +273,15 @@ def _move_rate(p: Params, v: Variant) -> float:
     return float(p.check_rate) if v.move_search and p.max_bfs_checks == "auto" else 0.0
 
 
+def workspace(m: int, n: int) -> tuple[np.ndarray, ...]:
+    """run_search's per-robot arrays for m robots on n vertices: visited, bits, log, bfs
+    (marks zero), route (kernel/_search.py).  Made here with numpy, whose large zeros and empty
+    arrays take memory page by page as they are written (numba's zeros write every page)."""
+    return (np.zeros((m, n), np.uint8), np.zeros((m, (n + 63) // 64), np.uint64),
+            np.empty((m, n), np.int32), np.zeros((m, 4, n), np.int32),
+            np.empty((m, n), np.int32))
+
+
 def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, *,
                     algorithm: str | Variant = "s3", robots: int = 3, situation: int = 1,
                     seed: int = 0, max_loops: int | None = None, world: World | None = None,
@@ -326,7 +335,7 @@ def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, 
         -1 if budget is None else int(budget), float(p.r_c), float(p.r_so), seed, cap,
         table, trans, _move_rate(p, variant), fail_loop, fail_mode, float(faults.fail_rate),
         _MODE_CODES[faults.rate_mode], float(faults.message_loss), fixed_from, float(p.t_c),
-        int(variant.silent_loops))
+        int(variant.silent_loops), *workspace(robots, kworld.n))
     found = np.stack([f_loop, f_robot, f_vertex], axis=1) if kworld.n_targets else \
         np.zeros((0, 3), np.int64)
     return KernelResult(algorithm=variant.name, situation=situation, robots=robots, seed=seed,
