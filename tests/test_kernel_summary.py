@@ -74,3 +74,24 @@ def test_a_vanished_robots_left_behind_position_bounds_no_clearance() -> None:
     ks, ps, _bs = candidate_pairs(xs, ys, P, 2.0 * params.r_rob, _TOUCH,
                                   np.array([9, 9, 0], np.int64))
     assert 0 in ps.tolist()  # the pair (0, 1), triu index 0
+
+
+@pytest.mark.parametrize("algorithm, robots, situation, faults", [
+    ("s3", 3, 1, None),
+    ("s1", 6, 2, None),
+    ("s3-replan", 4, 2, Faults((RobotFailure(1, 7, "vanish"),), message_loss=0.2)),
+    ("s3", 5, 2, Faults((RobotFailure(0, 3, "vanish"), RobotFailure(2, 9, "stay")))),
+])
+def test_the_interpreted_clearance_of_small_runs_equals_the_compiled_one(
+        algorithm: str, robots: int, situation: int, faults: Faults | None) -> None:
+    """KernelResult._clearance: the reference's clearance on the kernel's moves (small runs
+    before the compiled one exists) gives the compiled one's Clearance, and the reference's."""
+    world = World.build(load_builtin("paper-fig1"), Params(), robots=robots)
+    for seed in range(3):
+        ker = simulate_kernel(None, world=world, algorithm=algorithm, robots=robots,
+                              situation=situation, seed=seed, faults=faults, max_loops=400)
+        fast = ker._clearance(compiled=True)
+        assert ker._clearance(compiled=False) == fast
+        ref = simulate(None, world=world, algorithm=algorithm, robots=robots,
+                       situation=situation, seed=seed, faults=faults, max_loops=400)
+        assert fast == ref.clearance

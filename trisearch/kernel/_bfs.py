@@ -1,8 +1,10 @@
 """The BFS of the compiled loop (kernel/_search.py): bfs.start_bfs / bfs_route / continue_search.
 
-Per robot ``bfs[r]`` holds ``father``, ``depth``, ``mark`` (search id: a vertex is discovered
-in the current search iff ``mark == sid``) and the FIFO ``queue``; found nearest unvisited
-vertices are flagged by ``_FOUND`` in ``depth``.  Scalar per-robot state is one row ``rs[r]``.
+Robot r's search lives in the row ``bfs[r + rs[r, _SLOT]]`` (0: its own row; run_search
+lends rows only to the robots that search, kernel/_search.py): ``father``, ``depth``,
+``mark`` (search id: a vertex is discovered in the current search iff ``mark == sid``) and
+the FIFO ``queue``; found nearest unvisited vertices are flagged by ``_FOUND`` in ``depth``.
+Scalar per-robot state is one row ``rs[r]``.
 """
 
 from __future__ import annotations
@@ -24,8 +26,9 @@ _CHECKS = 16  # checks of the open search over all loops (BfsProgress.checks)
 _RVER = 17  # how many routes robot r has taken (a route's identity, for _signature)
 _SUPP = 18  # |support| of the choice _plan made (Choice.support; forced when <= 1)
 _WAIT = 19  # s3-robust: loops waited on the route in a row (RobotState.waited)
-_RS = 20
-# per-robot BFS arrays bfs[r, :, v]
+_SLOT = 20  # robot r's BFS row is bfs[r + rs[r, _SLOT]] (0, the default: row r)
+_RS = 21
+# BFS arrays of a row, bfs[b, :, v]
 _FATHER, _DEPTH, _MARK, _QUEUE = range(4)
 
 
@@ -42,10 +45,11 @@ def _bfs_start(r, p, free, nfree, rs, bfs, blog, blen):
     """bfs.start_bfs: a fresh search from p whose breadth 1 is the free sensing neighbours.
     s3-robust: robot r's blocked vertices ``blog[r, :blen[r]]`` are marked discovered, so
     that no search finds or crosses them (bfs._expand's ``blocked``)."""
-    father = bfs[r, _FATHER]
-    depth = bfs[r, _DEPTH]
-    mark = bfs[r, _MARK]
-    queue = bfs[r, _QUEUE]
+    b = r + rs[r, _SLOT]
+    father = bfs[b, _FATHER]
+    depth = bfs[b, _DEPTH]
+    mark = bfs[b, _MARK]
+    queue = bfs[b, _QUEUE]
     rs[r, _SID] += 1
     sid = rs[r, _SID]
     for q in range(blen[r]):
@@ -94,10 +98,11 @@ def _bfs_run(r, left, count_first, ties_first, visited, indptr, indices, rs, bfs
     """bfs.bfs_route on the open search of robot r, at most ``left`` checks (< 0: no limit):
     re-check the found vertices (bfs._recheck), then check FIFO until the nearest breadth is
     complete.  Returns (status, checks): status 0 none, 1 found, 2 incomplete."""
-    father = bfs[r, _FATHER]
-    depth = bfs[r, _DEPTH]
-    mark = bfs[r, _MARK]
-    queue = bfs[r, _QUEUE]
+    b = r + rs[r, _SLOT]
+    father = bfs[b, _FATHER]
+    depth = bfs[b, _DEPTH]
+    mark = bfs[b, _MARK]
+    queue = bfs[b, _QUEUE]
     sid = rs[r, _SID]
     head = rs[r, _QHEAD]
     tail = rs[r, _QTAIL]
@@ -150,8 +155,9 @@ def _bfs_run(r, left, count_first, ties_first, visited, indptr, indices, rs, bfs
 def _take_route(r, seed, k, flag, route, rs, bfs, found_buf):
     """choose._new_route: draw one of the nearest unvisited vertices found, store its route
     (the father chain, reversed, without the origin) and return its first step."""
-    depth = bfs[r, _DEPTH]
-    queue = bfs[r, _QUEUE]
+    b = r + rs[r, _SLOT]
+    depth = bfs[b, _DEPTH]
+    queue = bfs[b, _QUEUE]
     c = np.int64(0)  # not 0: see kernel/_search.py (Literal[int] compiles)
     for q in range(rs[r, _QFOUND], rs[r, _QHEAD]):
         w = queue[q]
@@ -171,7 +177,7 @@ def _take_route(r, seed, k, flag, route, rs, bfs, found_buf):
 def _route_to(r, target, route, rs, bfs):
     """Store robot ``r``'s route to ``target`` (the father chain of its search, reversed,
     without the origin) and return its first step."""
-    father = bfs[r, _FATHER]
+    father = bfs[r + rs[r, _SLOT], _FATHER]
     n = 0
     v = target
     while father[v] >= 0:

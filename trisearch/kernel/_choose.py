@@ -1,7 +1,9 @@
 """The choose phase of the compiled loop (kernel/_search.py): choose._plan (steps 4-6).
 
 The common path of eq. (1) / Figure 4 is written out in ``run_search``; this is the BFS
-branch (follow, resume or generate the BFS route).
+branch (follow, resume or generate the BFS route), in the BFS row lent to the robot
+(``rs[r, _SLOT]``, kernel/_bfs.py).  (numba caches a function with the callees it was compiled
+with: a change to a callee in kernel/_bfs.py needs a change here too, or the cache is stale.)
 """
 
 from __future__ import annotations

@@ -20,6 +20,7 @@ from trisearch.kernel._bfs import (
     _RHEAD,
     _RLEN,
     _RVER,
+    _SLOT,
 )
 from trisearch.kernel._draws import nb_draw_uniform
 from trisearch.kernel._motion import nb_move_step
@@ -194,8 +195,9 @@ def _signature(m, pos, flag, loglen, known, rs, bfs, sig, sfound, have):
         active = rs[r, _ACTIVE] == 1
         nf = 0
         if active and rs[r, _QFOUND] >= 0:
-            queue = bfs[r, _QUEUE]
-            depth = bfs[r, _DEPTH]
+            b = r + rs[r, _SLOT]
+            queue = bfs[b, _QUEUE]
+            depth = bfs[b, _DEPTH]
             for q in range(rs[r, _QFOUND], rs[r, _QHEAD]):
                 w = queue[q]
                 if depth[w] & _FOUND:

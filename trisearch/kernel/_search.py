@@ -14,11 +14,15 @@ Data layout (m robots, n = |V_a| vertex ids, see kernel/world.py):
   bitset: a merge costs what is new, or n/64 words, never n.
 * frontier: ``fcount[r]`` = |known unvisited accessible vertices|, kept incrementally
   (Knowledge.visit); eq. (3) is ``fcount[r] == 0``.
-* BFS (bfs.py): per robot ``bfs[r]`` holds ``father``, ``depth``, ``mark`` (search id: a
+* BFS (bfs.py): a row ``bfs[b]`` holds ``father``, ``depth``, ``mark`` (search id: a
   vertex is discovered in the current search iff ``mark == sid``) and the FIFO ``queue``; found
   nearest unvisited vertices are flagged by ``_FOUND`` in ``depth``.  A search can stay open
-  across loops (Def. 2.4 budget).  Scalar per-robot state (route length and head, open search,
-  its first steps, queue head/tail) is one row ``rs[r]``: calls with few arrays are cheap.
+  across loops (Def. 2.4 budget).  Rows are lent: a robot takes one (``_lend``) before _plan
+  and gives it back at the end of the loop when no search of it is open, last returned first
+  lent, so that only as many rows as searches were ever open at once are written (the caller
+  makes ``bfs`` with untouched pages; each row keeps its own search ids, ``row_sid``).
+  Scalar per-robot state (route length and head, open search, its first steps, queue
+  head/tail, BFS row) is one row ``rs[r]``: calls with few arrays are cheap.
 * routes: ``route[r, rs[r, _RHEAD]:rs[r, _RLEN]]``.
 * faults (algorithm/faults.py): ``mode[r]`` 0 working, 1 failed and staying (a static obstacle
   that working robots sense), 2 vanished; ``failed_at[r]`` the loop of the failure.  Failures
@@ -39,6 +43,8 @@ from trisearch.kernel._bfs import (
     _RHEAD,
     _RLEN,
     _RS,
+    _SID,
+    _SLOT,
     _SUPP,
     _WAIT,
     _is_free,
@@ -68,6 +74,14 @@ STOP_CODES = {0: None, 1: "targets", 2: "explored", 3: "undetectable", 4: "max_l
               5: "failed", 6: "deadlock"}
 #: failure modes of the kernel (``mode[r]``) -> algorithm.faults.FAIL_MODES
 FAIL_CODES = {1: "stay", 2: "vanish"}
+
+
+@njit(cache=True)
+def _lend(i, b, row_of, row_sid, rs):
+    """Lend BFS row b to robot i: its searches go on from the row's last search id."""
+    row_of[i] = b
+    rs[i, _SLOT] = b - i
+    rs[i, _SID] = row_sid[b]
 
 
 @njit(cache=True)
@@ -171,6 +185,10 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     pending = False
     heading = np.zeros(m, np.int64)  # 0: the initial heading; 1 + d: lattice direction d
     incomplete = np.zeros(m, np.bool_)
+    row_of = np.full(m, -1, np.int64)  # the BFS row lent to each robot (-1: none)
+    row_sid = np.zeros(m, np.int64)  # the last search id of each row
+    rows_free = np.arange(m)[::-1].copy()  # a stack of the rows not lent
+    nfree_rows = m
     vmax = np.empty(6, np.int64)
     # counters passed to calls start as np.int64: a plain 0 is typed Literal[int](0) in
     # numba's first inference pass and compiles every callee a second time (cold start)
@@ -353,6 +371,9 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     rs[i, _RHEAD] += 1
                     rs[i, _ACTIVE] = 0
                 else:
+                    if row_of[i] < 0:  # lend a BFS row (module docstring)
+                        nfree_rows -= 1
+                        _lend(i, rows_free[nfree_rows], row_of, row_sid, rs)
                     rs[i, _SUPP] = 1
                     c = _plan(i, p, free, nfree, nvv, budget, head_wait, ties_first,
                               count_first, seed, k, visited, indptr, indices, flag, route, rs,
@@ -383,6 +404,11 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     nstood += 1
             pos[i] = v
             _visit(i, v, visited, bits, log, loglen, fcount, indptr, indices)
+            if row_of[i] >= 0 and rs[i, _ACTIVE] != 1:  # no open search: give the row back
+                rows_free[nfree_rows] = row_of[i]
+                nfree_rows += 1
+                row_sid[row_of[i]] = rs[i, _SID]
+                row_of[i] = -1
         if fixed_from >= 0 and k >= fixed_from:  # loop.Engine._check_fixed_point
             same = _signature(m, pos, flag, loglen, known, rs, bfs, sig, sfound, have_sig)
             have_sig = True

@@ -19,6 +19,7 @@ draws; a vanished robot leaves the collision counts and the clearance from its f
 from __future__ import annotations
 
 import math
+import mmap
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -157,8 +158,10 @@ class KernelResult:
             self._cache["clearance"] = self._clearance()
         return self._cache["clearance"]
 
-    def _clearance(self) -> Clearance:
-        """clearance.clearance compiled (kernel/_clearance.py), on the same floats."""
+    def _clearance(self, compiled: bool | None = None) -> Clearance:
+        """clearance.clearance compiled (kernel/_clearance.py), on the same floats; for a
+        small run whose compiled clearance numba has not made yet (``compiled`` None), the
+        reference's own (``compiled`` False): the same result without ~15 s of compiling."""
         from trisearch.algorithm.clearance import _TOUCH
         from trisearch.kernel._clearance import candidate_pairs, nb_clearance_scan
 
@@ -166,10 +169,15 @@ class KernelResult:
         threshold = 2.0 * params.r_rob
         if self.robots < 2 or pos.shape[0] < 2:
             return Clearance(math.inf, -1, 0.0, (-1, -1), 0, threshold)
-        xs, ys = self.kworld.coordinates()
         gone = self._gone()  # a robot that vanishes at the start of loop k is absent from k on
         gone = (np.full(self.robots, pos.shape[0] + 1, np.int64) if gone is None
                 else gone.astype(np.int64))
+        if compiled is None:
+            compiled = (pos.shape[0] * self.robots * (self.robots - 1) > _INTERPRETED_PAIRS
+                        or _ready(candidate_pairs) and _ready(nb_clearance_scan))
+        if not compiled:
+            return self._clearance_interpreted(gone)
+        xs, ys = self.kworld.coordinates()
         ks, ps, bs = candidate_pairs(xs, ys, pos, threshold, _TOUCH, gone)
         if len(ks) == 0:
             return Clearance(math.inf, -1, 0.0, (-1, -1), 0, threshold)
@@ -181,6 +189,16 @@ class KernelResult:
             return Clearance(math.inf, -1, 0.0, (-1, -1), int(overlaps), threshold)
         return Clearance(float(best), int(k), float(tau), (int(i), int(j)), int(overlaps),
                          threshold)
+
+    def _clearance_interpreted(self, gone: np.ndarray) -> Clearance:
+        """algorithm/clearance.clearance itself on this run's moves (loop.Engine.clearance)."""
+        from trisearch.algorithm.clearance import clearance
+
+        xy, pos = self.kworld.xy, self.positions
+        t_rot, t_trans = self._motion()
+        present = np.arange(pos.shape[0] - 1)[:, None] < gone[None, :]
+        return clearance(xy[pos[:-1]], xy[pos[1:]], self.params, t_rot=t_rot, t_trans=t_trans,
+                         present=None if present.all() else present)
 
     def _gone(self) -> np.ndarray | None:
         """loop.Engine._vanished: the loop at whose start each robot vanished (a number past
@@ -273,13 +291,37 @@ def _move_rate(p: Params, v: Variant) -> float:
     return float(p.check_rate) if v.move_search and p.max_bfs_checks == "auto" else 0.0
 
 
+#: loops x ordered robot pairs up to which a run's clearance may be the interpreted one
+_INTERPRETED_PAIRS = 20_000
+
+
+def _ready(dispatcher: Any) -> bool:
+    """Whether numba has ``dispatcher`` compiled in this process or in its cache."""
+    if getattr(dispatcher, "signatures", True):
+        return True
+    try:
+        return bool(dispatcher._cache._cache_file._load_index())
+    except Exception:  # a numba without these internals: take the compiled one
+        return True
+
+
+def _lazy_zeros(shape: tuple[int, ...], dtype: type) -> np.ndarray:
+    """Zeros that take memory page by page as they are written: an anonymous mmap when large
+    (numba's zeros write every page; numpy's ask for 2 MB huge pages, so that one write
+    takes 2 MB)."""
+    size = int(np.prod(shape)) * np.dtype(dtype).itemsize
+    if size < 1 << 22:
+        return np.zeros(shape, dtype)
+    return np.frombuffer(mmap.mmap(-1, size), dtype).reshape(shape)
+
+
 def workspace(m: int, n: int) -> tuple[np.ndarray, ...]:
     """run_search's per-robot arrays for m robots on n vertices: visited, bits, log, bfs
-    (marks zero), route (kernel/_search.py).  Made here with numpy, whose large zeros and empty
-    arrays take memory page by page as they are written (numba's zeros write every page)."""
-    return (np.zeros((m, n), np.uint8), np.zeros((m, (n + 63) // 64), np.uint64),
-            np.empty((m, n), np.int32), np.zeros((m, 4, n), np.int32),
-            np.empty((m, n), np.int32))
+    (marks zero), route (kernel/_search.py), as :func:`_lazy_zeros`: at 10^6 vertices only
+    the pages a robot's knowledge and searches reach count."""
+    return (_lazy_zeros((m, n), np.uint8), _lazy_zeros((m, (n + 63) // 64), np.uint64),
+            _lazy_zeros((m, n), np.int32), _lazy_zeros((m, 4, n), np.int32),
+            _lazy_zeros((m, n), np.int32))
 
 
 def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, *,
