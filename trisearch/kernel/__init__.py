@@ -38,7 +38,7 @@ def warm_up() -> None:
 
 def compile_notice() -> str | None:
     """The one line to show before a kernel run whose compiled search is not in numba's cache
-    yet (the first run after an install or a change of the kernel: about a minute of CPU on a
+    yet (the first run after an install or a change of the kernel: about 30 s of CPU on a
     2-core machine, benchmarks/kernel.py --jit-only), or None when it is cached or the cache
     cannot be inspected."""
     from trisearch.kernel._search import run_search
@@ -49,7 +49,7 @@ def compile_notice() -> str | None:
         return None
     if cached or run_search.signatures:
         return None
-    return "compiling the search kernel, once (cached afterwards), ~1 min of CPU ..."
+    return "compiling the search kernel, once (cached afterwards), ~30 s of CPU ..."
 
 
 __all__ += ["compile_notice", "warm_up"]
