@@ -20,6 +20,7 @@ from trisearch.kernel._bfs import (
     _RHEAD,
     _RLEN,
     _RVER,
+    _SLOT,
 )
 from trisearch.kernel._draws import nb_draw_uniform
 from trisearch.kernel._motion import nb_move_step
@@ -27,10 +28,11 @@ from trisearch.kernel._motion import nb_move_step
 __all__: list[str] = []
 
 # the draw streams of algorithm/faults.py (FAIL_STREAM, LOSS_STREAM), tested equal
-_FAIL_STREAM = 1 << 32
-_LOSS_POSITION = 2 << 32
-_LOSS_MAP = 3 << 32
-_LOSS_CHOICE = 4 << 32
+# (np.int64, not int: numba would compile a callee once per literal value)
+_FAIL_STREAM = np.int64(1 << 32)
+_LOSS_POSITION = np.int64(2 << 32)
+_LOSS_MAP = np.int64(3 << 32)
+_LOSS_CHOICE = np.int64(4 << 32)
 
 
 @njit(cache=True)
@@ -193,8 +195,9 @@ def _signature(m, pos, flag, loglen, known, rs, bfs, sig, sfound, have):
         active = rs[r, _ACTIVE] == 1
         nf = 0
         if active and rs[r, _QFOUND] >= 0:
-            queue = bfs[r, _QUEUE]
-            depth = bfs[r, _DEPTH]
+            b = r + rs[r, _SLOT]
+            queue = bfs[b, _QUEUE]
+            depth = bfs[b, _DEPTH]
             for q in range(rs[r, _QFOUND], rs[r, _QHEAD]):
                 w = queue[q]
                 if depth[w] & _FOUND:

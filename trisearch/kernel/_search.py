@@ -14,11 +14,15 @@ Data layout (m robots, n = |V_a| vertex ids, see kernel/world.py):
   bitset: a merge costs what is new, or n/64 words, never n.
 * frontier: ``fcount[r]`` = |known unvisited accessible vertices|, kept incrementally
   (Knowledge.visit); eq. (3) is ``fcount[r] == 0``.
-* BFS (bfs.py): per robot ``bfs[r]`` holds ``father``, ``depth``, ``mark`` (search id: a
+* BFS (bfs.py): a row ``bfs[b]`` holds ``father``, ``depth``, ``mark`` (search id: a
   vertex is discovered in the current search iff ``mark == sid``) and the FIFO ``queue``; found
   nearest unvisited vertices are flagged by ``_FOUND`` in ``depth``.  A search can stay open
-  across loops (Def. 2.4 budget).  Scalar per-robot state (route length and head, open search,
-  its first steps, queue head/tail) is one row ``rs[r]``: calls with few arrays are cheap.
+  across loops (Def. 2.4 budget).  Rows are lent: a robot takes one (``_lend``) before _plan
+  and gives it back at the end of the loop when no search of it is open, last returned first
+  lent, so that only as many rows as searches were ever open at once are written (the caller
+  makes ``bfs`` with untouched pages; each row keeps its own search ids, ``row_sid``).
+  Scalar per-robot state (route length and head, open search, its first steps, queue
+  head/tail, BFS row) is one row ``rs[r]``: calls with few arrays are cheap.
 * routes: ``route[r, rs[r, _RHEAD]:rs[r, _RLEN]]``.
 * faults (algorithm/faults.py): ``mode[r]`` 0 working, 1 failed and staying (a static obstacle
   that working robots sense), 2 vanished; ``failed_at[r]`` the loop of the failure.  Failures
@@ -36,10 +40,11 @@ from numba import njit
 
 from trisearch.kernel._bfs import (
     _ACTIVE,
-    _MARK,
     _RHEAD,
     _RLEN,
     _RS,
+    _SID,
+    _SLOT,
     _SUPP,
     _WAIT,
     _is_free,
@@ -72,10 +77,18 @@ FAIL_CODES = {1: "stay", 2: "vanish"}
 
 
 @njit(cache=True)
+def _lend(i, b, row_of, row_sid, rs):
+    """Lend BFS row b to robot i: its searches go on from the row's last search id."""
+    row_of[i] = b
+    rs[i, _SLOT] = b - i
+    rs[i, _SID] = row_sid[b]
+
+
+@njit(cache=True)
 def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx, n_targets,
                starts, situation, variant, budget, r_c, r_so, seed, max_loops, table, trans,
                move_rate, fail_loop, fail_mode, fail_rate, rate_mode, loss, fixed_from, t_c,
-               silent_loops):
+               silent_loops, visited, bits, log, bfs, route):
     """loop.Engine.run: run one search; returns (positions per loop [loops+1, m], stop code,
     found_loop, found_robot, found_vertex, mode, failed_at, messages lost, search time,
     distance per robot, vertices stood on).  The search time is loop.Engine's ``time``: t_c
@@ -89,21 +102,19 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     robot with probability ``fail_rate`` per loop in mode ``rate_mode``, every ad-hoc message
     is lost with probability ``loss``; from loop ``fixed_from`` on (-1: never) a fixed point
     of the loop stops the search as ``deadlock``.  ``silent_loops``: L of s3-robust
-    (Variant.silent_loops, kernel/_robust.py; 0: off)."""
+    (Variant.silent_loops, kernel/_robust.py; 0: off).  ``visited``, ``bits`` (zeros),
+    ``log``, ``bfs`` (its marks zero) and ``route``: the per-robot arrays of the module
+    docstring, made by the caller (engine.workspace: numpy's zeros leave untouched pages
+    unallocated, numba's fill them, so at 10^6 vertices only the pages a robot's searches
+    reach count)."""
     n = xs.shape[0]
     m = starts.shape[0]
-    visited = np.zeros((m, n), np.uint8)
-    bits = np.zeros((m, (n + 63) // 64), np.uint64)
     pmark = np.zeros(n, np.int64)
-    log = np.empty((m, n), np.int32)
     loglen = np.zeros(m, np.int64)
     fcount = np.zeros(m, np.int64)
     cursor = np.zeros((m, m), np.int64)
     snap = np.zeros(m, np.int64)
-    bfs = np.empty((m, 4, n), np.int32)
-    bfs[:, _MARK, :] = 0
     rs = np.zeros((m, _RS), np.int64)
-    route = np.empty((m, n), np.int32)
     flag = np.zeros(m, np.bool_)
     pos = starts.copy()
     comm = np.empty((m, m), np.int64)
@@ -143,7 +154,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     ms = m if fixed_from >= 0 else 0
     sig = np.zeros((ms, 11), np.int64)
     sfound = np.empty((ms, n if ms > 0 else 0), np.int64)
-    have_sig = False
+    have_sig = np.bool_(False)  # not False: a Literal[bool] compiles _signature twice
     fixed = False
     forced = True
     cap = 1024
@@ -174,17 +185,26 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     pending = False
     heading = np.zeros(m, np.int64)  # 0: the initial heading; 1 + d: lattice direction d
     incomplete = np.zeros(m, np.bool_)
+    row_of = np.full(m, -1, np.int64)  # the BFS row lent to each robot (-1: none)
+    row_sid = np.zeros(m, np.int64)  # the last search id of each row
+    rows_free = np.arange(m)[::-1].copy()  # a stack of the rows not lent
+    nfree_rows = m
     vmax = np.empty(6, np.int64)
-    k = 0
+    # counters passed to calls start as np.int64: a plain 0 is typed Literal[int](0) in
+    # numba's first inference pass and compiles every callee a second time (cold start)
+    k = np.int64(0)
     stop = 0
-    known = 0
+    known = np.int64(0)
     while True:
-        if k >= cap:
+        if k >= cap:  # element loops: a slice assignment compiles numba's broadcasting
             bigger = np.empty((cap * 2, m), np.int64)
-            bigger[:cap] = hist
+            for q in range(cap):
+                for r in range(m):
+                    bigger[q, r] = hist[q, r]
             hist = bigger
             cap *= 2
-        hist[k] = pos
+        for r in range(m):
+            hist[k, r] = pos[r]
         if faulty:
             _fail_start(k, m, seed, fail_loop, fail_mode, fail_rate, rate_mode, mode,
                         failed_at)
@@ -259,7 +279,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
         for a in range(nw):
             i = order[a]
             p = pos[i]
-            nfree = 0
+            nfree = np.int64(0)
             for e in range(indptr[p], indptr[p + 1]):
                 w = indices[e]
                 ok = True
@@ -302,8 +322,8 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
             rs[i, _WAIT] = 0  # s3-robust: the waits in a row end unless _plan waits again
             c = p  # |N_s| = 0: stay, keep flag, route and search
             if nfree > 0:
-                nvu = 0
-                nvv = 0
+                nvu = np.int64(0)
+                nvv = np.int64(0)
                 for a2 in range(nfree):
                     w = free[a2]
                     if visited[i, w]:
@@ -324,14 +344,14 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                         si += points_i[b]
                         sj += points_j[b]
                     best = -1
-                    nbest = 0
+                    nbest = np.int64(0)
                     for a2 in range(nvu):
                         di = npts * lattice[vu[a2], 0] - si
                         dj = npts * lattice[vu[a2], 1] - sj
                         d = di * di + di * dj + dj * dj
                         if d > best:
                             best = d
-                            nbest = 0
+                            nbest = np.int64(0)
                         if d == best:
                             vmax[nbest] = vu[a2]
                             nbest += 1
@@ -351,6 +371,9 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     rs[i, _RHEAD] += 1
                     rs[i, _ACTIVE] = 0
                 else:
+                    if row_of[i] < 0:  # lend a BFS row (module docstring)
+                        nfree_rows -= 1
+                        _lend(i, rows_free[nfree_rows], row_of, row_sid, rs)
                     rs[i, _SUPP] = 1
                     c = _plan(i, p, free, nfree, nvv, budget, head_wait, ties_first,
                               count_first, seed, k, visited, indptr, indices, flag, route, rs,
@@ -381,10 +404,15 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     nstood += 1
             pos[i] = v
             _visit(i, v, visited, bits, log, loglen, fcount, indptr, indices)
+            if row_of[i] >= 0 and rs[i, _ACTIVE] != 1:  # no open search: give the row back
+                rows_free[nfree_rows] = row_of[i]
+                nfree_rows += 1
+                row_sid[row_of[i]] = rs[i, _SID]
+                row_of[i] = -1
         if fixed_from >= 0 and k >= fixed_from:  # loop.Engine._check_fixed_point
             same = _signature(m, pos, flag, loglen, known, rs, bfs, sig, sfound, have_sig)
             have_sig = True
             fixed = forced and same and not pending
         k += 1
-    return (hist[:k + 1].copy(), stop, found_loop, found_robot, found_vertex, mode, failed_at,
+    return (hist[:k + 1], stop, found_loop, found_robot, found_vertex, mode, failed_at,
             lost, search_time, dist, nstood)
