@@ -86,6 +86,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "explicit (the engine's own Engine.step per outcome, the oracle; both build "
                    "the same chain); auto (default): compiled, explicit with --fail or "
                    "s3-robust (the compiled one has neither)")
+    p.add_argument("--horizon", default="auto", metavar="K|auto|none",
+                   help="build the chain to K loops only (breadth-first depth K: a state first "
+                   "reached at loop K that does not stop becomes a sink labelled \"horizon\"); "
+                   "exact for properties bounded by K loops (F<=k, U<=k, C<=k, k <= K), not "
+                   "for E[loops], absorption or traps. auto (default): K = the largest bound of "
+                   "the --property values when every one is bounded (and no --export/--drn), "
+                   "else the whole chain; none: the whole chain")
     p.add_argument("--no-storm", action="store_true", help="skip the Storm cross-check")
     p.add_argument("--drn", metavar="FILE.drn", help="also write the chain in Storm's DRN format")
     p.add_argument("--property", action="append", default=[], metavar="PCTL",
@@ -130,6 +137,30 @@ def _fmt(x: float) -> str:
     return f"{x:.12g}"
 
 
+def _horizon(args: argparse.Namespace) -> int | None:
+    """--horizon: the breadth-first depth to build the chain to (None: the whole chain)."""
+    from trisearch.markov.pctl import property_bound
+
+    h = str(args.horizon).strip().lower()
+    if h not in ("auto", "none") and not (h.isdigit() and len(h) < 10):
+        raise InputError(f"--horizon must be auto, none or a number of loops >= 0, got "
+                         f"{args.horizon!r:.40}")
+    if h == "none":
+        return None
+    bounds = [property_bound(f) for f in args.property]
+    if h == "auto":
+        if not bounds or args.export or args.drn or None in bounds:
+            return None
+        return max(bounds)  # type: ignore[type-var]
+    k = int(h)
+    for f, b in zip(args.property, bounds, strict=True):
+        if b is None or b > k:
+            need = "the whole chain" if b is None else f"{b} loops"
+            raise InputError(f"--horizon {k}: --property {f!r:.60} needs {need} (--horizon "
+                             f"none or a larger K)")
+    return k
+
+
 def _pctl(args: argparse.Namespace, chain) -> tuple[list, bool]:  # type: ignore[no-untyped-def]
     """--property values (Storm) and --export files; (values, every qualitative one true)."""
     from trisearch.markov.pctl import check_properties, write_explicit
@@ -149,7 +180,7 @@ def _plot(args: argparse.Namespace, world, chain, analysis) -> dict | None:  # t
     if args.runs < 1 or args.runs > 100_000:
         raise InputError(f"--runs must be in [1, 100000], got {args.runs}")
     check_output_file(args.plot, "--plot")
-    if not analysis.absorbing_with_probability_1:
+    if chain.horizon is None and not analysis.absorbing_with_probability_1:
         raise InputError("--plot: the chain has a trap (P(absorbed) < 1): the search time has "
                          "no distribution to draw")
     from trisearch.algorithm.loop import simulate
@@ -159,7 +190,8 @@ def _plot(args: argparse.Namespace, world, chain, analysis) -> dict | None:  # t
                       situation=args.situation, seed=seed, faults=faults_from_args(args)).loops
              for seed in range(args.runs)]
     title = (f"{chain.map_name}: {chain.algorithm}, {chain.robots} robot(s), situation "
-             f"{chain.situation}")
+             f"{chain.situation}"
+             + ("" if chain.horizon is None else f", exact to {chain.horizon} loops"))
     plot_cdf(analysis.cdf, loops, args.plot, title=title)
     return {"runs": len(loops), "mean_loops": float(np.mean(loops)),
             "dkw_epsilon": dkw_epsilon(len(loops)),
@@ -216,11 +248,14 @@ def run_markov(args: argparse.Namespace) -> int:
     if explorer == "auto":
         explorer = "explicit" if compiled_refusal(engine) else "compiled"
     explore = compiled_chain_from_engine if explorer == "compiled" else chain_from_engine
+    horizon = _horizon(args)
     with Progress(show_progress(args), desc="markov: states expanded", unit="state") as bar:
         chain = explore(
             engine, max_states=args.max_states, max_seconds=args.max_seconds,
             symmetry=not args.no_symmetry, seconds=wants_seconds(args.property),
-            on_progress=lambda done, found: bar(done, text=f"{found} found"))
+            on_progress=lambda done, found: bar(done, text=f"{found} found"), horizon=horizon)
+    if chain.cut is not None and not chain.cut.any():  # nothing cut: the whole chain
+        chain.horizon, chain.cut = None, None
     analysis = analyse(chain)
     props, props_hold = _pctl(args, chain)
     mc = _plot(args, world, chain, analysis)
@@ -228,6 +263,8 @@ def run_markov(args: argparse.Namespace) -> int:
     if not args.no_storm:
         e = analysis.expected_loops
         ks = sorted({1, max(1, math.ceil(e))} if math.isfinite(e) else {1})
+        if chain.horizon is not None:
+            ks = sorted({min(1, chain.horizon), chain.horizon})
         storm = storm_check(chain, ks=ks, drn_path=args.drn)
     elif args.drn:
         from trisearch.io import atomic_write
@@ -236,25 +273,26 @@ def run_markov(args: argparse.Namespace) -> int:
         atomic_write(args.drn, to_drn(chain), flag="--drn")
     total = time.perf_counter() - t0
     diffs = {}
-    if storm is not None:
+    if storm is not None and chain.horizon is None:
         diffs = {
             "absorption_probability": relative_difference(analysis.absorption_probability,
                                                           storm.absorption_probability),
             "expected_loops": relative_difference(analysis.expected_loops,
                                                   storm.expected_loops),
         }
-        for k, v in storm.cdf.items():
-            ours = float(analysis.cdf[min(k, analysis.cdf.size - 1)])
-            diffs[f"P(T<={k})"] = abs(ours - v)
+    for k, v in (storm.cdf.items() if storm is not None else ()):
+        ours = float(analysis.cdf[min(k, analysis.cdf.size - 1)])
+        diffs[f"P(T<={k})"] = abs(ours - v)
     agree = all(d < _TOL for d in diffs.values())
     traps = trap_report(chain, analysis) if analysis.traps.size else []
-    ok = analysis.absorbing_with_probability_1 and agree and props_hold and \
-        not (mc and mc["outside_band"])
+    ok = (analysis.absorbing_with_probability_1 or chain.horizon is not None) and agree \
+        and props_hold and not (mc and mc["outside_band"])
+    cut = None if chain.cut is None else int(chain.cut.sum())
     if args.json:
         out = {
             "map": chain.map_name, "algorithm": chain.algorithm, "situation": chain.situation,
             "robots": chain.robots, "symmetry": chain.symmetry, "V_a": len(world.V_a),
-            "explorer": explorer,
+            "explorer": explorer, "horizon": chain.horizon, "horizon_states": cut,
             "faults": engine.faults.to_dict() if engine.faults.active else None,
             "ours": analysis.to_dict(), "storm": storm.to_dict() if storm else None,
             "relative_difference": {k: (v if math.isfinite(v) else "inf")
@@ -278,12 +316,18 @@ def run_markov(args: argparse.Namespace) -> int:
              "every state can reach an absorbing state (reverse search): "
              + ("yes" if analysis.absorbing_with_probability_1 else
                 f"NO, {analysis.traps.size} trap state(s)")]
+    if chain.horizon is not None:
+        lines[-1] = (f"built to horizon {chain.horizon} loops: {cut} state(s) first reached at "
+                     f"loop {chain.horizon} cut there (label \"horizon\"); exact for "
+                     f"properties bounded by {chain.horizon} loops, not for absorption, traps "
+                     "or E[loops] (--horizon none: the whole chain)")
     sv = storm
-    rows = [("P(absorbed)", analysis.absorption_probability,
-             sv.absorption_probability if sv else None),
-            ("P(all targets / map complete)", analysis.success_probability,
-             sv.success_probability if sv else None),
-            ("E[loops]", analysis.expected_loops, sv.expected_loops if sv else None)]
+    rows = [] if chain.horizon is not None else [
+        ("P(absorbed)", analysis.absorption_probability,
+         sv.absorption_probability if sv else None),
+        ("P(all targets / map complete)", analysis.success_probability,
+         sv.success_probability if sv else None),
+        ("E[loops]", analysis.expected_loops, sv.expected_loops if sv else None)]
     if sv:
         for k, v in sv.cdf.items():
             rows.append((f"P(loops <= {k})", float(analysis.cdf[min(k, analysis.cdf.size - 1)]),
@@ -291,8 +335,9 @@ def run_markov(args: argparse.Namespace) -> int:
     lines.append(f"{'':32}{'ours':>22}{'Storm' if sv else '':>22}")
     for name, ours, theirs in rows:
         lines.append(f"{name:32}{_fmt(ours):>22}{_fmt(theirs) if theirs is not None else '':>22}")
-    lines.append(f"{'Var[loops]':32}{_fmt(analysis.variance):>22}")
-    lines.append(f"{'sd[loops]':32}{_fmt(analysis.std):>22}")
+    if chain.horizon is None:
+        lines.append(f"{'Var[loops]':32}{_fmt(analysis.variance):>22}")
+        lines.append(f"{'sd[loops]':32}{_fmt(analysis.std):>22}")
     if sv:
         worst = max(diffs.values()) if diffs else 0.0
         lines.append(f"Storm agrees (relative difference < {_TOL:g}): "

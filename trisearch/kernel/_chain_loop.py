@@ -364,7 +364,7 @@ def _loop(script, nscript, taken, sizes, xs, ys, lattice, indptr, indices, key_x
 def expand(flat, soff, nst, m, n, W, Wt, symmetric, keep_heading, hcanon, rank, xs, ys,
            lattice, indptr, indices, key_x, key_y, det_ptr, det_idx, n_targets, situation,
            variant, budget, r_c, r_so, table, trans, move_rate, t_c, out, offsets, dens, secs,
-           codes, counts):
+           codes, counts, probe_from):
     """Every outcome of one loop from each packed state ``flat[soff[b]:soff[b+1]]``, b <
     ``nst``: ``codes[b]`` its stop code (> 0: it stops, no leaves) and ``counts[b]`` its
     leaves.  The leaves of all states follow one another: leaf ``k`` is the packed successor
@@ -372,7 +372,9 @@ def expand(flat, soff, nst, m, n, W, Wt, symmetric, keep_heading, hcanon, rank, 
     seconds.  Leaves are enumerated depth first over the robots' sequential draws (a later
     robot's options may depend on the earlier draws), as markov/chain._expand does.  Returns
     how many states were expanded: fewer than ``nst`` when ``out`` or ``offsets`` filled up
-    (call again for the rest; 0: give larger ones)."""
+    (call again for the rest; 0: give larger ones).  States ``b >= probe_from`` (those at the
+    chain's horizon) are probed only: one loop tells whether they stop (``codes[b]``), no
+    leaves (``codes[b] = 4`` when they do not stop)."""
     pos = np.empty(m, np.int64)
     flag = np.zeros(m, np.bool_)
     heading = np.zeros(m, np.int64)
@@ -421,6 +423,9 @@ def expand(flat, soff, nst, m, n, W, Wt, symmetric, keep_heading, hcanon, rank, 
                                   found_loop, wk)
             if stop != 0:
                 codes[b] = stop
+                break
+            if b >= probe_from:
+                codes[b] = 4
                 break
             if leaves + 1 >= offsets.shape[0] or o + m * (4 * n + 16 + W) + Wt > out.shape[0]:
                 return b  # out of room: state b and the rest in the next call

@@ -48,6 +48,7 @@ from trisearch.markov.chain import (
     MarkovChain,
     StateSpaceTooLarge,
     check_chain_engine,
+    cut_mask,
 )
 from trisearch.markov.states import StateKey, headings_matter
 from trisearch.params import Params
@@ -114,9 +115,11 @@ class CompiledSpace:
         self.codes = np.zeros(0, np.int64)
         self.counts = np.zeros(0, np.int64)
 
-    def expand(self, states: list[bytes]) -> int:
+    def expand(self, states: list[bytes], probe_from: int | None = None) -> int:
         """:func:`expand` on as many of ``states`` as the buffers hold (grown until one
-        fits); returns how many were expanded (``codes``, ``counts`` and the leaf buffers)."""
+        fits); returns how many were expanded (``codes``, ``counts`` and the leaf buffers).
+        ``states[probe_from:]`` are only probed (stop or code 4, no leaves)."""
+        probe = len(states) if probe_from is None else probe_from
         lens = np.fromiter((len(x) for x in states), dtype=np.int64, count=len(states))
         soff = np.zeros(len(states) + 1, np.int64)
         np.cumsum(lens // 4, out=soff[1:])
@@ -127,7 +130,7 @@ class CompiledSpace:
         while True:
             done = expand(flat, soff, len(states), self.m, self.n, self.W, self.Wt,
                           *self._args, self.out, self.offsets, self.dens, self.secs,
-                          self.codes, self.counts)
+                          self.codes, self.counts, probe)
             if done > 0:
                 return done
             k = 2 * self.dens.shape[0]
@@ -251,7 +254,7 @@ class PackedStates(Sequence):
         return self.space.key(self.packed[s])
 
 
-_STOPS = {1: "targets", 2: "explored", 3: "undetectable"}
+_STOPS = {1: "targets", 2: "explored", 3: "undetectable", 4: None}
 #: states expanded per compiled call
 BATCH = 512
 
@@ -260,16 +263,17 @@ def compiled_chain_from_engine(engine: Engine, *, max_states: int | None = 200_0
                                max_seconds: float | None = None, symmetry: bool = True,
                                seconds: bool = False, map_name: str | None = None,
                                clock: Callable[[], float] = time.perf_counter,
-                               on_progress: Callable[[int, int], None] | None = None
-                               ) -> MarkovChain:
+                               on_progress: Callable[[int, int], None] | None = None,
+                               horizon: int | None = None) -> MarkovChain:
     """markov.chain.chain_from_engine on the compiled explorer: the same chain (the same
     states in the same order, the same exact probabilities), the same limits and errors.
 
     ``seconds=True`` keeps every robot's heading in the state (as markov.chain does with
     ``seconds``) and fills ``MarkovChain.loop_seconds``, the expected length of a loop from
-    each state (t_c + the slowest move, §3.3).
+    each state (t_c + the slowest move, §3.3).  ``horizon=k``: the chain to breadth-first
+    depth k only (markov.chain.MarkovChain.horizon).
     """
-    check_chain_engine(engine, max_states)
+    check_chain_engine(engine, max_states, horizon)
     why = compiled_refusal(engine)
     if why is not None:
         raise InputError(why)
@@ -278,7 +282,7 @@ def compiled_chain_from_engine(engine: Engine, *, max_states: int | None = 200_0
     gc.disable()
     try:
         return _explore(space, engine, max_states, max_seconds, seconds, map_name, clock,
-                        on_progress)
+                        on_progress, horizon)
     finally:
         if was_enabled:
             gc.enable()
@@ -287,7 +291,8 @@ def compiled_chain_from_engine(engine: Engine, *, max_states: int | None = 200_0
 def _explore(space: CompiledSpace, engine: Engine, max_states: int | None,
              max_seconds: float | None, seconds: bool, map_name: str | None,
              clock: Callable[[], float],
-             on_progress: Callable[[int, int], None] | None) -> MarkovChain:
+             on_progress: Callable[[int, int], None] | None,
+             horizon: int | None = None) -> MarkovChain:
     t0 = clock()
     st0 = space.pack(engine).tobytes()
     index: dict[bytes, int] = {st0: 0}
@@ -298,9 +303,19 @@ def _explore(space: CompiledSpace, engine: Engine, max_states: int | None,
     loop_seconds = array("d")
     leaves_run = 0
     lcm, gcd, fsum = math.lcm, math.gcd, math.fsum
-    s = 0  # states are numbered in BFS order: the next to expand
+    # states are numbered in BFS order, so their depth (the fewest loops from the start)
+    # never decreases; with a horizon a batch holds states of one depth
+    ends = [1]  # ends[d]: the end of depth d (known once depth d - 1 is expanded)
+    cut = array("q")
+    s = 0  # the next state to expand
     while s < len(packed):
-        done = space.expand(packed[s:s + BATCH])
+        end, probe = s + BATCH, None
+        if horizon is not None:
+            if s >= ends[-1]:
+                ends.append(len(packed))
+            end = min(end, ends[-1])
+            probe = 0 if len(ends) - 1 >= horizon else None
+        done = space.expand(packed[s:end], probe)
         codes, counts = space.codes[:done].tolist(), space.counts[:done].tolist()
         offs = (space.offsets[:sum(counts) + 1] * 4).tolist()
         dens_all = space.dens[:len(offs) - 1].tolist()
@@ -314,6 +329,8 @@ def _explore(space: CompiledSpace, engine: Engine, max_states: int | None,
             leaves_run += max(1, nl)
             if codes[b]:
                 stop.append(_STOPS[codes[b]])
+                if codes[b] == 4:
+                    cut.append(s)
                 indices.append(s)
                 numer.append(1)
                 denom.append(1)
@@ -371,7 +388,8 @@ def _explore(space: CompiledSpace, engine: Engine, max_states: int | None,
         symmetry=space.symmetry, seconds=clock() - t0, leaves=leaves_run,
         info={"targets": len(engine.world.targets), "explorer": "compiled",
               "state_bytes": round(mean_bytes, 1)},
-        loop_seconds=as_np(loop_seconds, dtype=np.float64).copy() if seconds else None)
+        loop_seconds=as_np(loop_seconds, dtype=np.float64).copy() if seconds else None,
+        horizon=horizon, cut=None if horizon is None else cut_mask(len(packed), cut))
 
 
 def _new(key: bytes, index: dict[bytes, int], packed: list[bytes], max_states: int | None,
@@ -393,7 +411,8 @@ def build_chain_compiled(search_map: SearchMap | World, params: Params | None = 
                          starts: Sequence[Vertex] | None = None,
                          max_states: int | None = 200_000, max_seconds: float | None = None,
                          symmetry: bool = True, seconds: bool = False,
-                         clock: Callable[[], float] = time.perf_counter) -> MarkovChain:
+                         clock: Callable[[], float] = time.perf_counter,
+                         horizon: int | None = None) -> MarkovChain:
     """markov.chain.build_chain on the compiled explorer (same parameters, same chain)."""
     if isinstance(search_map, World):
         world = search_map
@@ -402,4 +421,5 @@ def build_chain_compiled(search_map: SearchMap | World, params: Params | None = 
     engine = Engine(world, robots=robots, situation=situation, variant=get_variant(algorithm),
                     starts=starts)
     return compiled_chain_from_engine(engine, max_states=max_states, max_seconds=max_seconds,
-                                      symmetry=symmetry, seconds=seconds, clock=clock)
+                                      symmetry=symmetry, seconds=seconds, clock=clock,
+                                      horizon=horizon)

@@ -50,21 +50,26 @@ class ChainAnalysis:
     expected_per_state: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
     stop_reasons: dict[str, int] = field(default_factory=dict)  # absorbing states per reason
     seconds: float = 0.0
+    #: the chain's horizon (MarkovChain.horizon): then only ``cdf`` (to k = horizon) is known;
+    #: absorption, traps and the moments are not (nan, no traps listed)
+    horizon: int | None = None
 
     @property
     def absorbing_with_probability_1(self) -> bool:
-        """Every reachable state can reach an absorbing state (so absorption w.p. 1)."""
-        return self.traps.size == 0
+        """Every reachable state can reach an absorbing state (so absorption w.p. 1); False
+        for a chain cut at a horizon (undecided)."""
+        return self.traps.size == 0 and self.horizon is None
 
     @property
     def std(self) -> float:
         """Standard deviation of T."""
-        return math.sqrt(self.variance) if math.isfinite(self.variance) else math.inf
+        v = self.variance
+        return math.sqrt(v) if math.isfinite(v) or math.isnan(v) else math.inf
 
     def to_dict(self) -> dict[str, object]:
         """JSON-ready summary (without per-state vectors)."""
-        def num(x: float) -> float | str:
-            return x if math.isfinite(x) else "inf"
+        def num(x: float) -> float | str | None:
+            return None if math.isnan(x) else x if math.isfinite(x) else "inf"
 
         return {
             "states": self.n_states, "transitions": self.n_transitions,
@@ -72,11 +77,11 @@ class ChainAnalysis:
             "trap_states": int(self.traps.size),
             "trap_classes": [len(c) for c in self.trap_classes],
             "absorbing_with_probability_1": self.absorbing_with_probability_1,
-            "absorption_probability": self.absorption_probability,
-            "success_probability": self.success_probability,
+            "absorption_probability": num(self.absorption_probability),
+            "success_probability": num(self.success_probability),
             "expected_loops": num(self.expected_loops), "variance": num(self.variance),
             "cdf": [float(x) for x in self.cdf],
-            "seconds": round(self.seconds, 6),
+            "seconds": round(self.seconds, 6), "horizon": self.horizon,
         }
 
 
@@ -117,8 +122,11 @@ def analyse(chain: MarkovChain, *, distribution: bool = True, tail: float = 1e-1
     """Absorption, E[T], Var[T] and P(T <= k) for ``chain`` (see module docstring).
 
     The distribution is computed until P(T > k) among absorbable mass is below ``tail`` or
-    for ``horizon`` loops; ``distribution=False`` skips it.
+    for ``horizon`` loops; ``distribution=False`` skips it.  A chain cut at a horizon
+    (MarkovChain.horizon) gives its exact P(T <= k) for k <= its horizon only.
     """
+    if chain.horizon is not None:
+        return _analyse_to_horizon(chain, min(horizon, chain.horizon), distribution)
     from scipy.sparse import identity
     from scipy.sparse.linalg import splu
 
@@ -161,16 +169,39 @@ def analyse(chain: MarkovChain, *, distribution: bool = True, tail: float = 1e-1
     if p_abs > 1.0 - 1e-12 and traps.size == 0:
         p_abs = 1.0
     cdf = _cdf(P, absorbing, good, tail=tail, horizon=horizon) if distribution else np.zeros(0)
-    reasons: dict[str, int] = {}
-    for s in chain.stop:
-        if s is not None:
-            reasons[s] = reasons.get(s, 0) + 1
     return ChainAnalysis(
         n_states=n, n_transitions=chain.n_transitions, n_absorbing=int(absorbing.sum()),
         traps=traps, trap_classes=_trap_classes(chain, traps), absorption_probability=p_abs,
         success_probability=p_succ, expected_loops=e0, variance=var0, cdf=cdf,
-        expected_per_state=expected, stop_reasons=reasons,
+        expected_per_state=expected, stop_reasons=_reasons(chain),
         seconds=time.perf_counter() - t0)
+
+
+def _reasons(chain: MarkovChain) -> dict[str, int]:
+    """Absorbing states per stop reason."""
+    reasons: dict[str, int] = {}
+    for s in chain.stop:
+        if s is not None:
+            reasons[s] = reasons.get(s, 0) + 1
+    return reasons
+
+
+def _analyse_to_horizon(chain: MarkovChain, k: int, distribution: bool) -> ChainAnalysis:
+    """P(T <= j), j <= k, of a chain cut at a horizon >= k: every path of at most k loops is
+    the whole chain's (markov/chain.MarkovChain.horizon); nothing else is known."""
+    t0 = time.perf_counter()
+    absorbing = chain.absorbing
+    everywhere = np.ones(chain.n_states, dtype=bool)
+    cdf = (_cdf(chain.matrix(), absorbing, everywhere, tail=0.0, horizon=k) if distribution
+           else np.zeros(0))
+    nan = math.nan
+    return ChainAnalysis(
+        n_states=chain.n_states, n_transitions=chain.n_transitions,
+        n_absorbing=int(absorbing.sum()), traps=np.zeros(0, dtype=np.int64), trap_classes=[],
+        absorption_probability=nan, success_probability=nan, expected_loops=nan,
+        variance=nan, cdf=cdf, expected_per_state=np.full(chain.n_states, nan),
+        stop_reasons=_reasons(chain), seconds=time.perf_counter() - t0,
+        horizon=chain.horizon)
 
 
 def _cdf(P, absorbing: np.ndarray, good: np.ndarray, *, tail: float,  # type: ignore[no-untyped-def]

@@ -46,7 +46,7 @@ from trisearch.markov.states import StateCodec, StateKey, template
 from trisearch.params import Params
 
 __all__ = ["MarkovChain", "StateSpaceTooLarge", "build_chain", "chain_from_engine",
-           "check_chain_engine", "loop_distribution"]
+           "check_chain_engine", "cut_mask", "loop_distribution"]
 
 #: Stop reasons whose absorbing states mean "all targets detected" (Theorem 3.1).
 SUCCESS = ("targets", "explored")
@@ -85,6 +85,14 @@ class MarkovChain:
     #: expected seconds of a loop from each state (t_c + the slowest move, §3.3; 0 when
     #: absorbing), when built with ``seconds=True`` (headings kept in the states); else None
     loop_seconds: np.ndarray | None = None
+    #: built to this many loops (breadth-first depth), else None (the whole chain): a state
+    #: first reached at depth ``horizon`` that does not stop keeps no outgoing transitions (a
+    #: self-loop of probability 1, not absorbing, in ``cut``).  Every path of at most
+    #: ``horizon`` loops from the start, and its probability, is the whole chain's, so a
+    #: property bounded by ``horizon`` loops (F<=k, U<=k, C<=k with k <= horizon) is exact.
+    horizon: int | None = None
+    #: mask of the states cut at the horizon (None without a horizon)
+    cut: np.ndarray | None = None
 
     @property
     def n_states(self) -> int:
@@ -186,11 +194,15 @@ def _expand(restore: Callable[[StateKey], Engine], key: StateKey
     return None, leaves
 
 
-def check_chain_engine(engine: Engine, max_states: int | None) -> None:
-    """The errors both explorers give: a bad ``max_states``, drawn faults (failure rates and
-    lost messages)."""
+def check_chain_engine(engine: Engine, max_states: int | None,
+                       horizon: int | None = None) -> None:
+    """The errors both explorers give: a bad ``max_states`` or ``horizon``, drawn faults
+    (failure rates and lost messages)."""
     if max_states is not None and (isinstance(max_states, bool) or max_states < 1):
         raise InputError(f"max_states must be a positive integer or None, got {max_states!r}")
+    if horizon is not None and (isinstance(horizon, bool) or not isinstance(horizon, int)
+                                or horizon < 0):
+        raise InputError(f"horizon must be a non-negative integer or None, got {horizon!r}")
     faults = getattr(engine, "faults", None)
     if faults is not None and (faults.fail_rate > 0 or faults.message_loss > 0):
         raise InputError("the exact chain takes explicit failures only (--fail ROBOT@LOOP:MODE); "
@@ -202,7 +214,8 @@ def chain_from_engine(engine: Engine, *, max_states: int | None = 200_000,
                       max_seconds: float | None = None, symmetry: bool = True,
                       seconds: bool = False, map_name: str | None = None,
                       clock: Callable[[], float] = time.perf_counter,
-                      on_progress: Callable[[int, int], None] | None = None) -> MarkovChain:
+                      on_progress: Callable[[int, int], None] | None = None,
+                      horizon: int | None = None) -> MarkovChain:
     """Explore every state reachable from ``engine``'s current state (breadth first).
 
     ``engine`` is not changed; its loop cap is ignored (the chain has none).  Raises
@@ -212,14 +225,16 @@ def chain_from_engine(engine: Engine, *, max_states: int | None = 200_000,
     garbage collector is paused meanwhile (the states are acyclic; it would rescan them all).
     ``on_progress(expanded, found)`` is called every ``PROGRESS_EVERY`` expanded states.
     ``seconds=True`` keeps every robot's heading in the states and fills
-    :attr:`MarkovChain.loop_seconds` (the reward ``seconds``).
+    :attr:`MarkovChain.loop_seconds` (the reward ``seconds``).  ``horizon=k`` builds the
+    chain to breadth-first depth k only (:attr:`MarkovChain.horizon`): exact for properties
+    bounded by k loops.
     """
-    check_chain_engine(engine, max_states)
+    check_chain_engine(engine, max_states, horizon)
     was_enabled = gc.isenabled()
     gc.disable()
     try:
         return _explore(engine, max_states, max_seconds, symmetry, map_name, clock,
-                        on_progress, seconds)
+                        on_progress, seconds, horizon)
     finally:
         if was_enabled:
             gc.enable()
@@ -228,7 +243,7 @@ def chain_from_engine(engine: Engine, *, max_states: int | None = 200_000,
 def _explore(engine: Engine, max_states: int | None, max_seconds: float | None,
              symmetry: bool, map_name: str | None, clock: Callable[[], float],
              on_progress: Callable[[int, int], None] | None = None,
-             seconds: bool = False) -> MarkovChain:
+             seconds: bool = False, horizon: int | None = None) -> MarkovChain:
     t0 = clock()
     codec = StateCodec(template(engine), symmetry=symmetry, keep_headings=seconds)
     key0 = codec.key(engine)
@@ -241,6 +256,8 @@ def _explore(engine: Engine, max_states: int | None, max_seconds: float | None,
     denom: list[int] = []
     leaves_run = 0
     loop_seconds: list[float] = []
+    depth = [0]  # breadth-first depth: the fewest loops from the start
+    cut: list[int] = []
     queue: deque[int] = deque([0])
     restore, keyf = codec.restore, codec.key
     while queue:
@@ -250,7 +267,10 @@ def _explore(engine: Engine, max_states: int | None, max_seconds: float | None,
             on_progress(s, len(states))
         leaves_run += max(1, len(leaves))
         stop.append(reason)
-        if reason is not None:
+        if reason is None and horizon is not None and depth[s] >= horizon:
+            cut.append(s)  # reached at the horizon: its successors lie beyond it
+            leaves = []
+        if not leaves:  # absorbing, or cut
             indices.append(s)
             numer.append(1)
             denom.append(1)
@@ -268,6 +288,7 @@ def _explore(engine: Engine, max_states: int | None, max_seconds: float | None,
                 t = len(states)
                 index[k] = t
                 states.append(k)
+                depth.append(depth[s] + 1)
                 queue.append(t)
                 if max_states is not None and len(states) > max_states:
                     raise StateSpaceTooLarge(
@@ -296,7 +317,15 @@ def _explore(engine: Engine, max_states: int | None, max_seconds: float | None,
         situation=eng.situation, robots=len(eng.robots),
         map_name=map_name or eng.world.map_name, symmetry=codec.symmetry,
         seconds=clock() - t0, leaves=leaves_run, info={"targets": len(eng.world.targets)},
-        loop_seconds=np.asarray(loop_seconds) if seconds else None)
+        loop_seconds=np.asarray(loop_seconds) if seconds else None, horizon=horizon,
+        cut=None if horizon is None else cut_mask(len(states), cut))
+
+
+def cut_mask(n: int, members: Sequence[int]) -> np.ndarray:
+    """Boolean mask over ``n`` states, True at ``members``."""
+    out = np.zeros(n, dtype=bool)
+    out[np.asarray(members, dtype=np.int64)] = True
+    return out
 
 
 def build_chain(search_map: SearchMap | World, params: Params | None = None, *, robots: int = 1,
@@ -305,7 +334,7 @@ def build_chain(search_map: SearchMap | World, params: Params | None = None, *, 
                 max_seconds: float | None = None, symmetry: bool = True,
                 seconds: bool = False,
                 clock: Callable[[], float] = time.perf_counter,
-                faults: Faults | None = None) -> MarkovChain:
+                faults: Faults | None = None, horizon: int | None = None) -> MarkovChain:
     """The chain of Theorem 3.1 for a map (or a prebuilt :class:`World`) from its start state.
 
     Parameters are those of :func:`~trisearch.algorithm.loop.simulate`; see
@@ -319,4 +348,4 @@ def build_chain(search_map: SearchMap | World, params: Params | None = None, *, 
     engine = Engine(world, robots=robots, situation=situation, variant=get_variant(algorithm),
                     starts=starts, faults=faults)
     return chain_from_engine(engine, max_states=max_states, max_seconds=max_seconds,
-                             symmetry=symmetry, seconds=seconds, clock=clock)
+                             symmetry=symmetry, seconds=seconds, clock=clock, horizon=horizon)

@@ -48,8 +48,8 @@ from trisearch.errors import InputError
 from trisearch.markov.analysis import reachability
 from trisearch.markov.chain import SUCCESS, MarkovChain
 
-__all__ = ["PropertyValue", "check_properties", "rewards", "state_labels", "to_labelled_drn",
-           "wants_seconds", "write_explicit"]
+__all__ = ["PropertyValue", "check_properties", "property_bound", "rewards", "state_labels",
+           "to_labelled_drn", "wants_seconds", "write_explicit"]
 
 #: the most properties one call checks (each is one Storm run)
 MAX_PROPERTIES = 100
@@ -62,9 +62,12 @@ def state_labels(chain: MarkovChain) -> dict[str, np.ndarray]:
     init = np.zeros(n, dtype=bool)
     init[0] = True
     labels = {"init": init, "absorbed": absorbing,
-              "done": np.array([s in SUCCESS for s in chain.stop], dtype=bool),
-              "trap": ~reachability(chain),
-              "collision": np.array([_shared_vertex(key) for key in chain.states], dtype=bool)}
+              "done": np.array([s in SUCCESS for s in chain.stop], dtype=bool)}
+    if chain.cut is None:
+        labels["trap"] = ~reachability(chain)
+    else:  # "trap" is a property of the whole chain: undecided in a chain cut at a horizon
+        labels["horizon"] = chain.cut
+    labels["collision"] = np.array([_shared_vertex(key) for key in chain.states], dtype=bool)
     if chain.situation == 1:
         found = [key[1] for key in chain.states]
         every = [stop == "targets" for stop in chain.stop]
@@ -76,7 +79,8 @@ def state_labels(chain: MarkovChain) -> dict[str, np.ndarray]:
 
 def rewards(chain: MarkovChain) -> dict[str, np.ndarray]:
     """Every reward the chain offers -> its value per state (module docstring)."""
-    out = {"loops": (~chain.absorbing).astype(float)}
+    steps = ~chain.absorbing if chain.cut is None else ~chain.absorbing & ~chain.cut
+    out = {"loops": steps.astype(float)}
     if chain.loop_seconds is not None:
         out["seconds"] = np.asarray(chain.loop_seconds, dtype=float)
     return out
@@ -85,6 +89,43 @@ def rewards(chain: MarkovChain) -> dict[str, np.ndarray]:
 def wants_seconds(formulas: Sequence[str]) -> bool:
     """Whether a property names the ``seconds`` reward (its chain needs the headings)."""
     return any(isinstance(f, str) and '{"seconds"}' in f.replace(" ", "") for f in formulas)
+
+
+_WORD = re.compile(r"(?<![\w.])[A-Za-z_]\w*")
+_BOUND = re.compile(r"\s*(?:<=\s*(\d+)(?![\w.])|<\s*(\d+)(?![\w.])"
+                    r"|\[\s*\d+\s*,\s*(\d+)\s*\])")
+_STATE_WORDS = {"P", "R", "Pmin", "Pmax", "Rmin", "Rmax", "true", "false", "min", "max"}
+
+
+def property_bound(formula: str) -> int | None:
+    """How many loops decide ``formula``: the sum of its path operators' step bounds (F<=k,
+    F<k, F[a,b], U<=k, G<=k, W<=k, C<=k count k or b, X counts 1, I=k counts k), or None when
+    some operator is unbounded (F, G, U, LRA, S, ...) or a word is unknown: then only the
+    whole chain decides it.  The sum bounds the nesting depth, so a chain cut at this
+    horizon gives the formula's exact value (MarkovChain.horizon)."""
+    if not isinstance(formula, str):
+        return None
+    text = re.sub(r'"[^"]*"', " ", formula)
+    total = 0
+    for m in _WORD.finditer(text):
+        word = m.group(0)
+        if word in _STATE_WORDS:
+            continue
+        rest = text[m.end():]
+        if word == "X":
+            total += 1
+            continue
+        if word == "I":
+            eq = re.match(r"\s*=\s*(\d+)", rest)
+            if eq is None:
+                return None
+            total += int(eq.group(1))
+            continue
+        b = _BOUND.match(rest) if word in ("F", "G", "U", "W", "C") else None
+        if b is None:
+            return None
+        total += int(next(g for g in b.groups() if g is not None))
+    return total
 
 
 def _shared_vertex(key: object) -> bool:
@@ -148,6 +189,9 @@ def check_properties(chain: MarkovChain, formulas: Sequence[str], *,
     labels = state_labels(chain)
     offered = list(rewards(chain))
     model = build_drn_model(to_labelled_drn(chain))
+    for name in labels:  # DRN names only the labels some state carries ("collision": none)
+        if not model.labeling.contains_label(name):
+            model.labeling.add_label(name)
     env = envs.sound()
     env.solver().native().precision = stormpy.Rational(f"{precision!r}")
     init = int(next(iter(model.initial_states)))
@@ -170,8 +214,7 @@ _QUOTED = re.compile(r'(\{?)"([^"]*)"')
 def _resolve_labels(formula: str, labels: dict[str, np.ndarray],
                     offered: Sequence[str] = ("loops",)) -> str:
     """The formula with every label checked against ours (an unknown one is an error naming
-    them), the reward name checked, and labels that no state carries written as ``false``
-    (Storm knows only the labels some state carries: "collision" usually)."""
+    them) and the reward name checked."""
     if not isinstance(formula, str):
         raise InputError(f"--property: expected a PCTL formula, got {_shown(formula)}")
 
@@ -185,10 +228,13 @@ def _resolve_labels(formula: str, labels: dict[str, np.ndarray],
                 raise InputError(f"--property {_shown(formula)}: unknown reward {name!r:.40}; "
                                  f"the rewards are \"loops\" and \"seconds\"")
             return m.group(0)
+        if name == "trap" and "horizon" in labels:
+            raise InputError(f"--property {_shown(formula)}: the label \"trap\" needs the "
+                             f"whole chain, and this one is cut at a horizon (--horizon none)")
         if name not in labels:
             raise InputError(f"--property {_shown(formula)}: unknown label {name!r:.40}; "
                              f"labels: {', '.join(labels)}")
-        return m.group(0) if labels[name].any() else "false"
+        return m.group(0)
 
     return _QUOTED.sub(sub, formula)
 

@@ -100,11 +100,11 @@ class StormResult:
 
     def to_dict(self) -> dict[str, object]:
         """JSON-ready form."""
-        def num(x: float) -> float | str:
-            return x if math.isfinite(x) else "inf"
+        def num(x: float) -> float | str | None:
+            return None if math.isnan(x) else x if math.isfinite(x) else "inf"
 
-        return {"absorption_probability": self.absorption_probability,
-                "success_probability": self.success_probability,
+        return {"absorption_probability": num(self.absorption_probability),
+                "success_probability": num(self.success_probability),
                 "expected_loops": num(self.expected_loops),
                 "expected_bounds": None if self.expected_bounds is None else
                 [num(b) for b in self.expected_bounds],
@@ -115,7 +115,9 @@ class StormResult:
 
 def storm_check(chain: MarkovChain, *, ks: Sequence[int] = (), precision: float = 1e-10,
                 drn_path: str | Path | None = None) -> StormResult:
-    """Build ``chain`` in Storm (via DRN) and check absorption, expected loops, P(T <= k)."""
+    """Build ``chain`` in Storm (via DRN) and check absorption, expected loops, P(T <= k);
+    a chain cut at a horizon (MarkovChain.horizon) gets P(T <= k) for k <= horizon only (the
+    rest nan)."""
     stormpy = import_stormpy()
     import stormpy.environments as envs
 
@@ -137,9 +139,14 @@ def storm_check(chain: MarkovChain, *, ks: Sequence[int] = (), precision: float 
     # a label no state carries is unknown to Storm: then the event is ``false``
     absorbed = '"absorbed"' if chain.n_absorbing else "false"
     success = '"success"' if _has_success(chain) else "false"
-    p_abs, _ = value(f"P=? [F {absorbed}]")
-    p_succ, _ = value(f"P=? [F {success}]")
-    exp, bounds = value(f'R{{"steps"}}=? [F {absorbed}]')
+    p_abs = p_succ = exp = math.nan
+    bounds = None
+    if chain.horizon is None:
+        p_abs, _ = value(f"P=? [F {absorbed}]")
+        p_succ, _ = value(f"P=? [F {success}]")
+        exp, bounds = value(f'R{{"steps"}}=? [F {absorbed}]')
+    else:
+        ks = [k for k in ks if k <= chain.horizon]
     cdf = {int(k): value(f"P=? [F<={int(k)} {absorbed}]")[0] for k in ks}
     return StormResult(absorption_probability=p_abs, success_probability=p_succ,
                        expected_loops=exp, expected_bounds=bounds, cdf=cdf,
