@@ -178,3 +178,34 @@ def test_the_seconds_reward_is_the_expected_search_time(capsys) -> None:  # type
         assert out["explorer"] == explorer
         values.append(out["properties"][0]["value"])
     assert values[0] == values[1] == pytest.approx(ours, rel=1e-9)
+
+
+def test_the_seconds_reward_is_exported_and_reads_back(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """--export with the seconds reward: Storm's explicit files read back by stormpy give
+    Storm's own R{"seconds"} of the DRN chain; PRISM's .seconds.srew holds the same values."""
+    import stormpy
+
+    from trisearch.kernel.chain import build_chain_compiled
+
+    m, p = example("room")
+    chain = build_chain_compiled(m, p, robots=2, algorithm="s3", situation=2, seconds=True)
+    want = [v.value for v in check_properties(chain, ['R{"seconds"}=? [F "absorbed"]',
+                                                      'R{"loops"}=? [F "absorbed"]'])]
+    assert want[0] != pytest.approx(want[1])
+    paths = write_explicit(chain, tmp_path / "c")
+    assert [x.name for x in paths] == ["c.tra", "c.lab", "c.rew", "c.seconds.rew"]
+    got = []
+    for rew in (paths[3], paths[2]):
+        model = stormpy.build_model_from_explicit(paths[0], paths[1], state_rewards=rew)
+        init = int(next(iter(model.initial_states)))
+        res = stormpy.model_checking(model, stormpy.parse_properties('R=? [F "absorbed"]')[0])
+        got.append(res.get_value(init))
+    assert got == pytest.approx(want, rel=1e-9)
+    prism = write_explicit(chain, tmp_path / "p", dialect="prism")
+    assert [x.name for x in prism][-2:] == ["p.srew", "p.seconds.srew"]
+    lines = prism[-1].read_text().splitlines()
+    values = {int(a): float(b) for a, b in (x.split() for x in lines[1:])}
+    assert int(lines[0].split()[1]) == len(values)
+    assert values == {s: float(x) for s, x in enumerate(chain.loop_seconds) if x != 0}
+    assert [x.name for x in write_explicit(build_chain_compiled(m, p, robots=2, situation=2),
+                                           tmp_path / "n")] == ["n.tra", "n.lab", "n.rew"]

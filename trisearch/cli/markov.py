@@ -104,8 +104,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "the chain then holds the headings). A property that is false (P>=p, "
                    "P<p, ...) makes the exit status 1")
     p.add_argument("--export", metavar="PREFIX",
-                   help="write the chain, its labels and the loops reward in an explicit format: "
-                   "PREFIX.tra, .lab, .rew (Storm) or PREFIX.tra, .sta, .lab, .srew (PRISM)")
+                   help="write the chain, its labels and rewards in an explicit format: "
+                   "PREFIX.tra, .lab, .rew (Storm) or PREFIX.tra, .sta, .lab, .srew (PRISM); with "
+                   "--seconds also the seconds reward in PREFIX.seconds.rew / .seconds.srew")
+    p.add_argument("--seconds", action="store_true",
+                   help="keep every robot's heading in the states and offer the reward "
+                   "\"seconds\" (the expected length of each state's loop, §3.3) to --export; "
+                   "a --property naming R{\"seconds\"} sets this")
     p.add_argument("--plot", metavar="FILE.png",
                    help="draw the exact search-time distribution P[T <= k] beside the ECDF of "
                    "--runs seeded runs of the same configuration, with its 95 %% DKW band")
@@ -252,7 +257,8 @@ def run_markov(args: argparse.Namespace) -> int:
     with Progress(show_progress(args), desc="markov: states expanded", unit="state") as bar:
         chain = explore(
             engine, max_states=args.max_states, max_seconds=args.max_seconds,
-            symmetry=not args.no_symmetry, seconds=wants_seconds(args.property),
+            symmetry=not args.no_symmetry,
+            seconds=args.seconds or wants_seconds(args.property),
             on_progress=lambda done, found: bar(done, text=f"{found} found"), horizon=horizon)
     if chain.cut is not None and not chain.cut.any():  # nothing cut: the whole chain
         chain.horizon, chain.cut = None, None

@@ -26,10 +26,11 @@ the expected search time in seconds, ``RunResult.search_time``).  ``seconds`` ne
 built with ``seconds=True``: a loop's length depends on the robots' headings, which the states
 then hold (markov/states.py); :func:`rewards` lists what a chain offers.
 
-:func:`write_explicit` writes the same chain, labels and reward in the explicit formats of
+:func:`write_explicit` writes the same chain, labels and rewards in the explicit formats of
 Storm (``.tra``/``.lab``/``.rew``, read back by ``stormpy.build_model_from_explicit``) and of
-PRISM (``.tra``/``.sta``/``.lab``/``.srew``, for ``prism -importmodel``), so that a PRISM or
-Storm user can check properties of their own.
+PRISM (``.tra``/``.sta``/``.lab``/``.srew``, for ``prism -importmodel``; ``seconds`` in
+``.seconds.rew``/``.seconds.srew``), so that a PRISM or Storm user can check properties of
+their own.
 """
 
 from __future__ import annotations
@@ -296,7 +297,10 @@ def write_explicit(chain: MarkovChain, prefix: str | Path, *, dialect: str = "st
                    ) -> list[Path]:
     """Write the chain in Storm's (``dialect="storm"``: PREFIX.tra, .lab, .rew) or PRISM's
     (``"prism"``: PREFIX.tra, .sta, .lab, .srew) explicit format; returns the paths written.
-    Probabilities are written as the shortest decimals that read back as the same doubles."""
+    The state reward files hold ``loops``; a chain with ``loop_seconds`` also gets the reward
+    ``seconds`` in PREFIX.seconds.rew (Storm) or PREFIX.seconds.srew (PRISM), one reward
+    structure per file (load it as the state rewards).  Probabilities and rewards are written
+    as the shortest decimals that read back as the same doubles."""
     if dialect not in ("storm", "prism"):
         raise InputError(f"--export-format must be storm or prism, got {_shown(dialect)}")
     from trisearch.io import atomic_write
@@ -318,8 +322,10 @@ def _rows(chain: MarkovChain) -> list[str]:
             for k in range(int(chain.indptr[s]), int(chain.indptr[s + 1]))]
 
 
-def _steps(chain: MarkovChain) -> list[int]:
-    return [s for s in range(chain.n_states) if not chain.absorbing[s]]
+def _reward_lines(chain: MarkovChain) -> dict[str, list[str]]:
+    """Every reward (:func:`rewards`) -> its ``state value`` lines (non-zero values only)."""
+    return {name: [f"{s} {_num(float(x))}" for s, x in enumerate(values.tolist()) if x != 0]
+            for name, values in rewards(chain).items()}
 
 
 def _storm_files(chain: MarkovChain, labels: dict[str, np.ndarray]) -> dict[str, str]:
@@ -328,9 +334,10 @@ def _storm_files(chain: MarkovChain, labels: dict[str, np.ndarray]) -> dict[str,
         held = [name for name in labels if labels[name][s]]
         if held:
             lab.append(f"{s} {' '.join(held)}")
-    return {".tra": "\n".join(["dtmc", *_rows(chain)]) + "\n",
-            ".lab": "\n".join(lab) + "\n",
-            ".rew": "\n".join(f"{s} 1" for s in _steps(chain)) + "\n"}
+    out = {".tra": "\n".join(["dtmc", *_rows(chain)]) + "\n", ".lab": "\n".join(lab) + "\n"}
+    for name, lines in _reward_lines(chain).items():
+        out[".rew" if name == "loops" else f".{name}.rew"] = "\n".join(lines) + "\n"
+    return out
 
 
 def _prism_files(chain: MarkovChain, labels: dict[str, np.ndarray]) -> dict[str, str]:
@@ -340,9 +347,10 @@ def _prism_files(chain: MarkovChain, labels: dict[str, np.ndarray]) -> dict[str,
         held = [str(i) for i, name in enumerate(names) if labels[name][s]]
         if held:
             lab.append(f"{s}: {' '.join(held)}")
-    steps = _steps(chain)
-    return {".tra": "\n".join([f"{chain.n_states} {chain.n_transitions}", *_rows(chain)]) + "\n",
-            ".sta": "\n".join(["(s)", *(f"{s}:({s})" for s in range(chain.n_states))]) + "\n",
-            ".lab": "\n".join(lab) + "\n",
-            ".srew": "\n".join([f"{chain.n_states} {len(steps)}",
-                                *(f"{s} 1" for s in steps)]) + "\n"}
+    out = {".tra": "\n".join([f"{chain.n_states} {chain.n_transitions}", *_rows(chain)]) + "\n",
+           ".sta": "\n".join(["(s)", *(f"{s}:({s})" for s in range(chain.n_states))]) + "\n",
+           ".lab": "\n".join(lab) + "\n"}
+    for name, lines in _reward_lines(chain).items():
+        out[".srew" if name == "loops" else f".{name}.srew"] = "\n".join(
+            [f"{chain.n_states} {len(lines)}", *lines]) + "\n"
+    return out
