@@ -298,15 +298,35 @@ def _explore(space: CompiledSpace, engine: Engine, max_states: int | None,
     index: dict[bytes, int] = {st0: 0}
     packed: list[bytes] = [st0]
     stop: list[str | None] = []
-    # the rows as C arrays of int64 (8 bytes per entry, not a Python int object each)
-    indptr, indices, numer, denom = array("q", [0]), array("q"), array("q"), array("q")
-    loop_seconds = array("d")
-    leaves_run = 0
-    lcm, gcd, fsum = math.lcm, math.gcd, math.fsum
+    # the rows are C arrays of int64 (8 bytes per entry, not a Python int object each);
     # states are numbered in BFS order, so their depth (the fewest loops from the start)
     # never decreases; with a horizon a batch holds states of one depth
     ends = [1]  # ends[d]: the end of depth d (known once depth d - 1 is expanded)
     cut = array("q")
+    try:
+        return _breadth_first(space, engine, index, packed, stop, max_states, max_seconds,
+                              seconds, map_name, clock, on_progress, horizon, ends, cut, t0)
+    except StateSpaceTooLarge as exc:
+        if horizon is None:
+            raise
+        sizes = np.diff([0, *ends]).tolist()
+        growth = f" (x{sizes[-1] / sizes[-2]:.2g} in the last loop)" if len(sizes) > 2 else ""
+        raise StateSpaceTooLarge(
+            f"{exc}; building to horizon {horizon}, states per loop 0..{len(sizes) - 1}: "
+            f"{', '.join(map(str, sizes))}{growth}") from None
+
+
+def _breadth_first(space: CompiledSpace, engine: Engine, index: dict[bytes, int],
+                   packed: list[bytes], stop: list[str | None], max_states: int | None,
+                   max_seconds: float | None, seconds: bool, map_name: str | None,
+                   clock: Callable[[], float],
+                   on_progress: Callable[[int, int], None] | None, horizon: int | None,
+                   ends: list[int], cut: array, t0: float) -> MarkovChain:
+    """The exploration loop of :func:`_explore` (``ends``: the ends of the depths found)."""
+    indptr, indices, numer, denom = array("q", [0]), array("q"), array("q"), array("q")
+    loop_seconds = array("d")
+    leaves_run = 0
+    lcm, gcd, fsum = math.lcm, math.gcd, math.fsum
     s = 0  # the next state to expand
     while s < len(packed):
         end, probe = s + BATCH, None
