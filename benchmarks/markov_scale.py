@@ -98,7 +98,7 @@ def main() -> None:
     ap.add_argument("--rooms", type=int, nargs=2, default=(0, len(ROOMS)), metavar=("FROM", "TO"),
                     help="only rooms FROM..TO-1 of the ladder")
     ap.add_argument("--storm", action="store_true", help="also check E[loops] with Storm")
-    ap.add_argument("--storm-max", type=int, default=2_000_000,
+    ap.add_argument("--storm-max", type=int, default=4_000_000,
                     help="Storm only on chains up to this many states")
     args = ap.parse_args()
     c_start, w_start = time.process_time(), time.perf_counter()
