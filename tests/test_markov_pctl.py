@@ -209,3 +209,16 @@ def test_the_seconds_reward_is_exported_and_reads_back(tmp_path) -> None:  # typ
     assert values == {s: float(x) for s, x in enumerate(chain.loop_seconds) if x != 0}
     assert [x.name for x in write_explicit(build_chain_compiled(m, p, robots=2, situation=2),
                                            tmp_path / "n")] == ["n.tra", "n.lab", "n.rew"]
+
+
+def test_markov_export_with_seconds(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    base = ["markov", "--example", "room", "--robots", "2", "--situation", "2", "--quiet",
+            "--no-storm", "--export"]
+    assert main([*base, str(tmp_path / "a"), "--seconds"]) == 0
+    assert main([*base, str(tmp_path / "b")]) == 0
+    assert (tmp_path / "a.seconds.rew").is_file() and not (tmp_path / "b.seconds.rew").exists()
+    loops = [x.split() for x in (tmp_path / "a.rew").read_text().splitlines()]
+    secs = [x.split() for x in (tmp_path / "a.seconds.rew").read_text().splitlines()]
+    # every loop lasts t_c > 0 seconds at least: the same states carry both rewards
+    assert [a for a, _ in loops] == [a for a, _ in secs]
+    assert all(v == "1" for _, v in loops) and all(float(v) >= 0.1 for _, v in secs)
