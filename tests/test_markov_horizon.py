@@ -124,6 +124,7 @@ def test_markov_command_builds_to_the_property_bound(capsys) -> None:  # type: i
     (["--horizon", "3", "--property", 'P=? [F<=4 "done"]'], "needs 4 loops"),
     (["--horizon", "3", "--property", 'P=? [F "done"]'], "needs the whole chain"),
     (["--horizon", "3", "--property", 'P=? [F<=3 "trap"]'], "label \"trap\" needs the whole"),
+    (["--property", 'P=? [G<=3 !"collision"]', "--max-seconds", "0.001"], "cannot parse it"),
 ])
 def test_bad_horizons_are_one_line_errors(capsys, flags: list[str], message: str) -> None:  # type: ignore[no-untyped-def]
     assert main(["markov", "--example", "room-6x3", "--situation", "2", "--quiet",

@@ -254,6 +254,9 @@ def run_markov(args: argparse.Namespace) -> int:
         explorer = "explicit" if compiled_refusal(engine) else "compiled"
     explore = compiled_chain_from_engine if explorer == "compiled" else chain_from_engine
     horizon = _horizon(args)
+    from trisearch.markov.pctl import parse_properties
+
+    parse_properties(args.property)  # a formula Storm cannot parse: refused before exploring
     with Progress(show_progress(args), desc="markov: states expanded", unit="state") as bar:
         chain = explore(
             engine, max_states=args.max_states, max_seconds=args.max_seconds,

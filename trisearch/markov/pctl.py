@@ -49,8 +49,8 @@ from trisearch.errors import InputError
 from trisearch.markov.analysis import reachability
 from trisearch.markov.chain import SUCCESS, MarkovChain
 
-__all__ = ["PropertyValue", "check_properties", "property_bound", "rewards", "state_labels",
-           "to_labelled_drn", "wants_seconds", "write_explicit"]
+__all__ = ["PropertyValue", "check_properties", "parse_properties", "property_bound", "rewards",
+           "state_labels", "to_labelled_drn", "wants_seconds", "write_explicit"]
 
 #: the most properties one call checks (each is one Storm run)
 MAX_PROPERTIES = 100
@@ -100,10 +100,10 @@ _STATE_WORDS = {"P", "R", "Pmin", "Pmax", "Rmin", "Rmax", "true", "false", "min"
 
 def property_bound(formula: str) -> int | None:
     """How many loops decide ``formula``: the sum of its path operators' step bounds (F<=k,
-    F<k, F[a,b], U<=k, G<=k, W<=k, C<=k count k or b, X counts 1, I=k counts k), or None when
-    some operator is unbounded (F, G, U, LRA, S, ...) or a word is unknown: then only the
-    whole chain decides it.  The sum bounds the nesting depth, so a chain cut at this
-    horizon gives the formula's exact value (MarkovChain.horizon)."""
+    F<k, F[a,b], U<=k, C<=k count k or b, X counts 1, I=k counts k), or None when some
+    operator is unbounded (F, G, U, LRA, S, ...; Storm has no bounded G) or a word is
+    unknown: then only the whole chain decides it.  The sum bounds the nesting depth, so a
+    chain cut at this horizon gives the formula's exact value (MarkovChain.horizon)."""
     if not isinstance(formula, str):
         return None
     text = re.sub(r'"[^"]*"', " ", formula)
@@ -122,7 +122,7 @@ def property_bound(formula: str) -> int | None:
                 return None
             total += int(eq.group(1))
             continue
-        b = _BOUND.match(rest) if word in ("F", "G", "U", "W", "C") else None
+        b = _BOUND.match(rest) if word in ("F", "U", "C") else None
         if b is None:
             return None
         total += int(next(g for g in b.groups() if g is not None))
@@ -174,6 +174,19 @@ class PropertyValue:
         shown: object = v if isinstance(v, bool) or np.isfinite(v) else "inf"
         return {"property": self.formula, "value": shown,
                 "bounds": list(self.bounds) if self.bounds else None}
+
+
+def parse_properties(formulas: Sequence[str]) -> None:
+    """Storm's parser on each formula before a chain is built (labels are checked later,
+    against the chain): an unparsable one is an :class:`InputError` at once."""
+    from trisearch.markov.storm import import_stormpy
+
+    if len(formulas) > MAX_PROPERTIES:
+        raise InputError(f"--property: at most {MAX_PROPERTIES} properties, got {len(formulas)}")
+    if formulas:
+        stormpy = import_stormpy()
+        for formula in formulas:
+            _parse(stormpy, formula, "init, absorbed, done, trap, horizon, collision, found_T")
 
 
 def check_properties(chain: MarkovChain, formulas: Sequence[str], *,
