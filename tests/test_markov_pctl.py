@@ -222,3 +222,25 @@ def test_markov_export_with_seconds(tmp_path) -> None:  # type: ignore[no-untype
     # every loop lasts t_c > 0 seconds at least: the same states carry both rewards
     assert [a for a, _ in loops] == [a for a, _ in secs]
     assert all(v == "1" for _, v in loops) and all(float(v) >= 0.1 for _, v in secs)
+
+
+@pytest.mark.parametrize(("name", "robots", "sit"), [("room-6x3", 1, 1), ("room", 2, 1),
+                                                      ("room", 3, 2), ("hexagon", 2, 2)])
+def test_labels_read_from_packed_states_are_the_decoded_ones(name: str, robots: int,
+                                                             sit: int) -> None:
+    """pctl.state_labels reads positions and found targets straight from the compiled
+    explorer's packed states: the same labels as from the decoded StateKeys."""
+    import dataclasses
+
+    from trisearch.kernel.chain import build_chain_compiled
+    from trisearch.markov.pctl import state_labels
+
+    chain = build_chain_compiled(*example(name), robots=robots, situation=sit,
+                                 max_states=20_000)
+    decoded = dataclasses.replace(chain, states=list(chain.states))
+    fast, slow = state_labels(chain), state_labels(decoded)
+    assert list(fast) == list(slow)
+    for label in fast:
+        assert fast[label].tolist() == slow[label].tolist(), label
+    if sit == 1:
+        assert any(k.startswith("found_") and fast[k].any() for k in fast)

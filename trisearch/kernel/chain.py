@@ -253,6 +253,30 @@ class PackedStates(Sequence):
             return [self.space.key(p) for p in self.packed[s]]
         return self.space.key(self.packed[s])
 
+    def positions_and_found(self) -> tuple[list[tuple[int, ...]], list[frozenset[int]]]:
+        """Per state, the robots' vertex ids and the found target indices (what the labels
+        ``collision`` and ``found_T`` read), without decoding whole StateKeys."""
+        sp = self.space
+        m, n, W, Wt = sp.m, sp.n, sp.W, sp.Wt
+        positions, found = [], []
+        for st in self.packed:
+            a = array("i", st)
+            c = 0
+            pos = []
+            for _ in range(m):
+                pos.append(a[c])
+                c += 4 + a[c + 3]
+                if a[c]:
+                    c += 3 + a[c + 2] + n
+                    c += 1 + a[c]
+                    c += 1 + a[c]
+                else:
+                    c += 1
+                c += W
+            positions.append(tuple(pos))
+            found.append(frozenset(_members(a[c:c + Wt].tolist())) if Wt else frozenset())
+        return positions, found
+
 
 _STOPS = {1: "targets", 2: "explored", 3: "undetectable", 4: None}
 #: states expanded per compiled call

@@ -68,9 +68,14 @@ def state_labels(chain: MarkovChain) -> dict[str, np.ndarray]:
         labels["trap"] = ~reachability(chain)
     else:  # "trap" is a property of the whole chain: undecided in a chain cut at a horizon
         labels["horizon"] = chain.cut
-    labels["collision"] = np.array([_shared_vertex(key) for key in chain.states], dtype=bool)
+    fast = getattr(chain.states, "positions_and_found", None)  # compiled explorer's states
+    if fast is not None:
+        positions, found = fast()
+    else:
+        positions = [[robot[0] for robot in key[0]] for key in chain.states]
+        found = [key[1] for key in chain.states] if chain.situation == 1 else []
+    labels["collision"] = np.array([len(set(p)) < len(p) for p in positions], dtype=bool)
     if chain.situation == 1:
-        found = [key[1] for key in chain.states]
         every = [stop == "targets" for stop in chain.stop]
         for t in range(int(chain.info.get("targets", 0))):
             labels[f"found_{t}"] = np.array([t in f or e for f, e in zip(found, every,
@@ -127,11 +132,6 @@ def property_bound(formula: str) -> int | None:
             return None
         total += int(next(g for g in b.groups() if g is not None))
     return total
-
-
-def _shared_vertex(key: object) -> bool:
-    positions = [robot[0] for robot in key[0]]  # type: ignore[index]
-    return len(set(positions)) < len(positions)
 
 
 def to_labelled_drn(chain: MarkovChain) -> str:
