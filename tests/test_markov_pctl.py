@@ -178,3 +178,69 @@ def test_the_seconds_reward_is_the_expected_search_time(capsys) -> None:  # type
         assert out["explorer"] == explorer
         values.append(out["properties"][0]["value"])
     assert values[0] == values[1] == pytest.approx(ours, rel=1e-9)
+
+
+def test_the_seconds_reward_is_exported_and_reads_back(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """--export with the seconds reward: Storm's explicit files read back by stormpy give
+    Storm's own R{"seconds"} of the DRN chain; PRISM's .seconds.srew holds the same values."""
+    import stormpy
+
+    from trisearch.kernel.chain import build_chain_compiled
+
+    m, p = example("room")
+    chain = build_chain_compiled(m, p, robots=2, algorithm="s3", situation=2, seconds=True)
+    want = [v.value for v in check_properties(chain, ['R{"seconds"}=? [F "absorbed"]',
+                                                      'R{"loops"}=? [F "absorbed"]'])]
+    assert want[0] != pytest.approx(want[1])
+    paths = write_explicit(chain, tmp_path / "c")
+    assert [x.name for x in paths] == ["c.tra", "c.lab", "c.rew", "c.seconds.rew"]
+    got = []
+    for rew in (paths[3], paths[2]):
+        model = stormpy.build_model_from_explicit(paths[0], paths[1], state_rewards=rew)
+        init = int(next(iter(model.initial_states)))
+        res = stormpy.model_checking(model, stormpy.parse_properties('R=? [F "absorbed"]')[0])
+        got.append(res.get_value(init))
+    assert got == pytest.approx(want, rel=1e-9)
+    prism = write_explicit(chain, tmp_path / "p", dialect="prism")
+    assert [x.name for x in prism][-2:] == ["p.srew", "p.seconds.srew"]
+    lines = prism[-1].read_text().splitlines()
+    values = {int(a): float(b) for a, b in (x.split() for x in lines[1:])}
+    assert int(lines[0].split()[1]) == len(values)
+    assert values == {s: float(x) for s, x in enumerate(chain.loop_seconds) if x != 0}
+    assert [x.name for x in write_explicit(build_chain_compiled(m, p, robots=2, situation=2),
+                                           tmp_path / "n")] == ["n.tra", "n.lab", "n.rew"]
+
+
+def test_markov_export_with_seconds(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    base = ["markov", "--example", "room", "--robots", "2", "--situation", "2", "--quiet",
+            "--no-storm", "--export"]
+    assert main([*base, str(tmp_path / "a"), "--seconds"]) == 0
+    assert main([*base, str(tmp_path / "b")]) == 0
+    assert (tmp_path / "a.seconds.rew").is_file() and not (tmp_path / "b.seconds.rew").exists()
+    loops = [x.split() for x in (tmp_path / "a.rew").read_text().splitlines()]
+    secs = [x.split() for x in (tmp_path / "a.seconds.rew").read_text().splitlines()]
+    # every loop lasts t_c > 0 seconds at least: the same states carry both rewards
+    assert [a for a, _ in loops] == [a for a, _ in secs]
+    assert all(v == "1" for _, v in loops) and all(float(v) >= 0.1 for _, v in secs)
+
+
+@pytest.mark.parametrize(("name", "robots", "sit"), [("room-6x3", 1, 1), ("room", 2, 1),
+                                                      ("room", 3, 2), ("hexagon", 2, 2)])
+def test_labels_read_from_packed_states_are_the_decoded_ones(name: str, robots: int,
+                                                             sit: int) -> None:
+    """pctl.state_labels reads positions and found targets straight from the compiled
+    explorer's packed states: the same labels as from the decoded StateKeys."""
+    import dataclasses
+
+    from trisearch.kernel.chain import build_chain_compiled
+    from trisearch.markov.pctl import state_labels
+
+    chain = build_chain_compiled(*example(name), robots=robots, situation=sit,
+                                 max_states=20_000)
+    decoded = dataclasses.replace(chain, states=list(chain.states))
+    fast, slow = state_labels(chain), state_labels(decoded)
+    assert list(fast) == list(slow)
+    for label in fast:
+        assert fast[label].tolist() == slow[label].tolist(), label
+    if sit == 1:
+        assert any(k.startswith("found_") and fast[k].any() for k in fast)

@@ -26,10 +26,11 @@ the expected search time in seconds, ``RunResult.search_time``).  ``seconds`` ne
 built with ``seconds=True``: a loop's length depends on the robots' headings, which the states
 then hold (markov/states.py); :func:`rewards` lists what a chain offers.
 
-:func:`write_explicit` writes the same chain, labels and reward in the explicit formats of
+:func:`write_explicit` writes the same chain, labels and rewards in the explicit formats of
 Storm (``.tra``/``.lab``/``.rew``, read back by ``stormpy.build_model_from_explicit``) and of
-PRISM (``.tra``/``.sta``/``.lab``/``.srew``, for ``prism -importmodel``), so that a PRISM or
-Storm user can check properties of their own.
+PRISM (``.tra``/``.sta``/``.lab``/``.srew``, for ``prism -importmodel``; ``seconds`` in
+``.seconds.rew``/``.seconds.srew``), so that a PRISM or Storm user can check properties of
+their own.
 """
 
 from __future__ import annotations
@@ -48,8 +49,8 @@ from trisearch.errors import InputError
 from trisearch.markov.analysis import reachability
 from trisearch.markov.chain import SUCCESS, MarkovChain
 
-__all__ = ["PropertyValue", "check_properties", "rewards", "state_labels", "to_labelled_drn",
-           "wants_seconds", "write_explicit"]
+__all__ = ["PropertyValue", "check_properties", "parse_properties", "property_bound", "rewards",
+           "state_labels", "to_labelled_drn", "wants_seconds", "write_explicit"]
 
 #: the most properties one call checks (each is one Storm run)
 MAX_PROPERTIES = 100
@@ -62,11 +63,19 @@ def state_labels(chain: MarkovChain) -> dict[str, np.ndarray]:
     init = np.zeros(n, dtype=bool)
     init[0] = True
     labels = {"init": init, "absorbed": absorbing,
-              "done": np.array([s in SUCCESS for s in chain.stop], dtype=bool),
-              "trap": ~reachability(chain),
-              "collision": np.array([_shared_vertex(key) for key in chain.states], dtype=bool)}
+              "done": np.array([s in SUCCESS for s in chain.stop], dtype=bool)}
+    if chain.cut is None:
+        labels["trap"] = ~reachability(chain)
+    else:  # "trap" is a property of the whole chain: undecided in a chain cut at a horizon
+        labels["horizon"] = chain.cut
+    fast = getattr(chain.states, "positions_and_found", None)  # compiled explorer's states
+    if fast is not None:
+        positions, found = fast()
+    else:
+        positions = [[robot[0] for robot in key[0]] for key in chain.states]
+        found = [key[1] for key in chain.states] if chain.situation == 1 else []
+    labels["collision"] = np.array([len(set(p)) < len(p) for p in positions], dtype=bool)
     if chain.situation == 1:
-        found = [key[1] for key in chain.states]
         every = [stop == "targets" for stop in chain.stop]
         for t in range(int(chain.info.get("targets", 0))):
             labels[f"found_{t}"] = np.array([t in f or e for f, e in zip(found, every,
@@ -76,7 +85,8 @@ def state_labels(chain: MarkovChain) -> dict[str, np.ndarray]:
 
 def rewards(chain: MarkovChain) -> dict[str, np.ndarray]:
     """Every reward the chain offers -> its value per state (module docstring)."""
-    out = {"loops": (~chain.absorbing).astype(float)}
+    steps = ~chain.absorbing if chain.cut is None else ~chain.absorbing & ~chain.cut
+    out = {"loops": steps.astype(float)}
     if chain.loop_seconds is not None:
         out["seconds"] = np.asarray(chain.loop_seconds, dtype=float)
     return out
@@ -87,9 +97,41 @@ def wants_seconds(formulas: Sequence[str]) -> bool:
     return any(isinstance(f, str) and '{"seconds"}' in f.replace(" ", "") for f in formulas)
 
 
-def _shared_vertex(key: object) -> bool:
-    positions = [robot[0] for robot in key[0]]  # type: ignore[index]
-    return len(set(positions)) < len(positions)
+_WORD = re.compile(r"(?<![\w.])[A-Za-z_]\w*")
+_BOUND = re.compile(r"\s*(?:<=\s*(\d+)(?![\w.])|<\s*(\d+)(?![\w.])"
+                    r"|\[\s*\d+\s*,\s*(\d+)\s*\])")
+_STATE_WORDS = {"P", "R", "Pmin", "Pmax", "Rmin", "Rmax", "true", "false", "min", "max"}
+
+
+def property_bound(formula: str) -> int | None:
+    """How many loops decide ``formula``: the sum of its path operators' step bounds (F<=k,
+    F<k, F[a,b], U<=k, C<=k count k or b, X counts 1, I=k counts k), or None when some
+    operator is unbounded (F, G, U, LRA, S, ...; Storm has no bounded G) or a word is
+    unknown: then only the whole chain decides it.  The sum bounds the nesting depth, so a
+    chain cut at this horizon gives the formula's exact value (MarkovChain.horizon)."""
+    if not isinstance(formula, str):
+        return None
+    text = re.sub(r'"[^"]*"', " ", formula)
+    total = 0
+    for m in _WORD.finditer(text):
+        word = m.group(0)
+        if word in _STATE_WORDS:
+            continue
+        rest = text[m.end():]
+        if word == "X":
+            total += 1
+            continue
+        if word == "I":
+            eq = re.match(r"\s*=\s*(\d+)", rest)
+            if eq is None:
+                return None
+            total += int(eq.group(1))
+            continue
+        b = _BOUND.match(rest) if word in ("F", "U", "C") else None
+        if b is None:
+            return None
+        total += int(next(g for g in b.groups() if g is not None))
+    return total
 
 
 def to_labelled_drn(chain: MarkovChain) -> str:
@@ -134,6 +176,19 @@ class PropertyValue:
                 "bounds": list(self.bounds) if self.bounds else None}
 
 
+def parse_properties(formulas: Sequence[str]) -> None:
+    """Storm's parser on each formula before a chain is built (labels are checked later,
+    against the chain): an unparsable one is an :class:`InputError` at once."""
+    from trisearch.markov.storm import import_stormpy
+
+    if len(formulas) > MAX_PROPERTIES:
+        raise InputError(f"--property: at most {MAX_PROPERTIES} properties, got {len(formulas)}")
+    if formulas:
+        stormpy = import_stormpy()
+        for formula in formulas:
+            _parse(stormpy, formula, "init, absorbed, done, trap, horizon, collision, found_T")
+
+
 def check_properties(chain: MarkovChain, formulas: Sequence[str], *,
                      precision: float = 1e-10) -> list[PropertyValue]:
     """Check each PCTL ``formula`` (Storm's syntax) on ``chain`` with Storm's own parser and
@@ -148,6 +203,9 @@ def check_properties(chain: MarkovChain, formulas: Sequence[str], *,
     labels = state_labels(chain)
     offered = list(rewards(chain))
     model = build_drn_model(to_labelled_drn(chain))
+    for name in labels:  # DRN names only the labels some state carries ("collision": none)
+        if not model.labeling.contains_label(name):
+            model.labeling.add_label(name)
     env = envs.sound()
     env.solver().native().precision = stormpy.Rational(f"{precision!r}")
     init = int(next(iter(model.initial_states)))
@@ -170,8 +228,7 @@ _QUOTED = re.compile(r'(\{?)"([^"]*)"')
 def _resolve_labels(formula: str, labels: dict[str, np.ndarray],
                     offered: Sequence[str] = ("loops",)) -> str:
     """The formula with every label checked against ours (an unknown one is an error naming
-    them), the reward name checked, and labels that no state carries written as ``false``
-    (Storm knows only the labels some state carries: "collision" usually)."""
+    them) and the reward name checked."""
     if not isinstance(formula, str):
         raise InputError(f"--property: expected a PCTL formula, got {_shown(formula)}")
 
@@ -185,10 +242,13 @@ def _resolve_labels(formula: str, labels: dict[str, np.ndarray],
                 raise InputError(f"--property {_shown(formula)}: unknown reward {name!r:.40}; "
                                  f"the rewards are \"loops\" and \"seconds\"")
             return m.group(0)
+        if name == "trap" and "horizon" in labels:
+            raise InputError(f"--property {_shown(formula)}: the label \"trap\" needs the "
+                             f"whole chain, and this one is cut at a horizon (--horizon none)")
         if name not in labels:
             raise InputError(f"--property {_shown(formula)}: unknown label {name!r:.40}; "
                              f"labels: {', '.join(labels)}")
-        return m.group(0) if labels[name].any() else "false"
+        return m.group(0)
 
     return _QUOTED.sub(sub, formula)
 
@@ -250,7 +310,10 @@ def write_explicit(chain: MarkovChain, prefix: str | Path, *, dialect: str = "st
                    ) -> list[Path]:
     """Write the chain in Storm's (``dialect="storm"``: PREFIX.tra, .lab, .rew) or PRISM's
     (``"prism"``: PREFIX.tra, .sta, .lab, .srew) explicit format; returns the paths written.
-    Probabilities are written as the shortest decimals that read back as the same doubles."""
+    The state reward files hold ``loops``; a chain with ``loop_seconds`` also gets the reward
+    ``seconds`` in PREFIX.seconds.rew (Storm) or PREFIX.seconds.srew (PRISM), one reward
+    structure per file (load it as the state rewards).  Probabilities and rewards are written
+    as the shortest decimals that read back as the same doubles."""
     if dialect not in ("storm", "prism"):
         raise InputError(f"--export-format must be storm or prism, got {_shown(dialect)}")
     from trisearch.io import atomic_write
@@ -272,8 +335,10 @@ def _rows(chain: MarkovChain) -> list[str]:
             for k in range(int(chain.indptr[s]), int(chain.indptr[s + 1]))]
 
 
-def _steps(chain: MarkovChain) -> list[int]:
-    return [s for s in range(chain.n_states) if not chain.absorbing[s]]
+def _reward_lines(chain: MarkovChain) -> dict[str, list[str]]:
+    """Every reward (:func:`rewards`) -> its ``state value`` lines (non-zero values only)."""
+    return {name: [f"{s} {_num(float(x))}" for s, x in enumerate(values.tolist()) if x != 0]
+            for name, values in rewards(chain).items()}
 
 
 def _storm_files(chain: MarkovChain, labels: dict[str, np.ndarray]) -> dict[str, str]:
@@ -282,9 +347,10 @@ def _storm_files(chain: MarkovChain, labels: dict[str, np.ndarray]) -> dict[str,
         held = [name for name in labels if labels[name][s]]
         if held:
             lab.append(f"{s} {' '.join(held)}")
-    return {".tra": "\n".join(["dtmc", *_rows(chain)]) + "\n",
-            ".lab": "\n".join(lab) + "\n",
-            ".rew": "\n".join(f"{s} 1" for s in _steps(chain)) + "\n"}
+    out = {".tra": "\n".join(["dtmc", *_rows(chain)]) + "\n", ".lab": "\n".join(lab) + "\n"}
+    for name, lines in _reward_lines(chain).items():
+        out[".rew" if name == "loops" else f".{name}.rew"] = "\n".join(lines) + "\n"
+    return out
 
 
 def _prism_files(chain: MarkovChain, labels: dict[str, np.ndarray]) -> dict[str, str]:
@@ -294,9 +360,10 @@ def _prism_files(chain: MarkovChain, labels: dict[str, np.ndarray]) -> dict[str,
         held = [str(i) for i, name in enumerate(names) if labels[name][s]]
         if held:
             lab.append(f"{s}: {' '.join(held)}")
-    steps = _steps(chain)
-    return {".tra": "\n".join([f"{chain.n_states} {chain.n_transitions}", *_rows(chain)]) + "\n",
-            ".sta": "\n".join(["(s)", *(f"{s}:({s})" for s in range(chain.n_states))]) + "\n",
-            ".lab": "\n".join(lab) + "\n",
-            ".srew": "\n".join([f"{chain.n_states} {len(steps)}",
-                                *(f"{s} 1" for s in steps)]) + "\n"}
+    out = {".tra": "\n".join([f"{chain.n_states} {chain.n_transitions}", *_rows(chain)]) + "\n",
+           ".sta": "\n".join(["(s)", *(f"{s}:({s})" for s in range(chain.n_states))]) + "\n",
+           ".lab": "\n".join(lab) + "\n"}
+    for name, lines in _reward_lines(chain).items():
+        out[".srew" if name == "loops" else f".{name}.srew"] = "\n".join(
+            [f"{chain.n_states} {len(lines)}", *lines]) + "\n"
+    return out
