@@ -76,3 +76,21 @@ def test_the_samples_reach_the_end_of_the_move(dt: float) -> None:
     assert sep.sampled == 1.0 and sep.robots == (0, 1) and sep.loop == 0
     assert sep.time_in_loop == pytest.approx(p.t_c + duration, abs=1e-12)
     assert sep.lower_bound == pytest.approx(1.0 - p.v_max * dt, abs=1e-12)
+
+
+def test_a_target_found_beyond_r_st_is_reported() -> None:
+    """Situation I: every target found, but one 'found' from farther than r_st (beyond the
+    1e-9 m tolerance): completeness fails naming it; at r_st exactly it holds."""
+    from trisearch.verify.checks import check_completeness
+
+    p = Params()
+
+    def run(distance: float) -> SimpleNamespace:
+        return SimpleNamespace(fault_report=None, terminated=True, params=p, situation=1,
+                               targets_total=2, targets_found=[
+                                   {"target": 0, "distance_m": 0.1},
+                                   {"target": 1, "distance_m": distance}])
+
+    assert check_completeness(None, run(p.r_st + 1e-9)) == []
+    far = p.r_st + 1e-6
+    assert check_completeness(None, run(far)) == [f"target 1 'found' {far} m away > r_st"]

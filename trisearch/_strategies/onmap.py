@@ -23,6 +23,7 @@ from hypothesis import strategies as st
 from hypothesis.errors import InvalidArgument
 from shapely.geometry import Point
 
+from trisearch._strategies.case import Case
 from trisearch.accessibility import Accessibility, accessibility
 from trisearch.algorithm.faults import FAIL_MODES, NO_FAULTS, Faults, RobotFailure
 from trisearch.algorithm.variants import VARIANTS
@@ -30,7 +31,6 @@ from trisearch.algorithm.world import World
 from trisearch.grid import Vertex
 from trisearch.maps.model import Point2, SearchMap
 from trisearch.params import Params
-from trisearch.verify.cases import Case
 
 __all__ = ["MapSpace", "START_MODES", "TARGET_MODES", "default_params", "runs_on",
            "use_default_params"]
