@@ -84,6 +84,9 @@ TESTS: dict[str, list[str]] = {
                                    "tests/test_faults.py", "properties/test_suite_can_fail.py"],
     "trisearch/verify/cases.py": ["tests/test_value_objects.py", "tests/test_verify_map.py",
                                   "tests/test_mutation_gaps.py", "tests/test_faults.py"],
+    # Case itself (its validation) lives below the strategies that draw it since issue 27
+    "trisearch/_strategies/case.py": ["tests/test_value_objects.py", "tests/test_verify_map.py",
+                                      "tests/test_mutation_gaps.py", "tests/test_faults.py"],
     "trisearch/verify/onmap.py": ["tests/test_verify_map.py", "tests/test_mutation_gaps.py",
                                   "tests/test_faults.py"],
     "trisearch/assumptions/passage.py": ["tests/test_assumptions.py",
@@ -123,6 +126,7 @@ FRESH_MODULES = [
     "trisearch/kernel/_search.py", "trisearch/kernel/_motion.py",
     "trisearch/verify/onmap.py", "trisearch/verify/checks.py",
     "trisearch/verify/continuous.py", "trisearch/verify/cases.py",
+    "trisearch/_strategies/case.py",
     "trisearch/assumptions/passage.py", "trisearch/assumptions/curvature.py",
     "trisearch/markov/chain.py",
 ]
