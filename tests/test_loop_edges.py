@@ -37,3 +37,55 @@ def test_movement_phase_checks_are_recorded_where_a_search_ran_over() -> None:
     for rec in moving:
         for branch, n in zip(rec.branches, rec.move_checks, strict=True):
             assert n == 0 or branch == "route_incomplete", (rec.loop, rec.branches)
+
+
+def test_a_stopped_engine_refuses_another_step() -> None:
+    from trisearch.algorithm import Engine, World
+
+    world = World.build(load_builtin("paper-fig1"), Params())
+    engine = Engine(world, robots=2, situation=1, max_loops=3, seed=0)
+    r = engine.run()
+    assert engine.finished and r.loops == 3
+    with pytest.raises(RuntimeError, match="^the search has already stopped$"):
+        engine.step()
+
+
+@pytest.mark.parametrize("past_the_end", [False, True])
+def test_a_chooser_must_return_one_of_the_options(past_the_end: bool) -> None:
+    """A chooser (replay's, or a test's) that returns no option of eq. (1) is refused, naming
+    the loop, the robot, the option and the number of options."""
+    from trisearch.algorithm import Engine, World
+
+    world = World.build(load_builtin("paper-fig1"), Params())
+    engine = Engine(world, robots=2, situation=1, seed=0)
+    sizes: list[int] = []
+
+    def chooser(k: int, i: int, choice) -> int:  # noqa: ANN001
+        sizes.append(len(choice.support))
+        return len(choice.support) if past_the_end else -1
+
+    with pytest.raises(RuntimeError) as err:
+        engine.step(chooser)
+    n = sizes[0] if past_the_end else -1
+    assert str(err.value) == f"loop 0 robot 0: chooser returned option {n} of {sizes[0]}"
+
+
+def test_simulate_needs_a_map_or_a_world_with_the_same_params() -> None:
+    from trisearch.algorithm import World
+    from trisearch.errors import InputError
+
+    with pytest.raises(InputError, match="^simulate: give a search_map or a prebuilt world$"):
+        simulate(None, robots=1)
+    world = World.build(load_builtin("paper-fig1"), Params())
+    with pytest.raises(InputError, match="^simulate: params differ from the prebuilt world's "):
+        simulate(None, Params(v_max=0.5), robots=1, world=world)
+    assert simulate(None, Params(), robots=1, world=world, max_loops=2).loops == 2
+
+
+def test_position_at_a_loop_outside_the_run() -> None:
+    r = simulate(load_builtin("paper-fig1"), robots=1, seed=0, max_loops=4)
+    for loop in (-1, 4):
+        with pytest.raises(ValueError, match=rf"^loop must be in \[0, 4\), got {loop}$"):
+            r.position_at(0, loop, 0.0)
+    x, y, _ = r.position_at(0, 3, 0.0)  # still during the choose phase: the loop's start
+    assert (x, y) == r.records[3].moves[0].start

@@ -42,7 +42,7 @@ def discrete_collisions(paths: Sequence[Sequence[Vertex]], *,
             if now[i] == before[i]:
                 continue
             for j in where.get(now[i], ()):
-                if j == i:
+                if j == i:  # pragma: no cover - j stood on now[i] != before[i]: never i itself
                     continue
                 if now[j] == before[i]:
                     if i < j:

@@ -126,7 +126,7 @@ def _plan(view: ChoiceView, variant: Variant, v_v: tuple[Vertex, ...]) -> Choice
     progress = _resumable(view)
     budget = view.budget
     used = 0
-    for _attempt in range(2):
+    for _attempt in range(2):  # pragma: no branch - the 2nd attempt (afresh) returns or breaks
         left = None if budget is None else budget - used
         if left is not None and left <= 0:  # the search goes on in the movement phase
             progress = progress or start_bfs(view.position, view.free)
