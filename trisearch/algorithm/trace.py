@@ -185,7 +185,7 @@ def replay(trace: str | Path | Iterable[str] | Iterable[dict], *,
     if len(loops) != len(result.records):
         raise ReplayError(f"trace: {len(loops)} loop lines, the replay stopped after "
                           f"{len(result.records)}")
-    if results:
+    if results:  # pragma: no branch - read_trace requires the result line last
         expected = {k: v for k, v in results[-1].items() if k != "type"}
         got = json.loads(json.dumps(result.summary()))
         if got != expected:
@@ -213,7 +213,7 @@ def _replay_positions(engine: Engine, loops: list[dict[str, Any]],
     if len(loops) != len(result.records):
         raise ReplayError(f"trace: {len(loops)} loop lines, the reference stopped after "
                           f"{len(result.records)}")
-    if results:
+    if results:  # pragma: no branch - read_trace requires the result line last
         expected = {k: v for k, v in results[-1].items() if k != "type"}
         got_summary = json.loads(json.dumps(result.summary()))
         diff = sorted(key for key in got_summary
