@@ -105,10 +105,12 @@ TESTS: dict[str, list[str]] = {
     "trisearch/algorithm/communication.py": ["tests/test_engine_run.py",
                                              "tests/test_faults.py",
                                              "properties/test_absorption.py"],
-    "trisearch/algorithm/motion.py": ["tests/test_engine_motion.py", "tests/test_clearance.py",
+    "trisearch/algorithm/motion.py": ["tests/test_motion_edges.py", "tests/test_engine_motion.py",
+                                      "tests/test_clearance.py",
                                       "tests/test_engine_run.py",
                                       "tests/test_mutation_gaps.py"],
-    "trisearch/algorithm/clearance.py": ["tests/test_clearance.py", "tests/test_faults.py",
+    "trisearch/algorithm/clearance.py": ["tests/test_motion_edges.py", "tests/test_clearance.py",
+                                         "tests/test_faults.py",
                                          "tests/test_engine_run.py"],
     # the kernel is tested through the differential property (kernel == reference); its
     # mutants run with NUMBA_DISABLE_JIT=1 (see run_mutant)
