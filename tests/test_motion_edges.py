@@ -48,3 +48,18 @@ def test_clearance_of_no_pair_of_robots(starts) -> None:
     assert (c.min_distance, c.loop, c.time_in_loop, c.robots, c.overlaps) == \
         (math.inf, -1, 0.0, (-1, -1), 0)
     assert c.overlap_threshold == 2 * p.r_rob
+
+
+def test_clearance_when_every_pair_is_left_out() -> None:
+    """Two robots, the second gone in every loop (it vanished): no pair is compared, and the
+    answer is the documented no-pair one (loop -1), not a distance."""
+    p = Params()
+    s = np.array([[[0.0, 0.0], [0.3, 0.0]], [[1.0, 0.0], [0.3, 0.0]]])
+    e = np.array([[[1.0, 0.0], [0.3, 0.0]], [[2.0, 0.0], [0.3, 0.0]]])
+    gone = np.array([[True, False], [True, False]])
+    c = clearance(s, e, p, present=gone)
+    assert (c.min_distance, c.loop, c.time_in_loop, c.robots, c.overlaps) == \
+        (math.inf, -1, 0.0, (-1, -1), 0)
+    assert c.to_dict()["min_distance_m"] is None
+    both = clearance(s, e, p, present=np.ones((2, 2), bool))
+    assert both.loop == 0 and both.overlaps == 1 and both.min_distance == pytest.approx(0.0)
