@@ -214,10 +214,15 @@ def check_properties(chain: MarkovChain, formulas: Sequence[str], *,
     for formula in formulas:
         prop = _parse(stormpy, _resolve_labels(formula, labels, offered), known)
         try:
-            res = stormpy.model_checking(model, prop, environment=env)
-        except RuntimeError as exc:
+            with _quiet_stderr():  # Storm logs why it refuses on fd 2 itself
+                res = stormpy.model_checking(model, prop, environment=env)
+        except (RuntimeError, TypeError) as exc:  # TypeError: multi(...) is not for a DTMC
             raise InputError(f"--property {_shown(formula)}: Storm cannot check it: "
-                             f"{_shown(str(exc), 200)}") from None
+                             f"{_shown(str(exc).splitlines()[0] if str(exc) else '', 200)}"
+                             ) from None
+        if res is None:  # e.g. a reward bounded F<=k or a quantile: Storm answers nothing
+            raise InputError(f"--property {_shown(formula)}: Storm gives no value for it "
+                             f"on this chain (its DTMC engine does not support this form)")
         out.append(_value(res, init, formula))
     return out
 
