@@ -6,9 +6,10 @@ every outcome of the loop's random draws: robot i's draw among the |support| opt
 :func:`expand` replays the loop once per combination of the robots' sequential draws, depth
 first, as markov/chain.py replays :meth:`Engine.step`.  The loop's phases are the kernel's own
 (``_within``, ``_choosing_order``, ``_detect``, ``_share``, ``_plan``, ``_move_phase``,
-``_search_on``, ``_visit``); only the choose step's draws are written here (the kernel's
-``run_search`` has them inline), with the loop's no-fault path only: no failures, no
-s3-robust (no blocked vertices, no waits counted; kernel/chain.compiled_refusal).
+``_search_on``, ``_visit``, and the choose step's options ``_choose_options``); only the
+choose step's draws are written here (``run_search`` draws them), with the loop's no-fault path
+only: no failures, no s3-robust (no blocked vertices, no waits counted;
+kernel/chain.compiled_refusal).
 
 Packed state (int32, robots in key order; markov/states.py lists what a state holds)::
 
@@ -50,7 +51,7 @@ from trisearch.kernel._bfs import (
     _route_to,
     _search_on,
 )
-from trisearch.kernel._choose import _plan
+from trisearch.kernel._choose import _PLAN, _STAY, _choose_options, _plan
 from trisearch.kernel._knowledge import _share, _visit
 from trisearch.kernel._phases import _choosing_order, _detect, _move_phase, _within
 
@@ -225,7 +226,7 @@ def _loop(script, nscript, taken, sizes, xs, ys, lattice, indptr, indices, key_x
     """loop.Engine.step without faults, robot i's draw of eq. (1) taken from the script
     (kernel/_search.run_search's loop body, the same phases).  Returns (stop code, number of
     decisions, the loop's seconds t_c + the slowest move); ``wk`` holds work arrays."""
-    (cursor, snap, pmark, comm, ccnt, sens, scnt, order, chosen, free, vu, vv, vmax,
+    (cursor, snap, pmark, comm, ccnt, sens, scnt, order, chosen, free, cand, vv,
      found_buf, points_i, points_j, incomplete, mode, found_robot, found_vertex, blog, blen,
      t_c) = wk
     m = pos.shape[0]
@@ -281,50 +282,14 @@ def _loop(script, nscript, taken, sizes, xs, ys, lattice, indptr, indices, key_x
             q = chosen[j] if (ordered and chosen[j] >= 0) else pos[j]
             points_i[b] = lattice[q, 0]
             points_j[b] = lattice[q, 1]
-        c = p  # |N_s| = 0: stay, keep flag, route and search
+        kind, nopt = _choose_options(i, free, nfree, visited, lattice, points_i, points_j, npts,
+                                     repulsion, use_bfs, flag, rs, cand, vv)
+        c = p  # kind _STAY: |N_s| = 0, stay, keep flag, route and search
         n_opt = 1
-        if nfree > 0:
-            nvu = 0
-            nvv = 0
-            for a2 in range(nfree):
-                w = free[a2]
-                if visited[i, w]:
-                    vv[nvv] = w
-                    nvv += 1
-                else:
-                    vu[nvu] = w
-                    nvu += 1
-            if nvu > 0 or not use_bfs:
-                flag[i] = False
-                rs[i, _RLEN] = 0
-                rs[i, _RHEAD] = 0
-                rs[i, _ACTIVE] = 0
-            if nvu > 0 and repulsion and npts > 0:  # Def. 2.3 in exact lattice integers
-                si = 0
-                sj = 0
-                for b in range(npts):
-                    si += points_i[b]
-                    sj += points_j[b]
-                best = -1
-                nbest = 0
-                for a2 in range(nvu):
-                    di = npts * lattice[vu[a2], 0] - si
-                    dj = npts * lattice[vu[a2], 1] - sj
-                    dd = di * di + di * dj + dj * dj
-                    if dd > best:
-                        best = dd
-                        nbest = 0
-                    if dd == best:
-                        vmax[nbest] = vu[a2]
-                        nbest += 1
-                n_opt = nbest
-                c = vmax[_pick(nbest, script, nscript, taken, sizes, d)]
-            elif nvu > 0:
-                n_opt = nvu
-                c = vu[_pick(nvu, script, nscript, taken, sizes, d)]
-            elif not use_bfs:
-                n_opt = nvv
-                c = vv[_pick(nvv, script, nscript, taken, sizes, d)]
+        if kind != _STAY:
+            if kind != _PLAN:  # branches u, umax, v: one of cand[:nopt]
+                n_opt = nopt
+                c = cand[_pick(nopt, script, nscript, taken, sizes, d)]
             elif (flag[i] and rs[i, _RHEAD] < rs[i, _RLEN]
                   and not visited[i, route[i, rs[i, _RLEN] - 1]]
                   and _is_free(route[i, rs[i, _RHEAD]], free, nfree)):
@@ -333,7 +298,7 @@ def _loop(script, nscript, taken, sizes, xs, ys, lattice, indptr, indices, key_x
                 rs[i, _ACTIVE] = 0
             else:
                 rs[i, _SUPP] = 1
-                c = _plan(i, p, free, nfree, nvv, budget, head_wait, ties_first, count_first,
+                c = _plan(i, p, free, nfree, nopt, budget, head_wait, ties_first, count_first,
                           0, 0, visited, indptr, indices, flag, route, rs, bfs, found_buf, vv,
                           incomplete, 0, 0, blog, blen)
                 n_opt = rs[i, _SUPP]
@@ -391,7 +356,7 @@ def expand(flat, soff, nst, m, n, W, Wt, symmetric, keep_heading, hcanon, rank, 
           np.empty((m, m), np.int64), np.zeros(m, np.int64), np.empty((m, m), np.int64),
           np.zeros(m, np.int64), np.empty(m, np.int64), np.full(m, -1, np.int64),
           np.empty(6, np.int64), np.empty(6, np.int64), np.empty(6, np.int64),
-          np.empty(6, np.int64), np.empty(n, np.int64), np.empty(m, np.int64),
+          np.empty(n, np.int64), np.empty(m, np.int64),
           np.empty(m, np.int64), np.zeros(m, np.bool_), np.zeros(m, np.int64),
           np.full(max(n_targets, 1), -1, np.int64)[:n_targets],
           np.full(max(n_targets, 1), -1, np.int64)[:n_targets],

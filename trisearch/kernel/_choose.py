@@ -1,13 +1,17 @@
-"""The choose phase of the compiled loop (kernel/_search.py): choose._plan (steps 4-6).
+"""The choose phase of the compiled loop (kernel/_search.py): choose.choose (steps 4-6).
 
-The common path of eq. (1) / Figure 4 is written out in ``run_search``; this is the BFS
-branch (follow, resume or generate the BFS route), in the BFS row lent to the robot
+:func:`_choose_options` is the common path of eq. (1) / Figure 4, shared by ``run_search``
+(which draws with ``nb_draw_index``) and kernel/_chain_loop._loop (which enumerates the
+options); it is inlined into both (no call, no refcounts, on the common path).  :func:`_plan`
+is the BFS branch (follow, resume or generate the BFS route), in the BFS row lent to the robot
 (``rs[r, _SLOT]``, kernel/_bfs.py).  (numba caches a function with the callees it was compiled
-with: a change to a callee in kernel/_bfs.py needs a change here too, or the cache is stale.)
+with: a change to a callee in another file needs a change in the caller's file too, or its
+cache is stale; delete the ``*.nbi``/``*.nbc`` files.)
 """
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 from trisearch.kernel._bfs import (
@@ -26,6 +30,72 @@ from trisearch.kernel._bfs import (
 from trisearch.kernel._draws import nb_draw_index
 
 __all__: list[str] = []
+
+# the kind of choice _choose_options finds (the branches of algorithm/choose.py's table)
+_STAY = 0  # |N_s| = 0: stay, keep flag, route and search
+_PLAN = 1  # |V_u| = 0 with BFS (S3): follow or plan a route (_plan)
+_U = 2  # V_u: the unvisited free neighbours, no repulsion
+_UMAX = 3  # V_umax (Def. 2.3): the unvisited free neighbours farthest from p_i,ave(k)
+_V = 4  # V_v: the visited free neighbours, no BFS (S1, S2)
+
+
+@njit(cache=True, inline="always")
+def _choose_options(i, free, nfree, visited, lattice, points_i, points_j, npts, repulsion,
+                    use_bfs, flag, rs, cand, vv):
+    """eq. (1)'s support for robot i: (kind, n) with the options in ``cand[:n]`` for kinds
+    _U, _UMAX, _V; for _PLAN, n = |V_v| with V_v in ``vv``.  Branches u, umax and v drop the
+    flag, the route and the search (choose.choose)."""
+    if nfree == 0:
+        return _STAY, np.int64(1)
+    nvu = np.int64(0)
+    nvv = np.int64(0)
+    for a in range(nfree):  # choose.split_neighbours: V_u and V_v in N_s order
+        w = free[a]
+        if visited[i, w]:
+            vv[nvv] = w
+            nvv += 1
+        else:
+            cand[nvu] = w
+            nvu += 1
+    if nvu > 0 or not use_bfs:
+        flag[i] = False
+        rs[i, _RLEN] = 0
+        rs[i, _RHEAD] = 0
+        rs[i, _ACTIVE] = 0
+    if nvu > 0 and repulsion and npts > 0:
+        return _UMAX, _repulsion_maximisers(cand, nvu, lattice, points_i, points_j, npts)
+    if nvu > 0:
+        return _U, nvu
+    if not use_bfs:
+        for a in range(nvv):
+            cand[a] = vv[a]
+        return _V, nvv
+    return _PLAN, nvv
+
+
+@njit(cache=True, inline="always")
+def _repulsion_maximisers(cand, nvu, lattice, points_i, points_j, npts):
+    """V_umax,i(k) (Def. 2.3, repulsion.repulsion_maximisers) in exact lattice integers: the
+    maximisers move to the front of ``cand[:nvu]``, in order; returns how many."""
+    si = 0
+    sj = 0
+    for b in range(npts):
+        si += points_i[b]
+        sj += points_j[b]
+    best = -1
+    nbest = np.int64(0)
+    for a in range(nvu):  # nbest <= a: cand[a] is read before any write over it
+        w = cand[a]
+        di = npts * lattice[w, 0] - si
+        dj = npts * lattice[w, 1] - sj
+        d = di * di + di * dj + dj * dj
+        if d > best:
+            best = d
+            nbest = np.int64(0)
+        if d == best:
+            cand[nbest] = w
+            nbest += 1
+    return nbest
 
 
 @njit(cache=True)

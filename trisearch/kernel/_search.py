@@ -50,7 +50,7 @@ from trisearch.kernel._bfs import (
     _is_free,
     _search_on,
 )
-from trisearch.kernel._choose import _plan
+from trisearch.kernel._choose import _PLAN, _STAY, _choose_options, _plan
 from trisearch.kernel._draws import nb_draw_index
 from trisearch.kernel._knowledge import _share, _visit
 from trisearch.kernel._phases import (
@@ -124,7 +124,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     order = np.empty(m, np.int64)
     chosen = np.full(m, -1, np.int64)
     free = np.empty(6, np.int64)
-    vu = np.empty(6, np.int64)
+    cand = np.empty(6, np.int64)
     vv = np.empty(6, np.int64)
     found_buf = np.empty(n, np.int64)
     points_i = np.empty(m, np.int64)
@@ -189,7 +189,6 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     row_sid = np.zeros(m, np.int64)  # the last search id of each row
     rows_free = np.arange(m)[::-1].copy()  # a stack of the rows not lent
     nfree_rows = m
-    vmax = np.empty(6, np.int64)
     # counters passed to calls start as np.int64: a plain 0 is typed Literal[int](0) in
     # numba's first inference pass and compiles every callee a second time (cold start)
     k = np.int64(0)
@@ -317,52 +316,16 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     points_i[npts] = lattice[q, 0]
                     points_j[npts] = lattice[q, 1]
                     npts += 1
-            # eq. (1) / Figure 4 (choose.choose), written out here: no call on the common path
+            # eq. (1) / Figure 4 (choose.choose): _choose_options is inlined, no call
             waited = rs[i, _WAIT]
             rs[i, _WAIT] = 0  # s3-robust: the waits in a row end unless _plan waits again
-            c = p  # |N_s| = 0: stay, keep flag, route and search
-            if nfree > 0:
-                nvu = np.int64(0)
-                nvv = np.int64(0)
-                for a2 in range(nfree):
-                    w = free[a2]
-                    if visited[i, w]:
-                        vv[nvv] = w
-                        nvv += 1
-                    else:
-                        vu[nvu] = w
-                        nvu += 1
-                if nvu > 0 or not use_bfs:
-                    flag[i] = False
-                    rs[i, _RLEN] = 0
-                    rs[i, _RHEAD] = 0
-                    rs[i, _ACTIVE] = 0
-                if nvu > 0 and repulsion and npts > 0:  # Def. 2.3 in exact lattice integers
-                    si = 0
-                    sj = 0
-                    for b in range(npts):
-                        si += points_i[b]
-                        sj += points_j[b]
-                    best = -1
-                    nbest = np.int64(0)
-                    for a2 in range(nvu):
-                        di = npts * lattice[vu[a2], 0] - si
-                        dj = npts * lattice[vu[a2], 1] - sj
-                        d = di * di + di * dj + dj * dj
-                        if d > best:
-                            best = d
-                            nbest = np.int64(0)
-                        if d == best:
-                            vmax[nbest] = vu[a2]
-                            nbest += 1
-                    c = vmax[nb_draw_index(seed, k, i, nbest, 0)]
-                    forced = forced and nbest <= 1
-                elif nvu > 0:
-                    c = vu[nb_draw_index(seed, k, i, nvu, 0)]
-                    forced = forced and nvu <= 1
-                elif not use_bfs:
-                    c = vv[nb_draw_index(seed, k, i, nvv, 0)]
-                    forced = forced and nvv <= 1
+            kind, nopt = _choose_options(i, free, nfree, visited, lattice, points_i, points_j,
+                                         npts, repulsion, use_bfs, flag, rs, cand, vv)
+            c = p  # kind _STAY: |N_s| = 0, stay, keep flag, route and search
+            if kind != _STAY:
+                if kind != _PLAN:  # branches u, umax, v: one of cand[:nopt], uniformly
+                    c = cand[nb_draw_index(seed, k, i, nopt, 0)]
+                    forced = forced and nopt <= 1
                 elif (flag[i] and rs[i, _RHEAD] < rs[i, _RLEN]
                       and not visited[i, route[i, rs[i, _RLEN] - 1]]
                       and _is_free(route[i, rs[i, _RHEAD]], free, nfree)):
@@ -375,7 +338,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                         nfree_rows -= 1
                         _lend(i, rows_free[nfree_rows], row_of, row_sid, rs)
                     rs[i, _SUPP] = 1
-                    c = _plan(i, p, free, nfree, nvv, budget, head_wait, ties_first,
+                    c = _plan(i, p, free, nfree, nopt, budget, head_wait, ties_first,
                               count_first, seed, k, visited, indptr, indices, flag, route, rs,
                               bfs, found_buf, vv, incomplete, silent_loops, waited, blog, blen)
                     forced = forced and rs[i, _SUPP] <= 1
