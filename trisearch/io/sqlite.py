@@ -97,6 +97,14 @@ def lock_holders(path: str | Path) -> list[str]:
         lines = Path("/proc/locks").read_text().splitlines()
     except OSError:
         return []
+    order = holders_in(lines, ids, own_pid=os.getpid())
+    return [f"pid {q}" + (f" ({c})" if (c := _command(q)) else "") for q in order[:3]]
+
+
+def holders_in(lines: Sequence[str], ids: set[str], *, own_pid: int) -> list[int]:
+    """The pids that ``/proc/locks`` lines show holding a lock on a file of ``ids``
+    (``major:minor:inode``), writers first, then by pid; waiters (``->``), malformed lines
+    and ``own_pid`` are left out."""
     found: dict[int, bool] = {}
     for line in lines:
         parts = line.split()
@@ -106,7 +114,6 @@ def lock_holders(path: str | Path) -> list[str]:
             pid = int(parts[4])
         except ValueError:
             continue
-        if pid != os.getpid():
+        if pid != own_pid:
             found[pid] = found.get(pid, False) or parts[3] == "WRITE"
-    order = sorted(found, key=lambda q: (not found[q], q))
-    return [f"pid {q}" + (f" ({c})" if (c := _command(q)) else "") for q in order[:3]]
+    return sorted(found, key=lambda q: (not found[q], q))
