@@ -5,14 +5,19 @@ outline, its simplification, and pixel <-> world coordinates."""
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 import shapely
 from shapely.geometry import Point, Polygon
 
-if TYPE_CHECKING:
-    from trisearch.maps.rosmap import RosMapMeta
+
+class RosMapMeta(Protocol):
+    """Where the image lies in the world (rosmap.RosMapMeta has it): its lower-left pose
+    ``origin`` (x, y, yaw) and ``resolution`` in metres per pixel."""
+
+    origin: tuple[float, float, float]
+    resolution: float
 
 __all__: list[str] = []  # used by rosmap.load_rosmap only
 
