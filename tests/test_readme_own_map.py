@@ -80,19 +80,12 @@ def test_the_plugin_config_reaches_runs_on_a_map(tmp_path: Path) -> None:
 
 
 @pytest.mark.slow
-def test_the_section_works_from_a_non_editable_install(tmp_path: Path) -> None:
+def test_the_section_works_from_a_non_editable_install(
+        tmp_path: Path, installed_wheel: tuple[Path, Path]) -> None:
     """The Done-when: a wheel installed under a prefix (no checkout on the path), in a
     directory outside the checkout, with the README's TurtleBot3 file: every command of the
     section and its API example run as written."""
-    pip = [sys.executable, "-m", "pip"]
-    subprocess.run([*pip, "wheel", str(ROOT), "--no-deps", "-q", "-w", str(tmp_path / "whl")],
-                   check=True, capture_output=True, timeout=600)
-    wheel = next((tmp_path / "whl").glob("*.whl"))
-    prefix = tmp_path / "pfx"
-    # --ignore-installed: without it pip uninstalls this session's own (editable) trisearch
-    subprocess.run([*pip, "install", "-q", "--no-deps", "--ignore-installed", "--prefix",
-                    str(prefix), str(wheel)], check=True, capture_output=True, timeout=600)
-    site = next(prefix.glob("lib/python*/site-packages"))
+    prefix, site = installed_wheel
     env = {**os.environ, "PYTHONPATH": str(site),
            "PATH": f"{prefix / 'bin'}{os.pathsep}{Path(sys.executable).parent}{os.pathsep}"
                    f"{os.environ.get('PATH', '')}"}

@@ -82,18 +82,11 @@ def test_the_spec_dir_of_an_installed_package_is_found(tmp_path) -> None:
 
 
 @pytest.mark.slow
-def test_report_from_a_non_editable_install_shows_verdicts_and_spec(tmp_path) -> None:
+def test_report_from_a_non_editable_install_shows_verdicts_and_spec(
+        tmp_path: Path, installed_wheel: tuple[Path, Path]) -> None:
     """The Done-when: a wheel installed under a prefix (no checkout on the path), run from a
     directory without spec/: the report shows the map's own verdicts and the spec table."""
-    pip = [sys.executable, "-m", "pip"]
-    subprocess.run([*pip, "wheel", str(ROOT), "--no-deps", "-q", "-w", str(tmp_path / "whl")],
-                   check=True, capture_output=True, timeout=600)
-    wheel = next((tmp_path / "whl").glob("*.whl"))
-    prefix = tmp_path / "pfx"
-    # --ignore-installed: without it pip uninstalls this session's own (editable) trisearch
-    subprocess.run([*pip, "install", "-q", "--no-deps", "--ignore-installed", "--prefix",
-                    str(prefix), str(wheel)], check=True, capture_output=True, timeout=600)
-    site = next(prefix.glob("lib/python*/site-packages"))
+    prefix, site = installed_wheel
     env = {**os.environ, "PYTHONPATH": str(site)}
     work = tmp_path / "elsewhere"
     work.mkdir()

@@ -246,13 +246,19 @@ def run_markov(args: argparse.Namespace) -> int:
     if show_progress(args):  # progress (this line too) only on a terminal
         print(f"trisearch markov: exploring the chain (at most {args.max_states} states, "
               f"{args.max_seconds:g} s) ...", file=sys.stderr, flush=True)
-    from trisearch.kernel.chain import compiled_chain_from_engine, compiled_refusal
+    from trisearch.kernel.chain import (
+        compile_notice,
+        compiled_chain_from_engine,
+        compiled_refusal,
+    )
     from trisearch.markov.pctl import wants_seconds
 
     explorer = args.explorer
     if explorer == "auto":
         explorer = "explicit" if compiled_refusal(engine) else "compiled"
     explore = compiled_chain_from_engine if explorer == "compiled" else chain_from_engine
+    if explorer == "compiled" and (notice := compile_notice()):
+        print(f"trisearch markov: {notice}", file=sys.stderr, flush=True)
     horizon = _horizon(args)
     from trisearch.markov.pctl import parse_properties
 

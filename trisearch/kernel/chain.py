@@ -40,7 +40,7 @@ from trisearch.algorithm.world import World
 from trisearch.errors import InputError
 from trisearch.grid import Vertex
 from trisearch.kernel._chain_loop import expand
-from trisearch.kernel.engine import _move_rate, _variant_code
+from trisearch.kernel.engine import _move_rate, _ready, _variant_code
 from trisearch.kernel.world import KernelWorld
 from trisearch.maps.model import SearchMap
 from trisearch.markov.chain import (
@@ -53,8 +53,8 @@ from trisearch.markov.chain import (
 from trisearch.markov.states import StateKey, headings_matter
 from trisearch.params import Params
 
-__all__ = ["CompiledSpace", "build_chain_compiled", "compiled_chain_from_engine",
-           "compiled_refusal"]
+__all__ = ["CompiledSpace", "build_chain_compiled", "compile_notice",
+           "compiled_chain_from_engine", "compiled_refusal"]
 
 
 def compiled_refusal(engine: Engine) -> str | None:
@@ -283,6 +283,14 @@ _STOPS = {1: "targets", 2: "explored", 3: "undetectable", 4: None}
 BATCH = 512
 
 
+def compile_notice() -> str | None:
+    """The one line to show before a compiled exploration whose explorer is not in numba's
+    cache yet (the first after an install or a change of the kernel), or None."""
+    if _ready(expand):
+        return None
+    return "compiling the chain explorer, once (cached afterwards) ..."
+
+
 def compiled_chain_from_engine(engine: Engine, *, max_states: int | None = 200_000,
                                max_seconds: float | None = None, symmetry: bool = True,
                                seconds: bool = False, map_name: str | None = None,
@@ -359,7 +367,11 @@ def _breadth_first(space: CompiledSpace, engine: Engine, index: dict[bytes, int]
                 ends.append(len(packed))
             end = min(end, ends[-1])
             probe = 0 if len(ends) - 1 >= horizon else None
+        compiling = not expand.signatures  # numba compiles (or loads) it in this call
+        t_call = clock()
         done = space.expand(packed[s:end], probe)
+        if compiling:  # the compile is not the exploration's time (nor its limit's)
+            t0 += clock() - t_call
         codes, counts = space.codes[:done].tolist(), space.counts[:done].tolist()
         offs = (space.offsets[:sum(counts) + 1] * 4).tolist()
         dens_all = space.dens[:len(offs) - 1].tolist()
