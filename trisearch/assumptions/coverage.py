@@ -160,10 +160,10 @@ def needed_r_st(parts: list[Polygon], acc: Accessibility, spacing: float) -> flo
     """The largest distance from a point of ``parts`` to the nearest vertex of V_a, over the
     parts' vertices and a square lattice of ``spacing`` inside them (a lower bound on the r_st
     that covers them, within ``spacing``)."""
-    from scipy.spatial import cKDTree
-
     if not acc.V_a or not parts:
         return math.inf
+    from scipy.spatial import cKDTree  # a slow import: only when it is needed
+
     pts = [shapely.get_coordinates(p) for p in parts]
     for p in parts:
         minx, miny, maxx, maxy = p.bounds

@@ -1,12 +1,14 @@
 """Narrow chords of Ass. 2.4 grouped into passages: a passage is a gap between two boundary
-parts (see :mod:`trisearch.assumptions.passage`).  :func:`passages` finds the neighbours with a
-tree, :func:`passages_reference` is the explicit form that tests compare it with."""
+parts (see :mod:`trisearch.assumptions.passage`).  :func:`passages` finds the neighbours in
+cells, :func:`passages_reference` is the explicit form that tests compare it with."""
 
 from __future__ import annotations
 
 import math
 
 import numpy as np
+
+from trisearch.maps.components import min_labels
 
 __all__ = ["PASSAGE_TURN_DEG", "passages", "passages_reference"]
 
@@ -32,35 +34,73 @@ def passages(p: np.ndarray, q: np.ndarray, rings: np.ndarray, radius: float
 
     The pairs are found ``_PAIR_CHUNK`` chords at a time (sorted by x, so a chunk is a strip of
     the map) in five coordinates, the chord's ends and its ring pair (pairs ``4 radius`` apart,
-    so no two chords of different pairs are ever within ``radius``), and folded into component
-    labels at once: memory stays bounded on a speckled map.  :func:`passages_reference` is
-    the explicit form.
+    so no two chords of different pairs are ever within ``radius``): the candidates are the
+    chords of the same ring pair whose first end lies in one of the 3 x 3 cells (side just over
+    ``radius``) around this one's, and the exact maximum norm decides (the pairs a k-d tree
+    with ``p = inf`` finds, without importing scipy).  They are folded into component labels at
+    once: memory stays bounded on a speckled map.  :func:`passages_reference` is the explicit
+    form.
     """
     n = len(p)
     if n == 0:
         return []
-    from scipy.sparse import coo_matrix  # scipy is a slow import: only when there are chords
-    from scipy.sparse.csgraph import connected_components
-    from scipy.spatial import cKDTree
-
     a, b, key, same = _canonical(p, q, rings, radius)
     fwd = np.column_stack([a, b, key])
-    tree = cKDTree(np.vstack([fwd, np.column_stack([b, a, key])[same]]))
+    tree = np.vstack([fwd, np.column_stack([b, a, key])[same]])
     back = np.r_[np.arange(n), np.flatnonzero(same)]  # tree row -> chord
+    pair = np.rint(key / (4.0 * radius)).astype(np.int64)
+    cells = _Cells(tree[:, :2], pair[back], radius)
     u = b - a
     u /= np.maximum(np.hypot(u[:, 0], u[:, 1]), 1e-300)[:, None]
     cos_turn = math.cos(math.radians(PASSAGE_TURN_DEG))
     label = np.arange(n)
     order = np.lexsort((fwd[:, 1], fwd[:, 0]))
     for chunk in np.array_split(order, -(-n // _PAIR_CHUNK)):
-        pairs = cKDTree(fwd[chunk]).sparse_distance_matrix(tree, radius, p=np.inf,
-                                                           output_type="ndarray")
-        i, j = chunk[pairs["i"]], back[pairs["j"]]
+        ci, rows = cells.near(fwd[chunk, :2], pair[chunk])
+        close = np.max(np.abs(fwd[chunk[ci]] - tree[rows]), axis=1) <= radius
+        i, j = chunk[ci[close]], back[rows[close]]
         same_way = np.abs(np.einsum("ij,ij->i", u[i], u[j])) >= cos_turn
-        graph = coo_matrix((np.ones(int(same_way.sum())),
-                            (label[i[same_way]], label[j[same_way]])), shape=(n, n))
-        label = connected_components(graph, directed=False)[1][label]
+        label = min_labels(n, label[i[same_way]], label[j[same_way]])[label]
     return _numbered(label)
+
+
+class _Cells:
+    """Points (``xy``, one group number each) bucketed in square cells of side a little over
+    ``radius``: :meth:`near` lists, for query points, every point of their group whose x and y
+    both lie within ``radius`` (and some more; the caller decides by the exact distance)."""
+
+    def __init__(self, xy: np.ndarray, group: np.ndarray, radius: float) -> None:
+        lo, hi = xy.min(axis=0), xy.max(axis=0)
+        # a cell a little over radius, so two points within radius are in neighbouring cells
+        # despite the rounding of x / side; at most 2^20 cells a side (the key fits in int64)
+        big = float(np.max(np.abs(np.r_[lo, hi])))
+        self.side = max(radius * (1.0 + 1e-6), big * 2.0 ** -28,
+                        float(np.max(hi - lo)) * 2.0 ** -20)
+        self.lo = np.floor(lo / self.side).astype(np.int64) - 2
+        self.span = np.floor(hi / self.side).astype(np.int64) + 3 - self.lo
+        key = self._key(np.floor(xy / self.side).astype(np.int64), group)
+        self.order = np.argsort(key, kind="stable")
+        self.sorted = key[self.order]
+
+    def _key(self, cell: np.ndarray, group: np.ndarray) -> np.ndarray:
+        c = cell - self.lo
+        return (group * self.span[0] + c[:, 0]) * self.span[1] + c[:, 1]
+
+    def near(self, xy: np.ndarray, group: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Pairs ``(query index, point index)`` of points in the 3 x 3 cells around each query
+        point, of its group."""
+        cell = np.floor(xy / self.side).astype(np.int64)
+        qs, ps = [], []
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                key = self._key(cell + np.array([dx, dy]), group)
+                lo = np.searchsorted(self.sorted, key, side="left")
+                cnt = np.searchsorted(self.sorted, key, side="right") - lo
+                qi = np.repeat(np.arange(len(xy)), cnt)
+                at = np.repeat(lo - np.cumsum(cnt) + cnt, cnt) + np.arange(int(cnt.sum()))
+                qs.append(qi)
+                ps.append(self.order[at])
+        return np.concatenate(qs), np.concatenate(ps)
 
 
 def _canonical(p: np.ndarray, q: np.ndarray, rings: np.ndarray, radius: float

@@ -11,6 +11,8 @@ import numpy as np
 import shapely
 from shapely.geometry import Point, Polygon
 
+from trisearch.maps.components import min_labels
+
 
 class RosMapMeta(Protocol):
     """Where the image lies in the world (rosmap.RosMapMeta has it): its lower-left pose
@@ -51,20 +53,7 @@ def _label_runs(row: np.ndarray, c0: np.ndarray, c1: np.ndarray, width: int) -> 
     below = np.repeat(np.arange(n), cnt)
     offsets = np.arange(total) - np.repeat(np.cumsum(cnt) - cnt, cnt)
     above = np.repeat(lo, cnt) + offsets
-    parent = np.arange(n)
-    while True:
-        pu, pv = parent[above], parent[below]
-        differ = pu != pv
-        if not differ.any():
-            return parent
-        above, below = above[differ], below[differ]
-        pu, pv = pu[differ], pv[differ]
-        np.minimum.at(parent, np.maximum(pu, pv), np.minimum(pu, pv))
-        while True:  # pointer jumping until every run points at a root
-            nxt = parent[parent]
-            if np.array_equal(nxt, parent):
-                break
-            parent = nxt
+    return min_labels(n, above, below)
 
 
 def _component_polygon(row: np.ndarray, c0: np.ndarray, c1: np.ndarray, height: int) -> Polygon:

@@ -20,10 +20,10 @@ from collections.abc import Sequence
 
 import numpy as np
 import shapely
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.base import BaseGeometry
+
+from trisearch.maps.components import min_labels
 
 __all__ = ["BRIDGE_FRACTION", "bridge_pinches", "diamonds", "merge_touching", "pinch_points"]
 
@@ -84,8 +84,7 @@ def merge_touching(
         return (), (), []
     arr = np.asarray(obs, dtype=object)
     left, right = shapely.STRtree(arr).query(arr, predicate="intersects")
-    graph = coo_matrix((np.ones(len(left)), (left, right)), shape=(n, n))
-    _, comp = connected_components(graph, directed=False)
+    comp = min_labels(n, left, right)  # groups in the order of their first obstacle
     if eps is None:
         minx, miny, maxx, maxy = shapely.total_bounds(arr)
         eps = 1e-6 * max(maxx - minx, maxy - miny, 1.0)
