@@ -94,3 +94,47 @@ def test_a_segment_through_a_shell_vertex(tmp_path) -> None:
     assert want.tolist() == [True]
     assert LocalCovers(fs).covers(lines).tolist() == [True]
     assert shapely.covers(fs, lines).tolist() == [True]  # fs now prepared: the same
+
+
+def _probe_points(fs: shapely.Geometry, seed: int, k: int = 4000) -> tuple[np.ndarray, ...]:
+    """Random points, every vertex of ``fs``, the middle of every edge and a lattice of
+    half-pixels: points inside, outside and exactly on the boundary."""
+    rng = np.random.default_rng(seed)
+    x0, y0, x1, y1 = fs.bounds
+    c = shapely.get_coordinates(fs)
+    gx, gy = np.meshgrid(np.arange(x0 - 1, x1 + 1, 0.5), np.arange(y0 - 1, y1 + 1, 0.5))
+    x = np.r_[rng.uniform(x0 - 1, x1 + 1, k), c[:, 0], (c[:-1, 0] + c[1:, 0]) / 2, gx.ravel()]
+    y = np.r_[rng.uniform(y0 - 1, y1 + 1, k), c[:, 1], (c[:-1, 1] + c[1:, 1]) / 2, gy.ravel()]
+    return x, y
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_local_contains_xy_is_shapely_contains_xy(seed: int) -> None:
+    """Points in the interior, ring by ring, as GEOS says for the whole polygon: on the
+    boundary (vertices, edges) is not inside."""
+    fs = _speckled(seed)
+    x, y = _probe_points(fs, seed)
+    want = shapely.contains_xy(fs, x, y)
+    got = LocalCovers(fs).contains_xy(x, y)
+    assert 0.2 < want.mean() < 0.8
+    np.testing.assert_array_equal(got, want)
+
+
+def test_local_contains_xy_on_parts_and_islands() -> None:
+    """A MultiPolygon with an island inside a hole of another part and two parts that touch
+    at a corner (that corner is on the boundary); the few-holes path; no points."""
+    big = _speckled(2)
+    island = shapely.box(100, 100, 120, 120).difference(shapely.box(105, 105, 115, 115))
+    inner = shapely.box(108, 108, 112, 112)
+    fs = shapely.MultiPolygon([big, island, inner, shapely.box(130, 0, 131, 1),
+                               shapely.box(131, 1, 132, 2)])
+    x, y = _probe_points(fs, 3)
+    x, y = np.r_[x, 131.0, 110.0, 106.0], np.r_[y, 1.0, 110.0, 106.0]
+    want = shapely.contains_xy(fs, x, y)
+    np.testing.assert_array_equal(LocalCovers(fs).contains_xy(x, y), want)
+    assert want[-3:].tolist() == [False, True, False]
+    few = shapely.box(0, 0, 10, 10).difference(shapely.box(4, 4, 5, 5))
+    x, y = _probe_points(few, 4, 300)
+    np.testing.assert_array_equal(LocalCovers(few).contains_xy(x, y),
+                                  shapely.contains_xy(few, x, y))
+    assert len(LocalCovers(fs).contains_xy(np.zeros(0), np.zeros(0))) == 0

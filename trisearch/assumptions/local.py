@@ -14,6 +14,15 @@ A segment lies in one part of a multi-part ``fs`` unless it passes through a poi
 parts touch: a segment that no single part covers but whose bounding box meets several parts'
 is asked of the whole ``fs``.  ``tests/test_local_covers.py`` compares the answers with
 ``shapely.covers(fs, lines)`` on speckled maps.
+
+Points likewise (:meth:`LocalCovers.contains_xy`): GEOS's prepared ``contains_xy`` counts the
+crossings of a ray with every segment of ``fs`` at the point's height (about 10 microseconds a
+point on the speckle map) and says "boundary" when the point lies on a segment.  A point is in
+the interior of ``fs`` iff it lies on no ring and strictly inside an odd number of rings (the
+parity of the crossings, ring by ring), and only the rings whose bounding boxes hold it count:
+each ring is asked as a polygon of its own, ``contains_xy`` (strictly inside) and
+``intersects_xy`` (inside or on it), with GEOS's exact orientation test, so the answers are the
+same, bit for bit.
 """
 
 from __future__ import annotations
@@ -31,8 +40,9 @@ _FEW_HOLES = 64
 
 
 class LocalCovers:
-    """``covers(lines)`` == ``shapely.covers(fs, lines)``, asked of the shells and the nearby
-    holes of ``fs`` one by one (see the module's text)."""
+    """``covers(lines)`` == ``shapely.covers(fs, lines)`` and ``contains_xy(x, y)`` ==
+    ``shapely.contains_xy(fs, x, y)``, asked of the shells and the nearby holes of ``fs`` one
+    by one (see the module's text)."""
 
     def __init__(self, fs: BaseGeometry) -> None:
         self.fs = fs
@@ -52,6 +62,7 @@ class LocalCovers:
         self.hole_owner = np.repeat(np.arange(len(comps)), [len(c.interiors) for c in comps])
         shapely.prepare(self.holes)
         self.hole_tree = shapely.STRtree(self.holes)
+        self._boxes: list[tuple[np.ndarray, _Boxes]] | None = None
 
     def covers(self, lines: np.ndarray) -> np.ndarray:
         """Whether ``fs`` covers each of ``lines`` (an array of LineStrings)."""
@@ -77,3 +88,66 @@ class LocalCovers:
         if len(shared):  # through a point where two parts touch: asked of the whole
             out[shared] = shapely.covers(self.fs, lines[shared])
         return out
+
+    def contains_xy(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Whether each point ``(x, y)`` lies in the interior of ``fs`` (what
+        ``shapely.contains_xy(fs, x, y)`` says), asked of the rings one by one (see the
+        module's text)."""
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        if self.whole or not len(x):
+            return np.asarray(shapely.contains_xy(self.fs, x, y), dtype=bool).reshape(len(x))
+        if self._boxes is None:
+            self._boxes = [(rings, _Boxes(shapely.bounds(rings)))
+                           for rings in (self.shells, self.holes)]
+        odd = np.zeros(len(x), dtype=bool)
+        on = np.zeros(len(x), dtype=bool)
+        for rings, boxes in self._boxes:
+            pi, ri = boxes.holding(x, y)  # a ring whose bounding box misses a point adds nothing
+            inside = shapely.contains_xy(rings[ri], x[pi], y[pi])
+            odd ^= np.bincount(pi[inside], minlength=len(x)) % 2 == 1
+            touch = ~inside
+            touch[touch] = shapely.intersects_xy(rings[ri[touch]], x[pi[touch]], y[pi[touch]])
+            on[pi[touch]] = True
+        return odd & ~on
+
+
+class _Boxes:
+    """Axis-parallel boxes (``(k, 4)`` bounds) in a uniform grid of cells, for
+    :meth:`holding`: which boxes hold which points, without making GEOS points."""
+
+    def __init__(self, bounds: np.ndarray) -> None:
+        self.bounds = bounds
+        lo, hi = bounds[:, :2].min(axis=0), bounds[:, 2:].max(axis=0)
+        size = np.median(np.maximum(bounds[:, 2:] - bounds[:, :2], 0.0), axis=0)
+        self.origin = lo
+        self.cell = np.maximum(np.maximum(size, (hi - lo) / 1024.0), 1e-300)
+        self.shape = self._cell(hi) + 1
+        c0, c1 = self._cell(bounds[:, :2]), self._cell(bounds[:, 2:])
+        nx, ny = (c1 - c0 + 1).T
+        box = np.repeat(np.arange(len(bounds)), nx * ny)  # every cell of every box
+        k = np.arange(len(box)) - np.repeat(np.cumsum(nx * ny) - nx * ny, nx * ny)
+        cx = c0[box, 0] + k // ny[box]
+        cy = c0[box, 1] + k % ny[box]
+        key = cx * self.shape[1] + cy
+        order = np.argsort(key, kind="stable")
+        self.box = box[order]
+        self.start = np.searchsorted(key[order], np.arange(self.shape[0] * self.shape[1] + 1))
+
+    def _cell(self, xy: np.ndarray) -> np.ndarray:
+        # monotone in the coordinates, so a point of a box lies in one of the box's cells
+        return np.floor((xy - self.origin) / self.cell).astype(np.int64)
+
+    def holding(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Pairs ``(point index, box index)``: every box that holds the point (boundary
+        included)."""
+        c = self._cell(np.column_stack([x, y]))
+        inside = np.all((c >= 0) & (c < self.shape), axis=1)
+        key = np.where(inside, c[:, 0] * self.shape[1] + c[:, 1], 0)
+        lo = self.start[key]
+        cnt = np.where(inside, self.start[key + 1] - lo, 0)
+        pi = np.repeat(np.arange(len(x)), cnt)
+        bi = self.box[np.repeat(lo - np.cumsum(cnt) + cnt, cnt) + np.arange(int(cnt.sum()))]
+        b = self.bounds[bi]
+        px, py = x[pi], y[pi]
+        keep = (b[:, 0] <= px) & (px <= b[:, 2]) & (b[:, 1] <= py) & (py <= b[:, 3])
+        return pi[keep], bi[keep]

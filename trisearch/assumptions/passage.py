@@ -163,12 +163,13 @@ def facing_chords(
     rank[shapely.STRtree(segs).query(shapely.box(*shapely.total_bounds(segs)))] = np.arange(n)
     s["rank"], s["segs"] = rank, segs
     shapely.prepare(fs)
-    covers = LocalCovers(fs).covers
+    local = LocalCovers(fs)
     todo = np.arange(n)
     for k, frac in enumerate(_ROUNDS):  # pragma: no branch - the last round settles all
         last = k == len(_ROUNDS) - 1
-        pi, q, d, qring = _candidates(fs, s, pieces, todo, reach * frac, w, final=last)
-        chosen, tried = _first_visible(covers, s["p"], pi, q, n)
+        pi, q, d, qring = _candidates(local.contains_xy, s, pieces, todo, reach * frac, w,
+                                      final=last)
+        chosen, tried = _first_visible(local.covers, s["p"], pi, q, n)
         found = todo[chosen[todo] >= 0]
         out_q[found], out_ring[found] = q[chosen[found]], qring[chosen[found]]
         settled = (chosen[todo] >= 0) | (tried[todo] >= _TRIES) | last
@@ -245,11 +246,13 @@ def _facing(s: dict[str, np.ndarray], pi: np.ndarray, sj: np.ndarray, w: float
     return q, d, facing
 
 
-def _candidates(fs: BaseGeometry, s: dict[str, np.ndarray], pc: dict[str, np.ndarray],
-                todo: np.ndarray, radius: float, w: float, *, final: bool
+def _candidates(inside: Callable[[np.ndarray, np.ndarray], np.ndarray],
+                s: dict[str, np.ndarray], pc: dict[str, np.ndarray], todo: np.ndarray,
+                radius: float, w: float, *, final: bool
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Facing candidates ``(sample, q, d, ring of q)`` of the samples ``todo`` within
-    ``radius`` (less 1e-9 relative unless ``final``), sorted by sample, distance, tree order."""
+    ``radius`` (less 1e-9 relative unless ``final``), sorted by sample, distance, tree order;
+    ``inside(x, y)`` says which points lie in the interior of A_d."""
     p = s["p"]
     # Pieces whose bounding boxes meet a square of side 2 radius around the sample: every
     # piece within radius (and more; the distances below decide, the same as GEOS's, which
@@ -271,12 +274,12 @@ def _candidates(fs: BaseGeometry, s: dict[str, np.ndarray], pc: dict[str, np.nda
         cand[edge] = shapely.dwithin(shapely.points(p[pi[edge]]), s["segs"][sj[edge]], radius)
     idx = np.flatnonzero(cand)
     idx = idx[np.lexsort((s["rank"][sj[idx]], d[idx], pi[idx]))]  # the order they are tried in
-    idx = idx[_crossing(fs, p, pi, q, idx)]
+    idx = idx[_crossing(inside, p, pi, q, idx)]
     return pi[idx], q[idx], d[idx], s["ring"][sj[idx]]
 
 
-def _crossing(fs: BaseGeometry, p: np.ndarray, pi: np.ndarray, q: np.ndarray,
-              idx: np.ndarray) -> np.ndarray:
+def _crossing(inside: Callable[[np.ndarray, np.ndarray], np.ndarray], p: np.ndarray,
+              pi: np.ndarray, q: np.ndarray, idx: np.ndarray) -> np.ndarray:
     """Which of the candidates ``idx`` (sorted by sample, then in the order they are tried)
     cross A_d: the chord's points at 0.5, 0.01 and 0.99 lie inside (it does not run along the
     boundary).  Tested only as far as the search looks: per sample, until ``_TRIES`` of its
@@ -301,7 +304,7 @@ def _crossing(fs: BaseGeometry, p: np.ndarray, pi: np.ndarray, q: np.ndarray,
         for t_in in (0.5, 0.01, 0.99):
             c = idx[live]
             inner = p[pi[c]] + (q[c] - p[pi[c]]) * t_in
-            live = live[shapely.contains_xy(fs, inner[:, 0], inner[:, 1])]
+            live = live[inside(inner[:, 0], inner[:, 1])]
         ok[live] = True
         nxt += np.maximum(_TRIES - passed, 0)
         passed += np.bincount(owner[live], minlength=len(passed))
