@@ -37,6 +37,8 @@ __all__ = ["LocalCovers"]
 
 #: Polygons with at most this many holes are asked whole (the parts do not pay off).
 _FEW_HOLES = 64
+#: Fewer points than this are asked of the whole polygon (the rings' set-up costs more).
+_FEW_POINTS = 64
 
 
 class LocalCovers:
@@ -94,7 +96,7 @@ class LocalCovers:
         ``shapely.contains_xy(fs, x, y)`` says), asked of the rings one by one (see the
         module's text)."""
         x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-        if self.whole or not len(x):
+        if self.whole or len(x) < _FEW_POINTS:
             return np.asarray(shapely.contains_xy(self.fs, x, y), dtype=bool).reshape(len(x))
         if self._boxes is None:
             self._boxes = [(rings, _Boxes(shapely.bounds(rings)))

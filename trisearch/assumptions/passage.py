@@ -282,9 +282,11 @@ def _crossing(inside: Callable[[np.ndarray, np.ndarray], np.ndarray], p: np.ndar
               pi: np.ndarray, q: np.ndarray, idx: np.ndarray) -> np.ndarray:
     """Which of the candidates ``idx`` (sorted by sample, then in the order they are tried)
     cross A_d: the chord's points at 0.5, 0.01 and 0.99 lie inside (it does not run along the
-    boundary).  Tested only as far as the search looks: per sample, until ``_TRIES`` of its
-    candidates cross (later ones are never tried; :func:`_first_visible` stops there, and a
-    sample with ``_TRIES`` crossing candidates is settled whatever follows)."""
+    boundary).  Tested only about as far as the search looks: per sample, in waves of
+    ``_TRIES`` less its crossings so far, times 1, 2, 4, ... (fewer waves when many candidates
+    run along the boundary), until ``_TRIES`` of its candidates cross.  A crossing found past
+    the ``_TRIES``-th changes nothing: :func:`_first_visible` tries the first ``_TRIES`` only,
+    and a sample with ``_TRIES`` crossing candidates is settled whatever follows."""
     ok = np.zeros(len(idx), dtype=bool)
     if not len(idx):
         return ok
@@ -295,9 +297,12 @@ def _crossing(inside: Callable[[np.ndarray, np.ndarray], np.ndarray], p: np.ndar
     owner = owner.reshape(-1)
     nxt = np.zeros(int(owner.max()) + 1, dtype=int)  # per sample: first position not tested
     passed = np.zeros_like(nxt)
+    untested = np.arange(len(idx))
+    widen = 1  # a sample still short of _TRIES crossings tests twice as many next time
     while True:
-        room = _TRIES - passed[owner]
-        wave = np.flatnonzero((room > 0) & (pos >= nxt[owner]) & (pos < nxt[owner] + room))
+        width = np.maximum(_TRIES - passed, 0) * widen
+        o = owner[untested]
+        wave = untested[(width[o] > 0) & (pos[untested] < nxt[o] + width[o])]
         if not len(wave):
             return ok
         live = wave
@@ -305,9 +310,11 @@ def _crossing(inside: Callable[[np.ndarray, np.ndarray], np.ndarray], p: np.ndar
             c = idx[live]
             inner = p[pi[c]] + (q[c] - p[pi[c]]) * t_in
             live = live[inside(inner[:, 0], inner[:, 1])]
-        ok[live] = True
-        nxt += np.maximum(_TRIES - passed, 0)
+        ok[live] = True  # a crossing past the _TRIES-th of its sample is never tried
+        nxt += width
         passed += np.bincount(owner[live], minlength=len(passed))
+        untested = untested[pos[untested] >= nxt[owner[untested]]]
+        widen *= 2
 
 
 def _first_visible(covers: Callable[[np.ndarray], np.ndarray], p: np.ndarray, pi: np.ndarray,
