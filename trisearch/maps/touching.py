@@ -64,8 +64,23 @@ def bridge_pinches(free: Polygon, eps: float) -> Polygon:
     pts = pinch_points(free)
     if len(pts) == 0:
         return free
-    out = free.difference(shapely.union_all(diamonds(pts, eps)))
+    out = free.difference(_cut(diamonds(pts, eps)))
     return out if isinstance(out, Polygon) and out.is_valid and not out.is_empty else free
+
+
+def _cut(shapes: np.ndarray) -> BaseGeometry:
+    """The diamonds as one geometry to subtract: their union, or, when no two of them meet,
+    simply the MultiPolygon of them, which GEOS subtracts to the same polygon, vertex for
+    vertex (``tests/test_touching_cut.py``), without first uniting a thousand diamonds.
+
+    Every ring of ``free - cut`` holds edges of ``free``, which GEOS's overlay lists before
+    those of ``cut`` and starts each result ring on; the diamonds' own order, orientation and
+    first vertex (which the union changes) only decide how their edges are listed.
+    """
+    left, right = shapely.STRtree(shapes).query(shapes, predicate="intersects")
+    if np.any(left != right):
+        return shapely.union_all(shapes)
+    return shapely.multipolygons(shapes)
 
 
 def merge_touching(
