@@ -78,7 +78,10 @@ _PRUNE_TURN = 2.0 * math.acos((1.0 + 1e-6) / KAPPA)
 _PIECE_LEN = 0.5
 _PIECE_TURN = math.pi / 6.0
 #: Search radii tried in turn, as fractions of the reach; facing candidates tried per sample.
-_ROUNDS = tuple(2.0 ** -k for k in range(7, -1, -1))  # 1/128, 1/64, ..., 1
+#: (Only the speed depends on them: a round's candidates are the nearest of the next one's.
+#: From 1/32: the rounds of 1/128 and 1/64 found nothing on a raster map, where no two facing
+#: boundary parts are closer than a pixel.)
+_ROUNDS = tuple(2.0 ** -k for k in range(5, -1, -1))  # 1/32, 1/16, ..., 1
 _TRIES = 4
 
 
