@@ -133,27 +133,52 @@ def _resample(ring: np.ndarray, delta: float) -> tuple[np.ndarray, float, np.nda
 
 
 def _fit_curvature(pts: np.ndarray, k: int, scale: float) -> np.ndarray:
-    """Signed curvature (positive = turning left) of the circle fitted to each window of 2k+1."""
+    """Signed curvature (positive = turning left) of the circle fitted to each window of 2k+1.
+
+    The least-squares system of each window, ``sum over the window of x x^T`` with
+    ``x = (u^2 + v^2, u, 1)``, is summed term by term in window order, window position by
+    position over all centres at once (``(2k+1, m)`` arrays): the sums ``einsum("nki,nkj->nij")``
+    forms, in its order, bit for bit (``tests/test_curvature_sums.py``), without the
+    ``(m, 2k+1, 3)`` array and the nine products per term."""
     n = len(pts)
     out = np.empty(n)
     offsets = np.arange(-k, k + 1)
     for lo in range(0, n, _CHUNK):
         centre = np.arange(lo, min(n, lo + _CHUNK))
-        win = pts[(centre[:, None] + offsets[None, :]) % n]
-        d = (win - pts[centre][:, None, :]) / scale
-        chord = win[:, -1] - win[:, 0]
+        win = pts[(offsets[:, None] + centre[None, :]) % n]  # (2k+1, m, 2)
+        d = (win - pts[centre][None, :, :]) / scale
+        chord = win[-1] - win[0]
         norm = np.hypot(chord[:, 0], chord[:, 1])
         fallback = pts[(centre + 1) % n] - pts[(centre - 1) % n]
         chord = np.where(norm[:, None] > 1e-12, chord, fallback)
         chord /= np.maximum(np.hypot(chord[:, 0], chord[:, 1]), 1e-300)[:, None]
-        u = d[..., 0] * chord[:, None, 0] + d[..., 1] * chord[:, None, 1]
-        v = -d[..., 0] * chord[:, None, 1] + d[..., 1] * chord[:, None, 0]
-        x = np.stack([u * u + v * v, u, np.ones_like(u)], axis=2)
-        m = np.einsum("nki,nkj->nij", x, x) + 1e-12 * np.eye(3)
-        rhs = np.einsum("nki,nk->ni", x, v)
-        a, b, c = np.linalg.solve(m, rhs[..., None])[..., 0].T
+        u = d[..., 0] * chord[:, 0] + d[..., 1] * chord[:, 1]
+        v = -d[..., 0] * chord[:, 1] + d[..., 1] * chord[:, 0]
+        m, rhs = _normal_equations(u, v)
+        a, b, c = np.linalg.solve(m + 1e-12 * np.eye(3), rhs[..., None])[..., 0].T
         out[centre] = 2.0 * a / np.sqrt(np.maximum(b * b + 1.0 - 4.0 * a * c, 1e-300))
     return out / scale
+
+
+def _normal_equations(u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``sum x x^T`` and ``sum x v`` over axis 0 of ``(K, m)`` window coordinates, with
+    ``x = (u^2 + v^2, u, 1)``; summed in window order (a reduction over the outer axis of a
+    C-ordered array adds term after term).  One centre alone is left to einsum, which then
+    sums otherwise."""
+    w = u * u + v * v
+    if u.shape[1] == 1:
+        x = np.ascontiguousarray(np.stack([w, u, np.ones_like(u)], axis=2).transpose(1, 0, 2))
+        return np.einsum("nki,nkj->nij", x, x), np.einsum("nki,nk->ni", x,
+                                                            np.ascontiguousarray(v.T))
+    m = np.empty((u.shape[1], 3, 3))
+    m[:, 0, 0] = (w * w).sum(axis=0)
+    m[:, 0, 1] = m[:, 1, 0] = (w * u).sum(axis=0)
+    m[:, 0, 2] = m[:, 2, 0] = w.sum(axis=0)
+    m[:, 1, 1] = (u * u).sum(axis=0)
+    m[:, 1, 2] = m[:, 2, 1] = u.sum(axis=0)
+    m[:, 2, 2] = float(len(u))  # a sum of ones
+    rhs = np.column_stack([(w * v).sum(axis=0), (u * v).sum(axis=0), v.sum(axis=0)])
+    return m, rhs
 
 
 def radius_profile(
