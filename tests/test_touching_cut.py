@@ -42,3 +42,15 @@ def test_diamonds_that_meet_are_united() -> None:
     assert len(_cut(near).geoms) == 2
     apart = diamonds(np.array([[0.0, 0.0], [1.0, 0.0]]), 0.001)
     assert shapely.get_num_geometries(_cut(apart)) == 2
+
+
+def test_pinch_points_of_polygons_parts_and_collections() -> None:
+    from shapely.geometry import GeometryCollection, MultiPolygon, Point, Polygon, box
+
+    holes = box(0, 0, 10, 10).difference(shapely.union_all([box(1, 1, 2, 2), box(2, 2, 3, 3)]))
+    assert pinch_points(holes).tolist() == [[2.0, 2.0]]
+    assert pinch_points(MultiPolygon([box(0, 0, 1, 1), box(1, 1, 2, 2)])).tolist() == [[1, 1]]
+    assert pinch_points(GeometryCollection([box(0, 0, 1, 1), box(1, 1, 2, 2),
+                                            Point(5, 5)])).tolist() == [[1.0, 1.0]]
+    assert pinch_points(Polygon()).shape == (0, 2) == pinch_points(MultiPolygon()).shape
+    assert pinch_points(box(0, 0, 1, 1)).shape == (0, 2)

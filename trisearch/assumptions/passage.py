@@ -480,14 +480,15 @@ def check_2_4(
     bad = np.flatnonzero(d <= w * (1.0 + 1e-12))
     found: list[tuple[float, LineString, dict]] = []
     groups = passages(p[bad], q[bad], rings[bad], w)
-    for k, chord, span in zip(*_narrowest(p, q, d, bad, groups), strict=True):
+    ks, chords, spans = _narrowest(p, q, d, bad, groups)
+    centres = shapely.get_coordinates(shapely.centroid(np.asarray(chords, dtype=object)))
+    for k, chord, span, (cx, cy) in zip(ks, chords, spans, centres.tolist(), strict=True):
         parts = sorted({names[r] for r in rings[k]})  # one ring pair per passage
-        c = chord.centroid
         found.append((float(d[k]), chord, {
-            "kind": "passage", "width": float(d[k]), "centre": [c.x, c.y],
+            "kind": "passage", "width": float(d[k]), "centre": [cx, cy],
             "chord": [list(map(float, p[k])), list(map(float, q[k]))], "length": float(span),
             "between": parts, "passable": bool(d[k] >= 2.0 * params.r_safe),
-            "text": f"{fmt_len(d[k])} m at {fmt_xy(c.x, c.y)} between {' and '.join(parts)}"
+            "text": f"{fmt_len(d[k])} m at {fmt_xy(cx, cy)} between {' and '.join(parts)}"
                     + ("" if d[k] >= 2.0 * params.r_safe else " (a robot cannot pass at all)"),
         }))
     found.sort(key=lambda t: -t[0])  # widest first: the real passages before the artefacts

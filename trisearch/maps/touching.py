@@ -40,11 +40,14 @@ def diamonds(points: np.ndarray, eps: float) -> np.ndarray:
 
 def pinch_points(geom: BaseGeometry) -> np.ndarray:
     """The points where two boundary rings of a (multi)polygon touch, as an ``(n, 2)`` array."""
-    polys = [geom] if isinstance(geom, Polygon) else list(getattr(geom, "geoms", ()))
-    rings = [r for p in polys if isinstance(p, Polygon) for r in (p.exterior, *p.interiors)]
-    if len(rings) < 2:
+    if isinstance(geom, (Polygon, MultiPolygon)):
+        arr = shapely.get_rings(shapely.get_parts(geom))  # outer ring, holes; part by part
+    else:
+        polys = list(getattr(geom, "geoms", ()))
+        arr = np.asarray([r for p in polys if isinstance(p, Polygon)
+                          for r in (p.exterior, *p.interiors)], dtype=object)
+    if len(arr) < 2:
         return np.zeros((0, 2))
-    arr = np.asarray(rings, dtype=object)
     left, right = shapely.STRtree(arr).query(arr, predicate="intersects")
     keep = left < right
     if not keep.any():
