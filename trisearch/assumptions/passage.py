@@ -91,39 +91,56 @@ def passage_width(params: Params) -> float:
 
 
 def _sample_rings(rings: list[np.ndarray], h: float) -> dict[str, np.ndarray]:
-    """Sample every ring at its vertices and every ``h``; the samples' sub-segments too."""
-    pts, ring_id, arc, lengths = [], [], [], []
-    for rid, c in enumerate(rings):
-        seg = np.diff(c, axis=0)
-        seg_len = np.hypot(seg[:, 0], seg[:, 1])
-        keep = seg_len > 0
-        c0, seg, seg_len = c[:-1][keep], seg[keep], seg_len[keep]
-        if len(seg_len) == 0:
-            continue
-        nsub = np.maximum(1, np.ceil(seg_len / h).astype(int))
-        owner = np.repeat(np.arange(len(nsub)), nsub)
-        frac = np.arange(len(owner)) - np.repeat(np.cumsum(nsub) - nsub, nsub)
-        t = frac / nsub[owner]
-        p = c0[owner] + seg[owner] * t[:, None]
-        start_arc = np.concatenate([[0.0], np.cumsum(seg_len)[:-1]])
-        pts.append(p)
-        arc.append(start_arc[owner] + seg_len[owner] * t)
-        ring_id.append(np.full(len(p), rid))
-        lengths.append(float(seg_len.sum()))
-    if not pts:
-        z = np.zeros((0, 2))
-        return {"p": z, "ring": np.zeros(0, int), "arc": np.zeros(0), "a": z, "b": z,
-                "ring_len": np.zeros(0)}
-    p = np.vstack(pts)
-    ring = np.concatenate(ring_id)
-    arcs = np.concatenate(arc)
+    """Sample every ring at its vertices and every ``h``; the samples' sub-segments too.
+
+    All rings at once; each ring's arc lengths are its own running sum, and its length its
+    own sum, computed for the rings of one segment count together (a row of a 2-D array is
+    added up as the ring alone would be), so every number is the ring-by-ring loop's."""
+    z = np.zeros((0, 2))
+    empty = {"p": z, "ring": np.zeros(0, int), "arc": np.zeros(0), "a": z, "b": z,
+             "ring_len": np.zeros(0)}
+    if not rings:
+        return empty
+    coords = np.vstack(rings)
+    owner_v = np.repeat(np.arange(len(rings)), [len(c) for c in rings])
+    inner = np.flatnonzero(owner_v[1:] == owner_v[:-1])  # segment k: vertex k to k + 1
+    seg = coords[inner + 1] - coords[inner]
+    seg_len = np.hypot(seg[:, 0], seg[:, 1])
+    keep = seg_len > 0
+    c0, seg, seg_len, seg_ring = coords[inner][keep], seg[keep], seg_len[keep], owner_v[inner][keep]
+    if not len(seg_len):
+        return empty
+    start_arc, lengths = _ring_sums(seg_len, seg_ring)
+    nsub = np.maximum(1, np.ceil(seg_len / h).astype(int))
+    owner = np.repeat(np.arange(len(nsub)), nsub)
+    frac = np.arange(len(owner)) - np.repeat(np.cumsum(nsub) - nsub, nsub)
+    t = frac / nsub[owner]
+    p = c0[owner] + seg[owner] * t[:, None]
+    arcs = start_arc[owner] + seg_len[owner] * t
+    ring = seg_ring[owner]
     # Sub-segment k runs from sample k to the next sample of the same ring (wrapping).
     nxt = np.arange(len(p)) + 1
     last = np.r_[ring[1:] != ring[:-1], True]
     firsts = np.r_[0, np.flatnonzero(last)[:-1] + 1]
     nxt[last] = firsts
-    return {"p": p, "ring": ring, "arc": arcs, "a": p, "b": p[nxt],
-            "ring_len": np.asarray(lengths)}
+    return {"p": p, "ring": ring, "arc": arcs, "a": p, "b": p[nxt], "ring_len": lengths}
+
+
+def _ring_sums(seg_len: np.ndarray, seg_ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per segment, the length of its ring before it (``cumsum`` of its ring, shifted); per
+    ring that has segments, in ring order, its length (``sum``)."""
+    rings, first, count = np.unique(seg_ring, return_index=True, return_counts=True)
+    start_arc = np.empty(len(seg_len))
+    lengths = np.empty(len(rings))
+    for n in np.unique(count):  # the rings of n segments as the rows of one array
+        which = np.flatnonzero(count == n)
+        idx = first[which][:, None] + np.arange(n)[None, :]
+        rows = seg_len[idx]
+        cum = np.cumsum(rows, axis=1)
+        start_arc[idx[:, 0]] = 0.0
+        start_arc[idx[:, 1:]] = cum[:, :-1]
+        lengths[which] = rows.sum(axis=1)
+    return start_arc, lengths
 
 
 def facing_chords(
