@@ -115,9 +115,11 @@ def test_local_contains_xy_is_shapely_contains_xy(seed: int) -> None:
     fs = _speckled(seed)
     x, y = _probe_points(fs, seed)
     want = shapely.contains_xy(fs, x, y)
-    got = LocalCovers(fs).contains_xy(x, y)
+    local = LocalCovers(fs)
+    got = local.contains_xy(x, y)
     assert 0.2 < want.mean() < 0.8
     np.testing.assert_array_equal(got, want)
+    np.testing.assert_array_equal(local.contains_xy(x[::-1], y[::-1]), want[::-1])  # again
 
 
 def test_local_contains_xy_on_parts_and_islands() -> None:
