@@ -78,7 +78,10 @@ _PRUNE_TURN = 2.0 * math.acos((1.0 + 1e-6) / KAPPA)
 _PIECE_LEN = 0.5
 _PIECE_TURN = math.pi / 6.0
 #: Search radii tried in turn, as fractions of the reach; facing candidates tried per sample.
-_ROUNDS = tuple(2.0 ** -k for k in range(7, -1, -1))  # 1/128, 1/64, ..., 1
+#: (Only the speed depends on them: a round's candidates are the nearest of the next one's.
+#: From 1/32: the rounds of 1/128 and 1/64 found nothing on a raster map, where no two facing
+#: boundary parts are closer than a pixel.)
+_ROUNDS = tuple(2.0 ** -k for k in range(5, -1, -1))  # 1/32, 1/16, ..., 1
 _TRIES = 4
 
 
@@ -88,39 +91,56 @@ def passage_width(params: Params) -> float:
 
 
 def _sample_rings(rings: list[np.ndarray], h: float) -> dict[str, np.ndarray]:
-    """Sample every ring at its vertices and every ``h``; the samples' sub-segments too."""
-    pts, ring_id, arc, lengths = [], [], [], []
-    for rid, c in enumerate(rings):
-        seg = np.diff(c, axis=0)
-        seg_len = np.hypot(seg[:, 0], seg[:, 1])
-        keep = seg_len > 0
-        c0, seg, seg_len = c[:-1][keep], seg[keep], seg_len[keep]
-        if len(seg_len) == 0:
-            continue
-        nsub = np.maximum(1, np.ceil(seg_len / h).astype(int))
-        owner = np.repeat(np.arange(len(nsub)), nsub)
-        frac = np.arange(len(owner)) - np.repeat(np.cumsum(nsub) - nsub, nsub)
-        t = frac / nsub[owner]
-        p = c0[owner] + seg[owner] * t[:, None]
-        start_arc = np.concatenate([[0.0], np.cumsum(seg_len)[:-1]])
-        pts.append(p)
-        arc.append(start_arc[owner] + seg_len[owner] * t)
-        ring_id.append(np.full(len(p), rid))
-        lengths.append(float(seg_len.sum()))
-    if not pts:
-        z = np.zeros((0, 2))
-        return {"p": z, "ring": np.zeros(0, int), "arc": np.zeros(0), "a": z, "b": z,
-                "ring_len": np.zeros(0)}
-    p = np.vstack(pts)
-    ring = np.concatenate(ring_id)
-    arcs = np.concatenate(arc)
+    """Sample every ring at its vertices and every ``h``; the samples' sub-segments too.
+
+    All rings at once; each ring's arc lengths are its own running sum, and its length its
+    own sum, computed for the rings of one segment count together (a row of a 2-D array is
+    added up as the ring alone would be), so every number is the ring-by-ring loop's."""
+    z = np.zeros((0, 2))
+    empty = {"p": z, "ring": np.zeros(0, int), "arc": np.zeros(0), "a": z, "b": z,
+             "ring_len": np.zeros(0)}
+    if not rings:
+        return empty
+    coords = np.vstack(rings)
+    owner_v = np.repeat(np.arange(len(rings)), [len(c) for c in rings])
+    inner = np.flatnonzero(owner_v[1:] == owner_v[:-1])  # segment k: vertex k to k + 1
+    seg = coords[inner + 1] - coords[inner]
+    seg_len = np.hypot(seg[:, 0], seg[:, 1])
+    keep = seg_len > 0
+    c0, seg, seg_len, seg_ring = coords[inner][keep], seg[keep], seg_len[keep], owner_v[inner][keep]
+    if not len(seg_len):
+        return empty
+    start_arc, lengths = _ring_sums(seg_len, seg_ring)
+    nsub = np.maximum(1, np.ceil(seg_len / h).astype(int))
+    owner = np.repeat(np.arange(len(nsub)), nsub)
+    frac = np.arange(len(owner)) - np.repeat(np.cumsum(nsub) - nsub, nsub)
+    t = frac / nsub[owner]
+    p = c0[owner] + seg[owner] * t[:, None]
+    arcs = start_arc[owner] + seg_len[owner] * t
+    ring = seg_ring[owner]
     # Sub-segment k runs from sample k to the next sample of the same ring (wrapping).
     nxt = np.arange(len(p)) + 1
     last = np.r_[ring[1:] != ring[:-1], True]
     firsts = np.r_[0, np.flatnonzero(last)[:-1] + 1]
     nxt[last] = firsts
-    return {"p": p, "ring": ring, "arc": arcs, "a": p, "b": p[nxt],
-            "ring_len": np.asarray(lengths)}
+    return {"p": p, "ring": ring, "arc": arcs, "a": p, "b": p[nxt], "ring_len": lengths}
+
+
+def _ring_sums(seg_len: np.ndarray, seg_ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per segment, the length of its ring before it (``cumsum`` of its ring, shifted); per
+    ring that has segments, in ring order, its length (``sum``)."""
+    rings, first, count = np.unique(seg_ring, return_index=True, return_counts=True)
+    start_arc = np.empty(len(seg_len))
+    lengths = np.empty(len(rings))
+    for n in np.unique(count):  # the rings of n segments as the rows of one array
+        which = np.flatnonzero(count == n)
+        idx = first[which][:, None] + np.arange(n)[None, :]
+        rows = seg_len[idx]
+        cum = np.cumsum(rows, axis=1)
+        start_arc[idx[:, 0]] = 0.0
+        start_arc[idx[:, 1:]] = cum[:, :-1]
+        lengths[which] = rows.sum(axis=1)
+    return start_arc, lengths
 
 
 def facing_chords(
@@ -163,12 +183,13 @@ def facing_chords(
     rank[shapely.STRtree(segs).query(shapely.box(*shapely.total_bounds(segs)))] = np.arange(n)
     s["rank"], s["segs"] = rank, segs
     shapely.prepare(fs)
-    covers = LocalCovers(fs).covers
+    local = LocalCovers(fs)
     todo = np.arange(n)
     for k, frac in enumerate(_ROUNDS):  # pragma: no branch - the last round settles all
         last = k == len(_ROUNDS) - 1
-        pi, q, d, qring = _candidates(fs, s, pieces, todo, reach * frac, w, final=last)
-        chosen, tried = _first_visible(covers, s["p"], pi, q, n)
+        pi, q, d, qring = _candidates(local.contains_xy, s, pieces, todo, reach * frac, w,
+                                      final=last)
+        chosen, tried = _first_visible(local.covers, s["p"], pi, q, n)
         found = todo[chosen[todo] >= 0]
         out_q[found], out_ring[found] = q[chosen[found]], qring[chosen[found]]
         settled = (chosen[todo] >= 0) | (tried[todo] >= _TRIES) | last
@@ -245,11 +266,13 @@ def _facing(s: dict[str, np.ndarray], pi: np.ndarray, sj: np.ndarray, w: float
     return q, d, facing
 
 
-def _candidates(fs: BaseGeometry, s: dict[str, np.ndarray], pc: dict[str, np.ndarray],
-                todo: np.ndarray, radius: float, w: float, *, final: bool
+def _candidates(inside: Callable[[np.ndarray, np.ndarray], np.ndarray],
+                s: dict[str, np.ndarray], pc: dict[str, np.ndarray], todo: np.ndarray,
+                radius: float, w: float, *, final: bool
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Facing candidates ``(sample, q, d, ring of q)`` of the samples ``todo`` within
-    ``radius`` (less 1e-9 relative unless ``final``), sorted by sample, distance, tree order."""
+    ``radius`` (less 1e-9 relative unless ``final``), sorted by sample, distance, tree order;
+    ``inside(x, y)`` says which points lie in the interior of A_d."""
     p = s["p"]
     # Pieces whose bounding boxes meet a square of side 2 radius around the sample: every
     # piece within radius (and more; the distances below decide, the same as GEOS's, which
@@ -271,17 +294,19 @@ def _candidates(fs: BaseGeometry, s: dict[str, np.ndarray], pc: dict[str, np.nda
         cand[edge] = shapely.dwithin(shapely.points(p[pi[edge]]), s["segs"][sj[edge]], radius)
     idx = np.flatnonzero(cand)
     idx = idx[np.lexsort((s["rank"][sj[idx]], d[idx], pi[idx]))]  # the order they are tried in
-    idx = idx[_crossing(fs, p, pi, q, idx)]
+    idx = idx[_crossing(inside, p, pi, q, idx)]
     return pi[idx], q[idx], d[idx], s["ring"][sj[idx]]
 
 
-def _crossing(fs: BaseGeometry, p: np.ndarray, pi: np.ndarray, q: np.ndarray,
-              idx: np.ndarray) -> np.ndarray:
+def _crossing(inside: Callable[[np.ndarray, np.ndarray], np.ndarray], p: np.ndarray,
+              pi: np.ndarray, q: np.ndarray, idx: np.ndarray) -> np.ndarray:
     """Which of the candidates ``idx`` (sorted by sample, then in the order they are tried)
     cross A_d: the chord's points at 0.5, 0.01 and 0.99 lie inside (it does not run along the
-    boundary).  Tested only as far as the search looks: per sample, until ``_TRIES`` of its
-    candidates cross (later ones are never tried; :func:`_first_visible` stops there, and a
-    sample with ``_TRIES`` crossing candidates is settled whatever follows)."""
+    boundary).  Tested only about as far as the search looks: per sample, in waves of
+    ``_TRIES`` less its crossings so far, times 1, 2, 4, ... (fewer waves when many candidates
+    run along the boundary), until ``_TRIES`` of its candidates cross.  A crossing found past
+    the ``_TRIES``-th changes nothing: :func:`_first_visible` tries the first ``_TRIES`` only,
+    and a sample with ``_TRIES`` crossing candidates is settled whatever follows."""
     ok = np.zeros(len(idx), dtype=bool)
     if not len(idx):
         return ok
@@ -292,19 +317,24 @@ def _crossing(fs: BaseGeometry, p: np.ndarray, pi: np.ndarray, q: np.ndarray,
     owner = owner.reshape(-1)
     nxt = np.zeros(int(owner.max()) + 1, dtype=int)  # per sample: first position not tested
     passed = np.zeros_like(nxt)
+    untested = np.arange(len(idx))
+    widen = 1  # a sample still short of _TRIES crossings tests twice as many next time
     while True:
-        room = _TRIES - passed[owner]
-        wave = np.flatnonzero((room > 0) & (pos >= nxt[owner]) & (pos < nxt[owner] + room))
+        width = np.maximum(_TRIES - passed, 0) * widen
+        o = owner[untested]
+        wave = untested[(width[o] > 0) & (pos[untested] < nxt[o] + width[o])]
         if not len(wave):
             return ok
         live = wave
         for t_in in (0.5, 0.01, 0.99):
             c = idx[live]
             inner = p[pi[c]] + (q[c] - p[pi[c]]) * t_in
-            live = live[shapely.contains_xy(fs, inner[:, 0], inner[:, 1])]
-        ok[live] = True
-        nxt += np.maximum(_TRIES - passed, 0)
+            live = live[inside(inner[:, 0], inner[:, 1])]
+        ok[live] = True  # a crossing past the _TRIES-th of its sample is never tried
+        nxt += width
         passed += np.bincount(owner[live], minlength=len(passed))
+        untested = untested[pos[untested] >= nxt[owner[untested]]]
+        widen *= 2
 
 
 def _first_visible(covers: Callable[[np.ndarray], np.ndarray], p: np.ndarray, pi: np.ndarray,
@@ -467,14 +497,15 @@ def check_2_4(
     bad = np.flatnonzero(d <= w * (1.0 + 1e-12))
     found: list[tuple[float, LineString, dict]] = []
     groups = passages(p[bad], q[bad], rings[bad], w)
-    for k, chord, span in zip(*_narrowest(p, q, d, bad, groups), strict=True):
+    ks, chords, spans = _narrowest(p, q, d, bad, groups)
+    centres = shapely.get_coordinates(shapely.centroid(np.asarray(chords, dtype=object)))
+    for k, chord, span, (cx, cy) in zip(ks, chords, spans, centres.tolist(), strict=True):
         parts = sorted({names[r] for r in rings[k]})  # one ring pair per passage
-        c = chord.centroid
         found.append((float(d[k]), chord, {
-            "kind": "passage", "width": float(d[k]), "centre": [c.x, c.y],
+            "kind": "passage", "width": float(d[k]), "centre": [cx, cy],
             "chord": [list(map(float, p[k])), list(map(float, q[k]))], "length": float(span),
             "between": parts, "passable": bool(d[k] >= 2.0 * params.r_safe),
-            "text": f"{fmt_len(d[k])} m at {fmt_xy(c.x, c.y)} between {' and '.join(parts)}"
+            "text": f"{fmt_len(d[k])} m at {fmt_xy(cx, cy)} between {' and '.join(parts)}"
                     + ("" if d[k] >= 2.0 * params.r_safe else " (a robot cannot pass at all)"),
         }))
     found.sort(key=lambda t: -t[0])  # widest first: the real passages before the artefacts

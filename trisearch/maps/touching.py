@@ -20,10 +20,10 @@ from collections.abc import Sequence
 
 import numpy as np
 import shapely
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.base import BaseGeometry
+
+from trisearch.maps.components import min_labels
 
 __all__ = ["BRIDGE_FRACTION", "bridge_pinches", "diamonds", "merge_touching", "pinch_points"]
 
@@ -40,11 +40,14 @@ def diamonds(points: np.ndarray, eps: float) -> np.ndarray:
 
 def pinch_points(geom: BaseGeometry) -> np.ndarray:
     """The points where two boundary rings of a (multi)polygon touch, as an ``(n, 2)`` array."""
-    polys = [geom] if isinstance(geom, Polygon) else list(getattr(geom, "geoms", ()))
-    rings = [r for p in polys if isinstance(p, Polygon) for r in (p.exterior, *p.interiors)]
-    if len(rings) < 2:
+    if isinstance(geom, (Polygon, MultiPolygon)):
+        arr = shapely.get_rings(shapely.get_parts(geom))  # outer ring, holes; part by part
+    else:
+        polys = list(getattr(geom, "geoms", ()))
+        arr = np.asarray([r for p in polys if isinstance(p, Polygon)
+                          for r in (p.exterior, *p.interiors)], dtype=object)
+    if len(arr) < 2:
         return np.zeros((0, 2))
-    arr = np.asarray(rings, dtype=object)
     left, right = shapely.STRtree(arr).query(arr, predicate="intersects")
     keep = left < right
     if not keep.any():
@@ -64,8 +67,23 @@ def bridge_pinches(free: Polygon, eps: float) -> Polygon:
     pts = pinch_points(free)
     if len(pts) == 0:
         return free
-    out = free.difference(shapely.union_all(diamonds(pts, eps)))
+    out = free.difference(_cut(diamonds(pts, eps)))
     return out if isinstance(out, Polygon) and out.is_valid and not out.is_empty else free
+
+
+def _cut(shapes: np.ndarray) -> BaseGeometry:
+    """The diamonds as one geometry to subtract: their union, or, when no two of them meet,
+    simply the MultiPolygon of them, which GEOS subtracts to the same polygon, vertex for
+    vertex (``tests/test_touching_cut.py``), without first uniting a thousand diamonds.
+
+    Every ring of ``free - cut`` holds edges of ``free``, which GEOS's overlay lists before
+    those of ``cut`` and starts each result ring on; the diamonds' own order, orientation and
+    first vertex (which the union changes) only decide how their edges are listed.
+    """
+    left, right = shapely.STRtree(shapes).query(shapes, predicate="intersects")
+    if np.any(left != right):
+        return shapely.union_all(shapes)
+    return shapely.multipolygons(shapes)
 
 
 def merge_touching(
@@ -84,8 +102,7 @@ def merge_touching(
         return (), (), []
     arr = np.asarray(obs, dtype=object)
     left, right = shapely.STRtree(arr).query(arr, predicate="intersects")
-    graph = coo_matrix((np.ones(len(left)), (left, right)), shape=(n, n))
-    _, comp = connected_components(graph, directed=False)
+    comp = min_labels(n, left, right)  # groups in the order of their first obstacle
     if eps is None:
         minx, miny, maxx, maxy = shapely.total_bounds(arr)
         eps = 1e-6 * max(maxx - minx, maxy - miny, 1.0)
