@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
 from pathlib import Path
@@ -19,7 +20,6 @@ from trisearch.cli.common import (
     params_from_args,
     starts_targets_from_args,
 )
-from trisearch.cli.jsontext import dumps as json_text
 from trisearch.cli.progress import Progress, add_quiet_argument, show_progress
 from trisearch.errors import InputError
 from trisearch.io import check_scale
@@ -170,7 +170,8 @@ def run(args: argparse.Namespace) -> int:
 
         advice = suggest(search_map, params)
         if args.json:
-            print(json_text(advice.to_json()))
+            json.dump(advice.to_json(), sys.stdout, indent=1, allow_nan=False)
+            print()
         else:
             print(f"grid origin {_origin_text(search_map, acc)}")
             print(advice.text())
@@ -183,7 +184,8 @@ def run(args: argparse.Namespace) -> int:
             plot_check(search_map, acc, results, tmp)
     ok = all(r.holds for r in results)
     if args.json:
-        print(json_text([r.to_json() for r in results]))  # json.dumps(indent=1), faster
+        json.dump([r.to_json() for r in results], sys.stdout, indent=1, allow_nan=False)
+        print()
     else:
         print(f"map {search_map.name} ({search_map.source or 'in memory'})")
         if search_map.description:
