@@ -59,13 +59,16 @@ __all__ = ["expand"]
 
 
 @njit(cache=True)
-def _unpack(st, m, n, W, Wt, ntg, indptr, indices, pos, flag, heading, visited, bits, log,
+def _unpack(st, m, n, W, Wt, ntg, comp, csize, ccount, pos, flag, heading, visited, bits, log,
             loglen, fcount, rs, route, bfs, found_loop):
     """The kernel arrays of packed state ``st`` (a fresh search id 1 for open searches)."""
     visited[:, :] = 0
     bits[:, :] = 0
     loglen[:] = 0
     fcount[:] = 0
+    for r in range(m):  # every component untouched (kernel/_knowledge.py)
+        for c in range(csize.shape[0]):
+            ccount[r, c] = csize[c]
     rs[:, :] = 0
     bfs[:, _MARK, :] = 0
     c = 0
@@ -133,7 +136,7 @@ def _unpack(st, m, n, W, Wt, ntg, indptr, indices, pos, flag, heading, visited, 
                 low = word & (~word + np.uint32(1))
                 b = np.int64(np.log2(np.float64(low)))
                 v = w * 32 + b
-                _visit(r, v, visited, bits, log, loglen, fcount, indptr, indices)
+                _visit(r, v, visited, bits, log, loglen, fcount, comp, ccount)
                 word ^= low
         c += W
     for t in range(ntg):
@@ -219,8 +222,8 @@ def _pick(n, script, nscript, taken, sizes, d):
 
 
 @njit(cache=True)
-def _loop(script, nscript, taken, sizes, xs, ys, lattice, indptr, indices, key_x, key_y,
-          det_ptr, det_idx, situation, variant, budget, r_c, r_so, table, trans, move_rate,
+def _loop(script, nscript, taken, sizes, xs, ys, lattice, indptr, indices, comp, ccount, key_x,
+          key_y, det_ptr, det_idx, situation, variant, budget, r_c, r_so, table, trans, move_rate,
           pos, flag, heading, visited, bits, log, loglen, fcount, rs, route, bfs, found_loop,
           wk):
     """loop.Engine.step without faults, robot i's draw of eq. (1) taken from the script
@@ -238,7 +241,7 @@ def _loop(script, nscript, taken, sizes, xs, ys, lattice, indptr, indices, key_x
         for a in range(ccnt[i]):
             v = pos[comm[i, a]]
             if not visited[i, v]:
-                _visit(i, v, visited, bits, log, loglen, fcount, indptr, indices)
+                _visit(i, v, visited, bits, log, loglen, fcount, comp, ccount)
     nw = _choosing_order(flag, pos, key_x, key_y, m, mode, order)
     # step 2: detection, broadcast; eq. (2)
     known = _detect(pos, m, 0, mode, det_ptr, det_idx, found_loop, found_robot, found_vertex)
@@ -247,7 +250,7 @@ def _loop(script, nscript, taken, sizes, xs, ys, lattice, indptr, indices, key_x
     # step 3: explored maps; eq. (3)
     cursor[:, :] = 0
     pmark[:] = 0
-    _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount, indptr, indices,
+    _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount, comp, ccount,
            pmark, 0)
     for i in range(m):
         if fcount[i] == 0:
@@ -321,15 +324,15 @@ def _loop(script, nscript, taken, sizes, xs, ys, lattice, indptr, indices, key_x
                        indices, rs, bfs)
     for i in range(m):
         pos[i] = chosen[i]
-        _visit(i, pos[i], visited, bits, log, loglen, fcount, indptr, indices)
+        _visit(i, pos[i], visited, bits, log, loglen, fcount, comp, ccount)
     return 0, d, t_c + longest
 
 
 @njit(cache=True)
 def expand(flat, soff, nst, m, n, W, Wt, symmetric, keep_heading, hcanon, rank, xs, ys,
-           lattice, indptr, indices, key_x, key_y, det_ptr, det_idx, n_targets, situation,
-           variant, budget, r_c, r_so, table, trans, move_rate, t_c, out, offsets, dens, secs,
-           codes, counts, probe_from):
+           lattice, indptr, indices, comp, csize, key_x, key_y, det_ptr, det_idx, n_targets,
+           situation, variant, budget, r_c, r_so, table, trans, move_rate, t_c, out, offsets,
+           dens, secs, codes, counts, probe_from):
     """Every outcome of one loop from each packed state ``flat[soff[b]:soff[b+1]]``, b <
     ``nst``: ``codes[b]`` its stop code (> 0: it stops, no leaves) and ``counts[b]`` its
     leaves.  The leaves of all states follow one another: leaf ``k`` is the packed successor
@@ -348,6 +351,7 @@ def expand(flat, soff, nst, m, n, W, Wt, symmetric, keep_heading, hcanon, rank, 
     log = np.empty((m, n), np.int32)
     loglen = np.zeros(m, np.int64)
     fcount = np.zeros(m, np.int64)
+    ccount = np.empty((m, csize.shape[0]), np.int64)
     rs = np.zeros((m, _RS), np.int64)
     route = np.empty((m, n), np.int32)
     bfs = np.zeros((m, 4, n), np.int32)
@@ -379,9 +383,10 @@ def expand(flat, soff, nst, m, n, W, Wt, symmetric, keep_heading, hcanon, rank, 
             top -= 1
             ns = slen[top]
             script = stack[top].copy()
-            _unpack(st, m, n, W, Wt, n_targets, indptr, indices, pos, flag, heading, visited,
+            _unpack(st, m, n, W, Wt, n_targets, comp, csize, ccount, pos, flag, heading, visited,
                     bits, log, loglen, fcount, rs, route, bfs, found_loop)
             stop, nd, sec = _loop(script, ns, taken, sizes, xs, ys, lattice, indptr, indices,
+                                  comp, ccount,
                                   key_x, key_y, det_ptr, det_idx, situation, variant, budget,
                                   r_c, r_so, table, trans, move_rate, pos, flag, heading,
                                   visited, bits, log, loglen, fcount, rs, route, bfs,

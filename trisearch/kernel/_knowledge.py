@@ -1,8 +1,15 @@
 """Explored maps of the compiled loop (kernel/_search.py): Knowledge.visit and share_maps.
 
 ``visited[r, v]`` (uint8), the same as a bitset ``bits[r]``, and an append-only log
-``log[r, :loglen[r]]`` of the vertices in the order robot r learnt them; ``fcount[r]`` =
-|known unvisited accessible vertices|, kept incrementally (eq. (3) is ``fcount[r] == 0``).
+``log[r, :loglen[r]]`` of the vertices in the order robot r learnt them.
+
+Eq. (3) (Knowledge.frontier empty) is ``fcount[r] == 0``.  The frontier (known unvisited
+accessible vertices: accessible neighbours of visited vertices) is empty exactly when robot
+r's visited set is closed under adjacency, i.e. a union of whole connected components of the
+(symmetric) accessible graph.  So ``fcount[r]`` counts robot r's *open* components: touched
+but not all visited (KernelWorld.components: ``comp[v]`` the component of v).  ``ccount[r, c]``
+starts at |c| (untouched); the first visit in c makes it -|c| + 1 and opens c, each further one
+adds 1, and 0 closes c.  A visit costs O(1), not a scan of the neighbours' neighbours.
 """
 
 from __future__ import annotations
@@ -13,43 +20,35 @@ from numba import njit
 __all__: list[str] = []
 
 
-@njit(cache=True)
-def _settle(r, v, visited, bits, fcount, indptr, indices):
-    """Mark v visited by robot r (it was not) and keep the frontier count (Knowledge.visit)."""
-    was_frontier = False
-    for e in range(indptr[v], indptr[v + 1]):
-        if visited[r, indices[e]]:
-            was_frontier = True
-            break
+@njit(cache=True, inline="always")
+def _settle(r, v, visited, bits, fcount, comp, ccount):
+    """Mark v visited by robot r (it was not) and keep the open-component count
+    (Knowledge.visit; module docstring)."""
     visited[r, v] = 1
     bits[r, v >> 6] |= np.uint64(1) << np.uint64(v & 63)
-    if was_frontier:
+    c = comp[v]
+    x = ccount[r, c]
+    if x > 0:  # the first visit in component c: it opens
+        x = -x
+        fcount[r] += 1
+    x += 1
+    if x == 0:  # every vertex of c visited: it closes
         fcount[r] -= 1
-    for e in range(indptr[v], indptr[v + 1]):
-        w = indices[e]
-        if visited[r, w]:
-            continue
-        known = False
-        for f in range(indptr[w], indptr[w + 1]):
-            x = indices[f]
-            if x != v and visited[r, x]:
-                known = True
-                break
-        if not known:
-            fcount[r] += 1
+    ccount[r, c] = x
 
 
 @njit(cache=True)
-def _visit(r, v, visited, bits, log, loglen, fcount, indptr, indices):
+def _visit(r, v, visited, bits, log, loglen, fcount, comp, ccount):
     """Knowledge.visit: record v as visited by robot r, in its log too."""
     if visited[r, v]:
         return
-    _settle(r, v, visited, bits, fcount, indptr, indices)
+    _settle(r, v, visited, bits, fcount, comp, ccount)
     log[r, loglen[r]] = v
     loglen[r] += 1
 
+
 @njit(cache=True)
-def _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount, indptr, indices,
+def _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount, comp, ccount,
            pmark, stamp0):
     """Step 3, share_maps: one synchronous one-hop exchange of explored maps.
 
@@ -88,4 +87,4 @@ def _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount, indp
         loglen[i] = end
     for i in range(m):
         for q in range(snap[i], loglen[i]):
-            _settle(i, np.int64(log[i, q]), visited, bits, fcount, indptr, indices)
+            _settle(i, np.int64(log[i, q]), visited, bits, fcount, comp, ccount)

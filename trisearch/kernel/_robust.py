@@ -21,11 +21,11 @@ __all__: list[str] = []
 
 
 @njit(cache=True)
-def _block(r, v, blocked, blog, blen, visited, bits, log, loglen, fcount, indptr, indices):
+def _block(r, v, blocked, blog, blen, visited, bits, log, loglen, fcount, comp, ccount):
     """Knowledge.block: v blocked (and visited) for robot r; whether it was new."""
     if blocked[r, v]:
         return False
-    _visit(r, v, visited, bits, log, loglen, fcount, indptr, indices)
+    _visit(r, v, visited, bits, log, loglen, fcount, comp, ccount)
     blocked[r, v] = 1
     blog[r, blen[r]] = v
     blen[r] += 1
@@ -34,7 +34,7 @@ def _block(r, v, blocked, blog, blen, visited, bits, log, loglen, fcount, indptr
 
 @njit(cache=True)
 def _silence(k, m, L, pos, mode, sens, scnt, talk, tcnt, scount, slast, blocked, blog, blen,
-             grew, visited, bits, log, loglen, fcount, indptr, indices):
+             grew, visited, bits, log, loglen, fcount, comp, ccount):
     """loop.Engine._silence (robust.silent_vertices, note_silence): every working robot counts
     the sensed obstacles on vertices no heard position (``talk[i, :tcnt[i]]``) names; a vertex
     silent in L loops in a row is blocked.  Returns whether any silence is being counted."""
@@ -57,14 +57,14 @@ def _silence(k, m, L, pos, mode, sens, scnt, talk, tcnt, scount, slast, blocked,
             scount[i, v] = scount[i, v] + 1 if slast[i, v] == k - 1 else 1
             slast[i, v] = k
             if scount[i, v] >= L and _block(i, v, blocked, blog, blen, visited, bits, log,
-                                            loglen, fcount, indptr, indices):
+                                            loglen, fcount, comp, ccount):
                 grew[i] = True
     return pending
 
 
 @njit(cache=True)
 def _share_blocked(m, comm, ccnt, blocked, blog, blen, bsnap, grew, visited, bits, log, loglen,
-                   fcount, indptr, indices):
+                   fcount, comp, ccount):
     """robust.share_blocked: every robot takes its neighbours' blocked vertices as they were
     before the exchange (``bsnap``: the log lengths then)."""
     for j in range(m):
@@ -74,7 +74,7 @@ def _share_blocked(m, comm, ccnt, blocked, blog, blen, bsnap, grew, visited, bit
             j = comm[i, a]
             for q in range(bsnap[j]):
                 if _block(i, np.int64(blog[j, q]), blocked, blog, blen, visited, bits, log, loglen,
-                          fcount, indptr, indices):
+                          fcount, comp, ccount):
                     grew[i] = True
 
 

@@ -88,7 +88,7 @@ def _lend(i, b, row_of, row_sid, rs):
 def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx, n_targets,
                starts, situation, variant, budget, r_c, r_so, seed, max_loops, table, trans,
                move_rate, fail_loop, fail_mode, fail_rate, rate_mode, loss, fixed_from, t_c,
-               silent_loops, visited, bits, log, bfs, route):
+               silent_loops, visited, bits, log, bfs, route, ccount, comp):
     """loop.Engine.run: run one search; returns (positions per loop [loops+1, m], stop code,
     found_loop, found_robot, found_vertex, mode, failed_at, messages lost, search time,
     distance per robot, vertices stood on).  The search time is loop.Engine's ``time``: t_c
@@ -165,7 +165,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     stood = np.zeros(n, np.uint8)
     nstood = 0
     for r in range(m):
-        _visit(r, pos[r], visited, bits, log, loglen, fcount, indptr, indices)
+        _visit(r, pos[r], visited, bits, log, loglen, fcount, comp, ccount)
         if not stood[pos[r]]:
             stood[pos[r]] = 1
             nstood += 1
@@ -215,22 +215,22 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                 for a in range(hcnt[i]):
                     v = pos[heard[i, a]]
                     if not visited[i, v]:
-                        _visit(i, v, visited, bits, log, loglen, fcount, indptr, indices)
+                        _visit(i, v, visited, bits, log, loglen, fcount, comp, ccount)
         else:
             for i in range(m):
                 for a in range(ccnt[i]):
                     v = pos[comm[i, a]]
                     if not visited[i, v]:
-                        _visit(i, v, visited, bits, log, loglen, fcount, indptr, indices)
+                        _visit(i, v, visited, bits, log, loglen, fcount, comp, ccount)
         if robust:  # s3-robust rule 1: silent obstacles (loop.Engine._silence)
             if lossy:
                 pending = _silence(k, m, silent_loops, pos, mode, sens, scnt, heard, hcnt,
                                    scount, slast, blocked, blog, blen, grew, visited, bits,
-                                   log, loglen, fcount, indptr, indices)
+                                   log, loglen, fcount, comp, ccount)
             else:
                 pending = _silence(k, m, silent_loops, pos, mode, sens, scnt, comm, ccnt,
                                    scount, slast, blocked, blog, blen, grew, visited, bits,
-                                   log, loglen, fcount, indptr, indices)
+                                   log, loglen, fcount, comp, ccount)
         nw = _choosing_order(flag, pos, key_x, key_y, m, mode, order)
         # step 2: detection, broadcast; eq. (2)
         known = _detect(pos, m, k, mode, det_ptr, det_idx, found_loop, found_robot,
@@ -244,16 +244,16 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
             if lossy:
                 lost += _receive(k, seed, _LOSS_MAP, loss, m, comm, ccnt, m_ok, mapped, mcnt)
                 _share(m, mapped, mcnt, visited, bits, log, loglen, cursor, snap, fcount,
-                       indptr, indices, pmark, k * m)
+                       comp, ccount, pmark, k * m)
                 if robust:
                     _share_blocked(m, mapped, mcnt, blocked, blog, blen, bsnap, grew, visited,
-                                   bits, log, loglen, fcount, indptr, indices)
+                                   bits, log, loglen, fcount, comp, ccount)
             else:
                 _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount,
-                       indptr, indices, pmark, k * m)
+                       comp, ccount, pmark, k * m)
                 if robust:
                     _share_blocked(m, comm, ccnt, blocked, blog, blen, bsnap, grew, visited,
-                                   bits, log, loglen, fcount, indptr, indices)
+                                   bits, log, loglen, fcount, comp, ccount)
             if robust:
                 _drop(m, grew, rs)
             complete = False
@@ -366,7 +366,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     stood[v] = 1
                     nstood += 1
             pos[i] = v
-            _visit(i, v, visited, bits, log, loglen, fcount, indptr, indices)
+            _visit(i, v, visited, bits, log, loglen, fcount, comp, ccount)
             if row_of[i] >= 0 and rs[i, _ACTIVE] != 1:  # no open search: give the row back
                 rows_free[nfree_rows] = row_of[i]
                 nfree_rows += 1

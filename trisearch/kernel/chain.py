@@ -101,8 +101,9 @@ class CompiledSpace:
         budget = p.bfs_budget
         xs, ys = kw.coordinates()
         self._args = (self.symmetry, self.headings, self.hcanon, self.rank, xs, ys,
-                      kw.lattice, kw.indptr, kw.indices, kw.key_x, kw.key_y, kw.det_ptr,
-                      kw.det_idx, self.n_targets, eng.situation, _variant_code(eng.variant),
+                      kw.lattice, kw.indptr, kw.indices, *kw.components(), kw.key_x,
+                      kw.key_y, kw.det_ptr, kw.det_idx, self.n_targets, eng.situation,
+                      _variant_code(eng.variant),
                       -1 if budget is None else int(budget), float(p.r_c), float(p.r_so),
                       table, trans, _move_rate(p, eng.variant), float(p.t_c))
         m = len(eng.robots)

@@ -315,13 +315,14 @@ def _lazy_zeros(shape: tuple[int, ...], dtype: type) -> np.ndarray:
     return np.frombuffer(mmap.mmap(-1, size), dtype).reshape(shape)
 
 
-def workspace(m: int, n: int) -> tuple[np.ndarray, ...]:
-    """run_search's per-robot arrays for m robots on n vertices: visited, bits, log, bfs
-    (marks zero), route (kernel/_search.py), as :func:`_lazy_zeros`: at 10^6 vertices only
-    the pages a robot's knowledge and searches reach count."""
+def workspace(m: int, n: int, csize: np.ndarray) -> tuple[np.ndarray, ...]:
+    """run_search's per-robot arrays for m robots on n vertices whose components have
+    ``csize`` vertices: visited, bits, log, bfs (marks zero), route (kernel/_search.py), as
+    :func:`_lazy_zeros` (at 10^6 vertices only the pages a robot's knowledge and searches
+    reach count), and ``ccount`` (every component untouched, kernel/_knowledge.py)."""
     return (_lazy_zeros((m, n), np.uint8), _lazy_zeros((m, (n + 63) // 64), np.uint64),
             _lazy_zeros((m, n), np.int32), _lazy_zeros((m, 4, n), np.int32),
-            _lazy_zeros((m, n), np.int32))
+            _lazy_zeros((m, n), np.int32), np.tile(csize, (m, 1)))
 
 
 def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, *,
@@ -370,6 +371,7 @@ def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, 
     fail_loop, fail_mode, fixed_from = _fault_arrays(faults, robots)
     table, trans = kworld.motion_tables()
     xs, ys = kworld.coordinates()
+    comp, csize = kworld.components()
     hist, stop, f_loop, f_robot, f_vertex, mode, failed_at, lost, t, dist, stood = run_search(
         xs, ys, kworld.lattice, kworld.indptr,
         kworld.indices, kworld.key_x, kworld.key_y, kworld.det_ptr, kworld.det_idx,
@@ -377,7 +379,7 @@ def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, 
         -1 if budget is None else int(budget), float(p.r_c), float(p.r_so), seed, cap,
         table, trans, _move_rate(p, variant), fail_loop, fail_mode, float(faults.fail_rate),
         _MODE_CODES[faults.rate_mode], float(faults.message_loss), fixed_from, float(p.t_c),
-        int(variant.silent_loops), *workspace(robots, kworld.n))
+        int(variant.silent_loops), *workspace(robots, kworld.n, csize), comp)
     found = np.stack([f_loop, f_robot, f_vertex], axis=1) if kworld.n_targets else \
         np.zeros((0, 3), np.int64)
     return KernelResult(algorithm=variant.name, situation=situation, robots=robots, seed=seed,

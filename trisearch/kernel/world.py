@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
-from scipy.sparse import coo_matrix
+from scipy.sparse import coo_matrix, csr_matrix
 from scipy.sparse.csgraph import connected_components
 
 from trisearch.accessibility import DEFAULT_MAX_VERTICES, start_refusal
@@ -84,6 +84,20 @@ class KernelWorld:
         if "xy" not in self._derived:
             self._derived["xy"] = (self.xy[:, 0].copy(), self.xy[:, 1].copy())
         return self._derived["xy"]
+
+    def components(self) -> tuple[np.ndarray, np.ndarray]:
+        """(comp, size): the connected component of every vertex of the accessible graph
+        (``indptr``/``indices``) and every component's vertex count, made once per world (the
+        frontier count of kernel/_knowledge.py)."""
+        if "components" not in self._derived:
+            n = self.n
+            graph = csr_matrix((np.ones(self.indices.shape[0]), self.indices, self.indptr),
+                               shape=(n, n))
+            _count, comp = connected_components(graph, directed=False)
+            comp = comp.astype(np.int64)
+            self._derived["components"] = (comp, np.bincount(comp, minlength=_count)
+                                           .astype(np.int64))
+        return self._derived["components"]
 
     @classmethod
     def from_world(cls, world: World) -> KernelWorld:
