@@ -33,6 +33,7 @@ from trisearch.algorithm.world import World, resolve_starts
 from trisearch.draws import check_seed
 from trisearch.errors import InputError
 from trisearch.grid import Vertex
+from trisearch.kernel._bfs import _MARK
 from trisearch.kernel._search import FAIL_CODES, STOP_CODES, run_search
 from trisearch.kernel.world import KernelWorld
 from trisearch.maps.model import SearchMap
@@ -309,7 +310,7 @@ def _lazy_zeros(shape: tuple[int, ...], dtype: type) -> np.ndarray:
     """Zeros that take memory page by page as they are written: an anonymous mmap when large
     (numba's zeros write every page; numpy's ask for 2 MB huge pages, so that one write
     takes 2 MB)."""
-    size = int(np.prod(shape)) * np.dtype(dtype).itemsize
+    size = math.prod(shape) * np.dtype(dtype).itemsize
     if size < 1 << 22:
         return np.zeros(shape, dtype)
     return np.frombuffer(mmap.mmap(-1, size), dtype).reshape(shape)
@@ -320,9 +321,41 @@ def workspace(m: int, n: int, csize: np.ndarray) -> tuple[np.ndarray, ...]:
     ``csize`` vertices: visited, bits, log, bfs (marks zero), route (kernel/_search.py), as
     :func:`_lazy_zeros` (at 10^6 vertices only the pages a robot's knowledge and searches
     reach count), and ``ccount`` (every component untouched, kernel/_knowledge.py)."""
+    ccount = np.empty((m, csize.shape[0]), np.int64)
+    ccount[:] = csize
     return (_lazy_zeros((m, n), np.uint8), _lazy_zeros((m, (n + 63) // 64), np.uint64),
             _lazy_zeros((m, n), np.int32), _lazy_zeros((m, 4, n), np.int32),
-            _lazy_zeros((m, n), np.int32), np.tile(csize, (m, 1)))
+            _lazy_zeros((m, n), np.int32), ccount)
+
+
+#: workspaces of at most this many bytes are kept per world and robot count and reused: a
+#: small run costs as much in fresh pages (page faults, unmapping) as in its search
+_POOLED = 1 << 22
+_WORKSPACE_BYTES = 1 + 4 + 16 + 4  # per robot and vertex: visited, log, bfs, route
+
+
+def _take_workspace(kworld: KernelWorld, m: int) -> tuple[np.ndarray, ...]:
+    """:func:`workspace` for m robots on ``kworld``: a small one is taken from the world's
+    pool (give it back with :func:`_give_workspace`) and reset to a fresh one's state
+    (visited, bits and BFS marks zero, every component untouched; the log, the route and the
+    other BFS planes are written before they are read)."""
+    _comp, csize = kworld.components()
+    pool = kworld._derived.setdefault("workspaces", {})
+    ws = pool.pop(m, None)  # taken out: a run that starts meanwhile makes its own
+    if ws is None:
+        return workspace(m, kworld.n, csize)
+    visited, bits, _log, bfs, _route, ccount = ws
+    visited.fill(0)
+    bits.fill(0)
+    bfs[:, _MARK].fill(0)
+    ccount[:] = csize
+    return ws
+
+
+def _give_workspace(kworld: KernelWorld, m: int, ws: tuple[np.ndarray, ...]) -> None:
+    """Keep a small workspace for the next run on ``kworld`` with m robots."""
+    if m * kworld.n * _WORKSPACE_BYTES <= _POOLED:
+        kworld._derived.setdefault("workspaces", {})[m] = ws
 
 
 def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, *,
@@ -371,7 +404,8 @@ def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, 
     fail_loop, fail_mode, fixed_from = _fault_arrays(faults, robots)
     table, trans = kworld.motion_tables()
     xs, ys = kworld.coordinates()
-    comp, csize = kworld.components()
+    comp, _csize = kworld.components()
+    ws = _take_workspace(kworld, robots)
     hist, stop, f_loop, f_robot, f_vertex, mode, failed_at, lost, t, dist, stood = run_search(
         xs, ys, kworld.lattice, kworld.indptr,
         kworld.indices, kworld.key_x, kworld.key_y, kworld.det_ptr, kworld.det_idx,
@@ -379,7 +413,8 @@ def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, 
         -1 if budget is None else int(budget), float(p.r_c), float(p.r_so), seed, cap,
         table, trans, _move_rate(p, variant), fail_loop, fail_mode, float(faults.fail_rate),
         _MODE_CODES[faults.rate_mode], float(faults.message_loss), fixed_from, float(p.t_c),
-        int(variant.silent_loops), *workspace(robots, kworld.n, csize), comp)
+        int(variant.silent_loops), *ws, comp)
+    _give_workspace(kworld, robots, ws)
     found = np.stack([f_loop, f_robot, f_vertex], axis=1) if kworld.n_targets else \
         np.zeros((0, 3), np.int64)
     return KernelResult(algorithm=variant.name, situation=situation, robots=robots, seed=seed,
