@@ -20,21 +20,25 @@ from numba import njit
 __all__: list[str] = []
 
 
-@njit(cache=True, inline="always")
-def _settle(r, v, visited, bits, fcount, comp, ccount):
-    """Mark v visited by robot r (it was not) and keep the open-component count
-    (Knowledge.visit; module docstring)."""
-    visited[r, v] = 1
-    bits[r, v >> 6] |= np.uint64(1) << np.uint64(v & 63)
-    c = comp[v]
-    x = ccount[r, c]
-    if x > 0:  # the first visit in component c: it opens
-        x = -x
-        fcount[r] += 1
-    x += 1
-    if x == 0:  # every vertex of c visited: it closes
-        fcount[r] -= 1
-    ccount[r, c] = x
+@njit(cache=True)
+def _settle(r, lo, hi, visited, bits, log, fcount, comp, ccount):
+    """The vertices ``log[r, lo:hi]``, new to robot r and distinct, become visited: the map,
+    its bitset and the open-component count (Knowledge.visit; module docstring).  One call
+    settles many: a call passing arrays costs a refcount pair per array (numba keeps them
+    even when inlined), so callers batch."""
+    for q in range(lo, hi):
+        v = np.int64(log[r, q])
+        visited[r, v] = 1
+        bits[r, v >> 6] |= np.uint64(1) << np.uint64(v & 63)
+        c = comp[v]
+        x = ccount[r, c]
+        if x > 0:  # the first visit in component c: it opens
+            x = -x
+            fcount[r] += 1
+        x += 1
+        if x == 0:  # every vertex of c visited: it closes
+            fcount[r] -= 1
+        ccount[r, c] = x
 
 
 @njit(cache=True)
@@ -42,9 +46,27 @@ def _visit(r, v, visited, bits, log, loglen, fcount, comp, ccount):
     """Knowledge.visit: record v as visited by robot r, in its log too."""
     if visited[r, v]:
         return
-    _settle(r, v, visited, bits, fcount, comp, ccount)
     log[r, loglen[r]] = v
     loglen[r] += 1
+    _settle(r, loglen[r] - 1, loglen[r], visited, bits, log, fcount, comp, ccount)
+
+
+@njit(cache=True)
+def _learn_positions(m, pos, src, cnt, visited, bits, log, loglen, fcount, comp, ccount):
+    """Step 1: every robot i visits the positions it received, ``pos[src[i, :cnt[i]]]``
+    (Knowledge.visit each, in that order), one call for all."""
+    for i in range(m):
+        lo = loglen[i]
+        end = lo
+        for a in range(cnt[i]):
+            v = pos[src[i, a]]
+            if not visited[i, v]:
+                visited[i, v] = 1  # settled below; marked now so that it is logged once
+                log[i, end] = v
+                end += 1
+        if end > lo:
+            loglen[i] = end
+            _settle(i, lo, end, visited, bits, log, fcount, comp, ccount)
 
 
 @njit(cache=True)
@@ -56,10 +78,30 @@ def _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount, comp
     that it lacks, appended after its log: from a neighbour's log since the last merge
     (``cursor``), or, when that is longer than the map's bitset, as the bitset difference.
     Phase 2 then marks them visited.  The union is the same either way (order does not
-    matter); the two phases keep the exchange synchronous."""
+    matter); the two phases keep the exchange synchronous.  When every map is the same (as
+    after step 1 whenever all robots hear all: the maps were equal after the last exchange and
+    all learnt the same positions), the exchange brings nothing: m bitsets are compared, not
+    m^2 merged."""
     nwords = bits.shape[1]
     for j in range(m):
         snap[j] = loglen[j]
+    same = True  # all maps the same set: the sizes first, then the bitsets (no call)
+    for j in range(1, m):
+        if loglen[j] != loglen[0]:
+            same = False
+            break
+    for j in range(1, m if same else 1):
+        for w in range(nwords):
+            if bits[j, w] != bits[0, w]:
+                same = False
+                break
+        if not same:
+            break
+    if same:
+        for i in range(m):
+            for a in range(ccnt[i]):
+                cursor[i, comm[i, a]] = snap[comm[i, a]]
+        return
     for i in range(m):
         stamp = stamp0 + i + 1
         end = snap[i]
@@ -86,5 +128,5 @@ def _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount, comp
             cursor[i, j] = snap[j]
         loglen[i] = end
     for i in range(m):
-        for q in range(snap[i], loglen[i]):
-            _settle(i, np.int64(log[i, q]), visited, bits, fcount, comp, ccount)
+        if loglen[i] > snap[i]:
+            _settle(i, snap[i], loglen[i], visited, bits, log, fcount, comp, ccount)

@@ -52,7 +52,7 @@ from trisearch.kernel._bfs import (
 )
 from trisearch.kernel._choose import _PLAN, _STAY, _choose_options, _plan
 from trisearch.kernel._draws import nb_draw_index
-from trisearch.kernel._knowledge import _share, _visit
+from trisearch.kernel._knowledge import _learn_positions, _share, _visit
 from trisearch.kernel._phases import (
     _LOSS_CHOICE,
     _LOSS_MAP,
@@ -110,6 +110,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     n = xs.shape[0]
     m = starts.shape[0]
     pmark = np.zeros(n, np.int64)
+    cmark = np.zeros(n, np.int64)  # a vertex chosen by a neighbour of robot i: k * m + i + 1
     loglen = np.zeros(m, np.int64)
     fcount = np.zeros(m, np.int64)
     cursor = np.zeros((m, m), np.int64)
@@ -211,17 +212,11 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
         _within(xs, ys, pos, m, r_c, r_so, mode, comm, ccnt, sens, scnt)
         if lossy:
             lost += _receive(k, seed, _LOSS_POSITION, loss, m, comm, ccnt, h_ok, heard, hcnt)
-            for i in range(m):
-                for a in range(hcnt[i]):
-                    v = pos[heard[i, a]]
-                    if not visited[i, v]:
-                        _visit(i, v, visited, bits, log, loglen, fcount, comp, ccount)
-        else:
-            for i in range(m):
-                for a in range(ccnt[i]):
-                    v = pos[comm[i, a]]
-                    if not visited[i, v]:
-                        _visit(i, v, visited, bits, log, loglen, fcount, comp, ccount)
+            _learn_positions(m, pos, heard, hcnt, visited, bits, log, loglen, fcount, comp,
+                             ccount)
+        elif m > 1:
+            _learn_positions(m, pos, comm, ccnt, visited, bits, log, loglen, fcount, comp,
+                             ccount)
         if robust:  # s3-robust rule 1: silent obstacles (loop.Engine._silence)
             if lossy:
                 pending = _silence(k, m, silent_loops, pos, mode, sens, scnt, heard, hcnt,
@@ -279,6 +274,11 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
             i = order[a]
             p = pos[i]
             nfree = np.int64(0)
+            stamp = k * m + i + 1
+            if ordered:  # the choices of i's neighbours that i has heard, marked
+                for b in range(ccnt[i]):
+                    if chosen[comm[i, b]] >= 0 and (not lossy or t_ok[i, b]):
+                        cmark[chosen[comm[i, b]]] = stamp
             for e in range(indptr[p], indptr[p + 1]):
                 w = indices[e]
                 ok = True
@@ -288,11 +288,8 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                         break
                 if ok and robust and blocked[i, w]:  # s3-robust: like a blocked neighbour
                     ok = False
-                if ok and ordered:
-                    for b in range(ccnt[i]):
-                        if chosen[comm[i, b]] == w and (not lossy or t_ok[i, b]):
-                            ok = False
-                            break
+                if ok and ordered and cmark[w] == stamp:
+                    ok = False
                 if ok:
                     free[nfree] = w
                     nfree += 1
@@ -366,7 +363,8 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     stood[v] = 1
                     nstood += 1
             pos[i] = v
-            _visit(i, v, visited, bits, log, loglen, fcount, comp, ccount)
+            if not visited[i, v]:  # a call only for what is new (a call costs refcounts)
+                _visit(i, v, visited, bits, log, loglen, fcount, comp, ccount)
             if row_of[i] >= 0 and rs[i, _ACTIVE] != 1:  # no open search: give the row back
                 rows_free[nfree_rows] = row_of[i]
                 nfree_rows += 1
