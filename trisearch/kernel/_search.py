@@ -12,8 +12,10 @@ Data layout (m robots, n = |V_a| vertex ids, see kernel/world.py):
   before (``cursor[i, j]``) up to its length at the exchange's start (the synchronous
   snapshot of ``share_maps``), or the bitset difference when that part is longer than the
   bitset: a merge costs what is new, or n/64 words, never n.
-* frontier: ``fcount[r]`` = |known unvisited accessible vertices|, kept incrementally
-  (Knowledge.visit); eq. (3) is ``fcount[r] == 0``.
+* frontier: eq. (3) is ``fcount[r] == 0``; ``fcount[r]`` counts the components of the
+  accessible graph robot r has touched but not fully visited (``ccount``, ``comp``: O(1) per
+  learnt vertex, kernel/_knowledge.py).  Knowledge calls are batched (one per loop and
+  robot, not one per vertex): a numba call passing arrays costs a refcount pair per array.
 * BFS (bfs.py): a row ``bfs[b]`` holds ``father``, ``depth``, ``mark`` (search id: a
   vertex is discovered in the current search iff ``mark == sid``) and the FIFO ``queue``; found
   nearest unvisited vertices are flagged by ``_FOUND`` in ``depth``.  A search can stay open
@@ -106,7 +108,8 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     ``log``, ``bfs`` (its marks zero) and ``route``: the per-robot arrays of the module
     docstring, made by the caller (engine.workspace: numpy's zeros leave untouched pages
     unallocated, numba's fill them, so at 10^6 vertices only the pages a robot's searches
-    reach count)."""
+    reach count); ``ccount`` (every component untouched) and ``comp``: the frontier count
+    (kernel/_knowledge.py)."""
     n = xs.shape[0]
     m = starts.shape[0]
     pmark = np.zeros(n, np.int64)

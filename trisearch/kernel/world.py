@@ -19,6 +19,9 @@ array            meaning
 ``starts``       int64 vertex ids of the map's start slots
 ===============  ==========================================================================
 
+``components()`` adds, once per world, the connected component of every vertex and the
+components' sizes (the frontier count of kernel/_knowledge.py).
+
 Memory is linear in n (no Python object per vertex once built).
 """
 
