@@ -56,3 +56,18 @@ def test_the_open_component_count_is_the_frontier(make) -> None:
             assert fcount[0] == len(open_comps)
             assert (fcount[0] == 0) == (not ref.frontier)
         assert loglen[0] == n and fcount[0] == 0
+
+
+def test_a_reused_workspace_gives_the_fresh_runs() -> None:
+    """engine._take_workspace resets a pooled workspace: a run after others on the same world
+    (other seeds, another robot count, another algorithm) equals the same run made first."""
+    from trisearch.kernel import simulate_kernel
+
+    kw = KernelWorld.from_world(World.build(load_builtin("paper-fig1"), Params(), robots=4))
+    first = simulate_kernel(None, kworld=kw, algorithm="s3", robots=4, situation=2, seed=5)
+    assert 4 in kw._derived["workspaces"]  # kept for the next run
+    for seed, robots, alg in ((6, 4, "s1"), (7, 3, "s3"), (8, 4, "s3")):
+        simulate_kernel(None, kworld=kw, algorithm=alg, robots=robots, situation=2, seed=seed)
+    again = simulate_kernel(None, kworld=kw, algorithm="s3", robots=4, situation=2, seed=5)
+    assert np.array_equal(first.positions, again.positions)
+    assert first.summary() == again.summary()
