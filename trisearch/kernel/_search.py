@@ -247,8 +247,9 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     _share_blocked(m, mapped, mcnt, blocked, blog, blen, bsnap, grew, visited,
                                    bits, log, loglen, fcount, comp, ccount)
             else:
-                _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount,
-                       comp, ccount, pmark, k * m)
+                if m > 1:  # one robot: nothing to exchange, and a call costs refcounts
+                    _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount,
+                           comp, ccount, pmark, k * m)
                 if robust:
                     _share_blocked(m, comm, ccnt, blocked, blog, blen, bsnap, grew, visited,
                                    bits, log, loglen, fcount, comp, ccount)
