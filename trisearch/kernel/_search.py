@@ -12,8 +12,10 @@ Data layout (m robots, n = |V_a| vertex ids, see kernel/world.py):
   before (``cursor[i, j]``) up to its length at the exchange's start (the synchronous
   snapshot of ``share_maps``), or the bitset difference when that part is longer than the
   bitset: a merge costs what is new, or n/64 words, never n.
-* frontier: ``fcount[r]`` = |known unvisited accessible vertices|, kept incrementally
-  (Knowledge.visit); eq. (3) is ``fcount[r] == 0``.
+* frontier: eq. (3) is ``fcount[r] == 0``; ``fcount[r]`` counts the components of the
+  accessible graph robot r has touched but not fully visited (``ccount``, ``comp``: O(1) per
+  learnt vertex, kernel/_knowledge.py).  Knowledge calls are batched (one per loop and
+  robot, not one per vertex): a numba call passing arrays costs a refcount pair per array.
 * BFS (bfs.py): a row ``bfs[b]`` holds ``father``, ``depth``, ``mark`` (search id: a
   vertex is discovered in the current search iff ``mark == sid``) and the FIFO ``queue``; found
   nearest unvisited vertices are flagged by ``_FOUND`` in ``depth``.  A search can stay open
@@ -52,7 +54,7 @@ from trisearch.kernel._bfs import (
 )
 from trisearch.kernel._choose import _PLAN, _STAY, _choose_options, _plan
 from trisearch.kernel._draws import nb_draw_index
-from trisearch.kernel._knowledge import _share, _visit
+from trisearch.kernel._knowledge import _learn_positions, _share, _visit
 from trisearch.kernel._phases import (
     _LOSS_CHOICE,
     _LOSS_MAP,
@@ -88,7 +90,7 @@ def _lend(i, b, row_of, row_sid, rs):
 def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx, n_targets,
                starts, situation, variant, budget, r_c, r_so, seed, max_loops, table, trans,
                move_rate, fail_loop, fail_mode, fail_rate, rate_mode, loss, fixed_from, t_c,
-               silent_loops, visited, bits, log, bfs, route):
+               silent_loops, visited, bits, log, bfs, route, ccount, comp):
     """loop.Engine.run: run one search; returns (positions per loop [loops+1, m], stop code,
     found_loop, found_robot, found_vertex, mode, failed_at, messages lost, search time,
     distance per robot, vertices stood on).  The search time is loop.Engine's ``time``: t_c
@@ -106,10 +108,12 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     ``log``, ``bfs`` (its marks zero) and ``route``: the per-robot arrays of the module
     docstring, made by the caller (engine.workspace: numpy's zeros leave untouched pages
     unallocated, numba's fill them, so at 10^6 vertices only the pages a robot's searches
-    reach count)."""
+    reach count); ``ccount`` (every component untouched) and ``comp``: the frontier count
+    (kernel/_knowledge.py)."""
     n = xs.shape[0]
     m = starts.shape[0]
     pmark = np.zeros(n, np.int64)
+    cmark = np.zeros(n, np.int64)  # a vertex chosen by a neighbour of robot i: k * m + i + 1
     loglen = np.zeros(m, np.int64)
     fcount = np.zeros(m, np.int64)
     cursor = np.zeros((m, m), np.int64)
@@ -165,7 +169,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     stood = np.zeros(n, np.uint8)
     nstood = 0
     for r in range(m):
-        _visit(r, pos[r], visited, bits, log, loglen, fcount, indptr, indices)
+        _visit(r, pos[r], visited, bits, log, loglen, fcount, comp, ccount)
         if not stood[pos[r]]:
             stood[pos[r]] = 1
             nstood += 1
@@ -211,26 +215,20 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
         _within(xs, ys, pos, m, r_c, r_so, mode, comm, ccnt, sens, scnt)
         if lossy:
             lost += _receive(k, seed, _LOSS_POSITION, loss, m, comm, ccnt, h_ok, heard, hcnt)
-            for i in range(m):
-                for a in range(hcnt[i]):
-                    v = pos[heard[i, a]]
-                    if not visited[i, v]:
-                        _visit(i, v, visited, bits, log, loglen, fcount, indptr, indices)
-        else:
-            for i in range(m):
-                for a in range(ccnt[i]):
-                    v = pos[comm[i, a]]
-                    if not visited[i, v]:
-                        _visit(i, v, visited, bits, log, loglen, fcount, indptr, indices)
+            _learn_positions(m, pos, heard, hcnt, visited, bits, log, loglen, fcount, comp,
+                             ccount)
+        elif m > 1:
+            _learn_positions(m, pos, comm, ccnt, visited, bits, log, loglen, fcount, comp,
+                             ccount)
         if robust:  # s3-robust rule 1: silent obstacles (loop.Engine._silence)
             if lossy:
                 pending = _silence(k, m, silent_loops, pos, mode, sens, scnt, heard, hcnt,
                                    scount, slast, blocked, blog, blen, grew, visited, bits,
-                                   log, loglen, fcount, indptr, indices)
+                                   log, loglen, fcount, comp, ccount)
             else:
                 pending = _silence(k, m, silent_loops, pos, mode, sens, scnt, comm, ccnt,
                                    scount, slast, blocked, blog, blen, grew, visited, bits,
-                                   log, loglen, fcount, indptr, indices)
+                                   log, loglen, fcount, comp, ccount)
         nw = _choosing_order(flag, pos, key_x, key_y, m, mode, order)
         # step 2: detection, broadcast; eq. (2)
         known = _detect(pos, m, k, mode, det_ptr, det_idx, found_loop, found_robot,
@@ -244,16 +242,17 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
             if lossy:
                 lost += _receive(k, seed, _LOSS_MAP, loss, m, comm, ccnt, m_ok, mapped, mcnt)
                 _share(m, mapped, mcnt, visited, bits, log, loglen, cursor, snap, fcount,
-                       indptr, indices, pmark, k * m)
+                       comp, ccount, pmark, k * m)
                 if robust:
                     _share_blocked(m, mapped, mcnt, blocked, blog, blen, bsnap, grew, visited,
-                                   bits, log, loglen, fcount, indptr, indices)
+                                   bits, log, loglen, fcount, comp, ccount)
             else:
-                _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount,
-                       indptr, indices, pmark, k * m)
+                if m > 1:  # one robot: nothing to exchange, and a call costs refcounts
+                    _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount,
+                           comp, ccount, pmark, k * m)
                 if robust:
                     _share_blocked(m, comm, ccnt, blocked, blog, blen, bsnap, grew, visited,
-                                   bits, log, loglen, fcount, indptr, indices)
+                                   bits, log, loglen, fcount, comp, ccount)
             if robust:
                 _drop(m, grew, rs)
             complete = False
@@ -279,6 +278,11 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
             i = order[a]
             p = pos[i]
             nfree = np.int64(0)
+            stamp = k * m + i + 1
+            if ordered:  # the choices of i's neighbours that i has heard, marked
+                for b in range(ccnt[i]):
+                    if chosen[comm[i, b]] >= 0 and (not lossy or t_ok[i, b]):
+                        cmark[chosen[comm[i, b]]] = stamp
             for e in range(indptr[p], indptr[p + 1]):
                 w = indices[e]
                 ok = True
@@ -288,11 +292,8 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                         break
                 if ok and robust and blocked[i, w]:  # s3-robust: like a blocked neighbour
                     ok = False
-                if ok and ordered:
-                    for b in range(ccnt[i]):
-                        if chosen[comm[i, b]] == w and (not lossy or t_ok[i, b]):
-                            ok = False
-                            break
+                if ok and ordered and cmark[w] == stamp:
+                    ok = False
                 if ok:
                     free[nfree] = w
                     nfree += 1
@@ -366,7 +367,8 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     stood[v] = 1
                     nstood += 1
             pos[i] = v
-            _visit(i, v, visited, bits, log, loglen, fcount, indptr, indices)
+            if not visited[i, v]:  # a call only for what is new (a call costs refcounts)
+                _visit(i, v, visited, bits, log, loglen, fcount, comp, ccount)
             if row_of[i] >= 0 and rs[i, _ACTIVE] != 1:  # no open search: give the row back
                 rows_free[nfree_rows] = row_of[i]
                 nfree_rows += 1
