@@ -87,8 +87,7 @@ def _lend(i, b, row_of, row_sid, rs):
 @njit(cache=True)
 def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx, n_targets,
                starts, situation, variant, budget, r_c, r_so, seed, max_loops, table, trans,
-               move_rate, fail_loop, fail_mode, fail_rate, rate_mode, loss, fixed_from, t_c,
-               silent_loops, visited, bits, log, bfs, route):
+               move_rate, faults, t_c, silent_loops, visited, bits, log, bfs, route):
     """loop.Engine.run: run one search; returns (positions per loop [loops+1, m], stop code,
     found_loop, found_robot, found_vertex, mode, failed_at, messages lost, search time,
     distance per robot, vertices stood on).  The search time is loop.Engine's ``time``: t_c
@@ -97,16 +96,21 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     (repulsion, bfs, ordered, head_wait, ties_first, breadth_one_checks) as uint8; ``budget``
     < 0 = unbounded; ``move_rate``: checks per second in the movement phase (0: none;
     Params.move_checks), whose length comes from the rotation ``table`` and the edge times
-    ``trans`` (kernel/_motion.py).  Faults (algorithm/faults.py): robot r fails at the start of
-    loop ``fail_loop[r]`` (-1: never) in mode ``fail_mode[r]`` (FAIL_CODES), every working
+    ``trans`` (kernel/_motion.py).  ``faults`` (algorithm/faults.py): None, or
+    (fail_loop, fail_mode, fail_rate, rate_mode, loss, fixed_from): robot r fails at the start
+    of loop ``fail_loop[r]`` (-1: never) in mode ``fail_mode[r]`` (FAIL_CODES), every working
     robot with probability ``fail_rate`` per loop in mode ``rate_mode``, every ad-hoc message
     is lost with probability ``loss``; from loop ``fixed_from`` on (-1: never) a fixed point
-    of the loop stops the search as ``deadlock``.  ``silent_loops``: L of s3-robust
-    (Variant.silent_loops, kernel/_robust.py; 0: off).  ``visited``, ``bits`` (zeros),
-    ``log``, ``bfs`` (its marks zero) and ``route``: the per-robot arrays of the module
-    docstring, made by the caller (engine.workspace: numpy's zeros leave untouched pages
-    unallocated, numba's fill them, so at 10^6 vertices only the pages a robot's searches
-    reach count)."""
+    of the loop stops the search as ``deadlock``.  ``silent_loops``: None, or L of s3-robust
+    (Variant.silent_loops, kernel/_robust.py).  Every branch of these features tests the
+    argument itself (``faults is not None``): numba's dead-branch pruning drops such a branch
+    when the argument is None, so a run without them never types or compiles their code
+    (_fail_start, _receive, _signature, _silence, _share_blocked, _drop; a derived flag
+    would not be pruned) and a run with them compiles its own specialisation.  ``visited``,
+    ``bits`` (zeros), ``log``, ``bfs`` (its marks zero) and ``route``: the per-robot arrays
+    of the module docstring, made by the caller (engine.workspace: numpy's zeros leave
+    untouched pages unallocated, numba's fill them, so at 10^6 vertices only the pages a
+    robot's searches reach count)."""
     n = xs.shape[0]
     m = starts.shape[0]
     pmark = np.zeros(n, np.int64)
@@ -135,27 +139,30 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     # faults: failure state, the messages that arrived (only with loss), the fixed point
     mode = np.zeros(m, np.int64)
     failed_at = np.full(m, -1, np.int64)
-    faulty = fail_rate > 0 or loss > 0
-    for r in range(m):
-        if fail_loop[r] >= 0:
-            faulty = True
-    lossy = loss > 0
-    mm = m if lossy else 0
-    h_ok = np.zeros((mm, mm), np.uint8)
-    heard = np.empty((mm, mm), np.int64)
-    hcnt = np.zeros(mm, np.int64)
-    m_ok = np.zeros((mm, mm), np.uint8)
-    mapped = np.empty((mm, mm), np.int64)
-    mcnt = np.zeros(mm, np.int64)
-    t_ok = np.zeros((mm, mm), np.uint8)
-    told = np.empty((mm, mm), np.int64)
-    tcnt = np.zeros(mm, np.int64)
+    lossy = False
     lost = 0
-    ms = m if fixed_from >= 0 else 0
-    sig = np.zeros((ms, 11), np.int64)
-    sfound = np.empty((ms, n if ms > 0 else 0), np.int64)
-    have_sig = np.bool_(False)  # not False: a Literal[bool] compiles _signature twice
     fixed = False
+    if faults is not None:  # pruned without faults, as every ``faults is not None`` below
+        fail_loop, fail_mode, fail_rate, rate_mode, loss, fixed_from = faults
+        failing = fail_rate > 0
+        for r in range(m):
+            if fail_loop[r] >= 0:
+                failing = True
+        lossy = loss > 0
+        mm = m if lossy else 0
+        h_ok = np.zeros((mm, mm), np.uint8)
+        heard = np.empty((mm, mm), np.int64)
+        hcnt = np.zeros(mm, np.int64)
+        m_ok = np.zeros((mm, mm), np.uint8)
+        mapped = np.empty((mm, mm), np.int64)
+        mcnt = np.zeros(mm, np.int64)
+        t_ok = np.zeros((mm, mm), np.uint8)
+        told = np.empty((mm, mm), np.int64)
+        tcnt = np.zeros(mm, np.int64)
+        ms = m if fixed_from >= 0 else 0
+        sig = np.zeros((ms, 11), np.int64)
+        sfound = np.empty((ms, n if ms > 0 else 0), np.int64)
+        have_sig = np.bool_(False)  # not False: a Literal[bool] compiles _signature twice
     forced = True
     cap = 1024
     hist = np.empty((cap, m), np.int64)
@@ -171,10 +178,11 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
             nstood += 1
     repulsion, use_bfs, ordered = variant[0], variant[1], variant[2]
     head_wait, ties_first, count_first = variant[3], variant[4], variant[5]
-    # s3-robust (kernel/_robust.py): blocked vertices, silence counts; sized 0 when off
-    robust = silent_loops > 0
-    mr = m if robust else 0
-    nr = n if robust else 0
+    # s3-robust (kernel/_robust.py): blocked vertices, silence counts; sized 0 when off, its
+    # branches pruned (``silent_loops is not None``)
+    mr = m if silent_loops is not None else 0
+    nr = n if silent_loops is not None else 0
+    silent = np.int64(0) if silent_loops is None else silent_loops  # _plan's L (0: off)
     blocked = np.zeros((mr, nr), np.uint8)
     blog = np.empty((mr, nr), np.int32)
     blen = np.zeros(m, np.int64)
@@ -204,12 +212,12 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
             cap *= 2
         for r in range(m):
             hist[k, r] = pos[r]
-        if faulty:
+        if faults is not None and failing:
             _fail_start(k, m, seed, fail_loop, fail_mode, fail_rate, rate_mode, mode,
                         failed_at)
         # step 1: positions to communication neighbours; robots sensed; choosing order
         _within(xs, ys, pos, m, r_c, r_so, mode, comm, ccnt, sens, scnt)
-        if lossy:
+        if faults is not None and lossy:
             lost += _receive(k, seed, _LOSS_POSITION, loss, m, comm, ccnt, h_ok, heard, hcnt)
             for i in range(m):
                 for a in range(hcnt[i]):
@@ -222,8 +230,8 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     v = pos[comm[i, a]]
                     if not visited[i, v]:
                         _visit(i, v, visited, bits, log, loglen, fcount, indptr, indices)
-        if robust:  # s3-robust rule 1: silent obstacles (loop.Engine._silence)
-            if lossy:
+        if silent_loops is not None:  # s3-robust rule 1: silent obstacles (Engine._silence)
+            if faults is not None and lossy:
                 pending = _silence(k, m, silent_loops, pos, mode, sens, scnt, heard, hcnt,
                                    scount, slast, blocked, blog, blen, grew, visited, bits,
                                    log, loglen, fcount, indptr, indices)
@@ -241,20 +249,20 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
             stop = 1
         # step 3: explored maps; eq. (3)
         if stop == 0:
-            if lossy:
+            if faults is not None and lossy:
                 lost += _receive(k, seed, _LOSS_MAP, loss, m, comm, ccnt, m_ok, mapped, mcnt)
                 _share(m, mapped, mcnt, visited, bits, log, loglen, cursor, snap, fcount,
                        indptr, indices, pmark, k * m)
-                if robust:
+                if silent_loops is not None:
                     _share_blocked(m, mapped, mcnt, blocked, blog, blen, bsnap, grew, visited,
                                    bits, log, loglen, fcount, indptr, indices)
             else:
                 _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount,
                        indptr, indices, pmark, k * m)
-                if robust:
+                if silent_loops is not None:
                     _share_blocked(m, comm, ccnt, blocked, blog, blen, bsnap, grew, visited,
                                    bits, log, loglen, fcount, indptr, indices)
-            if robust:
+            if silent_loops is not None:
                 _drop(m, grew, rs)
             complete = False
             for i in range(m):
@@ -269,7 +277,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
         if stop != 0:
             break
         # steps 4-6: choose in priority order
-        if lossy:
+        if faults is not None and lossy:
             lost += _receive(k, seed, _LOSS_CHOICE, loss, m, comm, ccnt, t_ok, told, tcnt)
         for i in range(m):
             chosen[i] = -1
@@ -286,18 +294,19 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     if pos[sens[i, b]] == w:
                         ok = False
                         break
-                if ok and robust and blocked[i, w]:  # s3-robust: like a blocked neighbour
+                if ok and silent_loops is not None and blocked[i, w]:  # s3-robust: blocked
                     ok = False
                 if ok and ordered:
                     for b in range(ccnt[i]):
-                        if chosen[comm[i, b]] == w and (not lossy or t_ok[i, b]):
+                        if chosen[comm[i, b]] == w and (faults is None or not lossy
+                                                        or t_ok[i, b]):
                             ok = False
                             break
                 if ok:
                     free[nfree] = w
                     nfree += 1
             npts = 0
-            if not lossy:
+            if faults is None or not lossy:
                 npts = ccnt[i]
                 for b in range(npts):
                     j = comm[i, b]
@@ -340,9 +349,10 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     rs[i, _SUPP] = 1
                     c = _plan(i, p, free, nfree, nopt, budget, head_wait, ties_first,
                               count_first, seed, k, visited, indptr, indices, flag, route, rs,
-                              bfs, found_buf, vv, incomplete, silent_loops, waited, blog, blen)
+                              bfs, found_buf, vv, incomplete, silent, waited, blog,
+                              blen)
                     forced = forced and rs[i, _SUPP] <= 1
-                    if robust and rs[i, _WAIT] > 0:  # a wait being counted
+                    if silent_loops is not None and rs[i, _WAIT] > 0:  # a wait counted
                         pending = True
             chosen[i] = c
         if nw < m:  # failed robots stand still (loop.Engine._choose)
@@ -372,7 +382,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                 nfree_rows += 1
                 row_sid[row_of[i]] = rs[i, _SID]
                 row_of[i] = -1
-        if fixed_from >= 0 and k >= fixed_from:  # loop.Engine._check_fixed_point
+        if faults is not None and fixed_from >= 0 and k >= fixed_from:  # _check_fixed_point
             same = _signature(m, pos, flag, loglen, known, rs, bfs, sig, sfound, have_sig)
             have_sig = True
             fixed = forced and same and not pending

@@ -270,19 +270,24 @@ def _variant_code(v: Variant) -> np.ndarray:
 _MODE_CODES = {name: code for code, name in FAIL_CODES.items()}
 
 
-def _fault_arrays(faults: Faults, robots: int) -> tuple[np.ndarray, np.ndarray, int]:
-    """(fail_loop, fail_mode, fixed_from) of run_search for ``faults``: the explicit
-    failures per robot, and the loop from which loop.Engine._check_fixed_point runs (only
-    with explicit failures and nothing random: after the last failure; -1: never)."""
+def _fault_arrays(faults: Faults, robots: int) -> tuple[Any, ...] | None:
+    """run_search's ``faults`` for ``faults``: None without faults (their code is not compiled
+    then), else (fail_loop, fail_mode, fail_rate, rate_mode, loss, fixed_from): the explicit
+    failures per robot, the fail rate and its mode, the message loss, and the loop from which
+    loop.Engine._check_fixed_point runs (only with explicit failures and nothing random: after
+    the last failure; -1: never)."""
+    if not faults.active:
+        return None
     fail_loop = np.full(robots, -1, np.int64)
     fail_mode = np.zeros(robots, np.int64)
     for f in faults.failures:
         fail_loop[f.robot] = f.loop
         fail_mode[f.robot] = _MODE_CODES[f.mode]
     fixed_from = -1
-    if faults.active and faults.fail_rate <= 0 and faults.message_loss <= 0:
+    if faults.fail_rate <= 0 and faults.message_loss <= 0:
         fixed_from = max(f.loop for f in faults.failures)
-    return fail_loop, fail_mode, fixed_from
+    return (fail_loop, fail_mode, float(faults.fail_rate), _MODE_CODES[faults.rate_mode],
+            float(faults.message_loss), fixed_from)
 
 
 def _move_rate(p: Params, v: Variant) -> float:
@@ -367,7 +372,6 @@ def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, 
     if kworld.world is not None and max_loops is None:
         cap = default_max_loops(kworld.world, robots)
     budget = p.bfs_budget
-    fail_loop, fail_mode, fixed_from = _fault_arrays(faults, robots)
     table, trans = kworld.motion_tables()
     xs, ys = kworld.coordinates()
     hist, stop, f_loop, f_robot, f_vertex, mode, failed_at, lost, t, dist, stood = run_search(
@@ -375,9 +379,9 @@ def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, 
         kworld.indices, kworld.key_x, kworld.key_y, kworld.det_ptr, kworld.det_idx,
         kworld.n_targets, np.asarray(start_ids, np.int64), situation, _variant_code(variant),
         -1 if budget is None else int(budget), float(p.r_c), float(p.r_so), seed, cap,
-        table, trans, _move_rate(p, variant), fail_loop, fail_mode, float(faults.fail_rate),
-        _MODE_CODES[faults.rate_mode], float(faults.message_loss), fixed_from, float(p.t_c),
-        int(variant.silent_loops), *workspace(robots, kworld.n))
+        table, trans, _move_rate(p, variant), _fault_arrays(faults, robots), float(p.t_c),
+        int(variant.silent_loops) if variant.silent_loops > 0 else None,
+        *workspace(robots, kworld.n))
     found = np.stack([f_loop, f_robot, f_vertex], axis=1) if kworld.n_targets else \
         np.zeros((0, 3), np.int64)
     return KernelResult(algorithm=variant.name, situation=situation, robots=robots, seed=seed,
