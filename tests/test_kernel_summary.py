@@ -95,3 +95,34 @@ def test_the_interpreted_clearance_of_small_runs_equals_the_compiled_one(
         ref = simulate(None, world=world, algorithm=algorithm, robots=robots,
                        situation=situation, seed=seed, faults=faults, max_loops=400)
         assert fast == ref.clearance
+
+
+@pytest.mark.parametrize("algorithm, robots, situation, faults", [
+    ("s3", 3, 1, None),
+    ("s1", 6, 2, None),
+    ("s3-replan", 4, 2, Faults((RobotFailure(1, 7, "vanish"),), message_loss=0.2)),
+    ("s3", 5, 2, Faults((RobotFailure(0, 3, "vanish"), RobotFailure(2, 9, "stay")))),
+])
+def test_the_interpreted_motion_and_collisions_of_small_runs_equal_the_compiled_ones(
+        algorithm: str, robots: int, situation: int, faults: Faults | None) -> None:
+    """kernel/_motion.move_times (numpy) gives nb_move_times' floats bit for bit, and
+    KernelResult._discrete_collisions the same counts both ways (small runs use the
+    interpreted ones before numba has compiled them), and the reference's."""
+    from trisearch.kernel._motion import move_times, nb_move_times
+
+    world = World.build(load_builtin("paper-fig1"), Params(), robots=robots)
+    for seed in range(3):
+        ker = simulate_kernel(None, world=world, algorithm=algorithm, robots=robots,
+                              situation=situation, seed=seed, faults=faults, max_loops=400)
+        table, trans = ker.kworld.motion_tables()
+        slow = move_times(ker.positions, ker.kworld.lattice, table, trans)
+        fast = nb_move_times(ker.positions, ker.kworld.lattice, table, trans)
+        for a, b in zip(slow, fast, strict=True):  # bit for bit
+            assert a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes()
+        counts = ker._discrete_collisions(compiled=False)
+        assert counts == ker._discrete_collisions(compiled=True)
+        ref = simulate(None, world=world, algorithm=algorithm, robots=robots,
+                       situation=situation, seed=seed, faults=faults, max_loops=400)
+        want = ref.collisions
+        assert counts == (want["same_vertex"], want["swap"], want["follow"])
+        assert ker.collisions == want

@@ -21,8 +21,8 @@ from trisearch.algorithm.motion import edge_vectors, plan_move
 from trisearch.grid import TriGrid
 from trisearch.params import Params
 
-__all__ = ["edge_translation_times", "nb_move_lengths", "nb_move_step", "nb_move_times",
-           "turn_table"]
+__all__ = ["edge_translation_times", "move_times", "nb_move_lengths", "nb_move_step",
+           "nb_move_times", "turn_table"]
 
 
 def turn_table(grid: TriGrid, params: Params) -> np.ndarray:
@@ -93,3 +93,26 @@ def nb_move_lengths(positions, xs, ys):
             if u != v:
                 out[i] += np.hypot(xs[v] - xs[u], ys[v] - ys[u])
     return out
+
+
+def move_times(positions: np.ndarray, lattice: np.ndarray, table: np.ndarray,
+               trans: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`nb_move_times` in numpy, for a small run before numba has compiled it (the
+    first run after an install): the same table look-ups, so the same floats; one numpy step
+    per loop, vectorised over the robots."""
+    loops, m = positions.shape[0] - 1, positions.shape[1]
+    t_rot = np.zeros((max(loops, 0), m))
+    if loops <= 0:
+        return t_rot, np.zeros((0, m))
+    step = lattice[positions[1:]].astype(np.int64) - lattice[positions[:-1]]
+    di, dj = step[..., 0], step[..., 1]
+    d = np.where(dj == 0, np.where(di == 1, 0, 3),  # _direction, element-wise
+                 np.where(dj == 1, np.where(di == 0, 1, 2), np.where(di == 0, 4, 5)))
+    moved = positions[1:] != positions[:-1]
+    t_trans = np.where(moved, trans[d], 0.0)
+    state = np.zeros(m, np.int64)  # 0: initial heading; 1 + d: last direction d
+    for k in np.flatnonzero(moved.any(axis=1)):
+        turn = table[state, d[k]]
+        t_rot[k] = np.where(moved[k], turn, 0.0)
+        state = np.where(moved[k] & ((turn > 0) | (state == 0)), 1 + d[k], state)
+    return t_rot, t_trans

@@ -120,13 +120,15 @@ class KernelResult:
         return [self.kworld.vertex(int(s)) for s in self.positions[0]]
 
     def _motion(self) -> tuple[np.ndarray, np.ndarray]:
-        """(t_rot, t_trans) of every move (kernel/_motion.py)."""
+        """(t_rot, t_trans) of every move (kernel/_motion.py): numba's, or for a small run
+        whose compiled one numba has not made yet, numpy's (the same floats)."""
         if "motion" not in self._cache:
-            from trisearch.kernel._motion import nb_move_times
+            from trisearch.kernel._motion import move_times, nb_move_times
 
             table, trans = self.kworld.motion_tables()
-            self._cache["motion"] = nb_move_times(self.positions, self.kworld.lattice, table,
-                                                  trans)
+            small = self.positions.size <= _INTERPRETED_MOVES and not _ready(nb_move_times)
+            self._cache["motion"] = (move_times if small else nb_move_times)(
+                self.positions, self.kworld.lattice, table, trans)
         return self._cache["motion"]
 
     @property
@@ -226,16 +228,33 @@ class KernelResult:
     def collisions(self) -> dict[str, int]:
         """Discrete collisions of the paths plus continuous-time overlaps (vanished robots
         leave them: loop.Engine.presence)."""
-        from trisearch.kernel._checks import nb_discrete_collisions
-
-        gone = self._gone()
-        if gone is None:
-            gone = np.full(self.robots, self.positions.shape[0] + 1, np.int64)
-        d = nb_discrete_collisions(self.positions, max(self.kworld.n, 1),
-                                   gone.astype(np.int64))
+        d = self._discrete_collisions()
         over = self.clearance.overlaps
         return {"same_vertex": d[0], "swap": d[1], "follow": d[2], "overlap": over,
                 "total": d[0] + d[1] + over}
+
+    def _discrete_collisions(self, compiled: bool | None = None) -> tuple[int, int, int]:
+        """(same_vertex, swap, follow): kernel/_checks.nb_discrete_collisions, or for a small
+        run whose compiled one numba has not made yet (``compiled`` None), the reference's
+        checks.discrete_collisions itself (``compiled`` False)."""
+        from trisearch.kernel._checks import nb_discrete_collisions
+
+        pos = self.positions
+        gone = self._gone()
+        if compiled is None:
+            compiled = pos.size > _INTERPRETED_MOVES or _ready(nb_discrete_collisions)
+        if not compiled:
+            from trisearch.algorithm.checks import discrete_collisions
+
+            present = None if gone is None else \
+                (np.arange(pos.shape[0])[None, :] <= gone[:, None]).tolist()
+            d = discrete_collisions(pos.T.tolist(), present=present)
+            return d["same_vertex"], d["swap"], d["follow"]
+        if gone is None:
+            gone = np.full(self.robots, pos.shape[0] + 1, np.int64)
+        same, swap, follow = nb_discrete_collisions(pos, max(self.kworld.n, 1),
+                                                    gone.astype(np.int64))
+        return int(same), int(swap), int(follow)
 
     @property
     def targets_found(self) -> list[dict[str, Any]]:
@@ -298,6 +317,9 @@ def _move_rate(p: Params, v: Variant) -> float:
 
 #: loops x ordered robot pairs up to which a run's clearance may be the interpreted one
 _INTERPRETED_PAIRS = 20_000
+#: positions (loops x robots) up to which a run's motion times and discrete collisions may
+#: be the interpreted ones
+_INTERPRETED_MOVES = 20_000
 
 
 def _ready(dispatcher: Any) -> bool:
