@@ -119,26 +119,28 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     cursor = np.zeros((m, m), np.int64)
     snap = np.zeros(m, np.int64)
     rs = np.zeros((m, _RS), np.int64)
-    flag = np.zeros(m, np.bool_)
-    pos = starts.copy()
+    flag = np.empty(m, np.bool_)
+    pos = np.empty(m, np.int64)
     comm = np.empty((m, m), np.int64)
     ccnt = np.zeros(m, np.int64)
     sens = np.empty((m, m), np.int64)
     scnt = np.zeros(m, np.int64)
     order = np.empty(m, np.int64)
-    chosen = np.full(m, -1, np.int64)
+    chosen = np.empty(m, np.int64)
     free = np.empty(6, np.int64)
     cand = np.empty(6, np.int64)
     vv = np.empty(6, np.int64)
     found_buf = np.empty(n, np.int64)
     points_i = np.empty(m, np.int64)
     points_j = np.empty(m, np.int64)
-    found_loop = np.full(max(n_targets, 1), -1, np.int64)[:n_targets]
-    found_robot = np.full(max(n_targets, 1), -1, np.int64)[:n_targets]
-    found_vertex = np.full(max(n_targets, 1), -1, np.int64)[:n_targets]
+    found_loop = np.empty(n_targets, np.int64)
+    found_robot = np.empty(n_targets, np.int64)
+    found_vertex = np.empty(n_targets, np.int64)
+    for t in range(n_targets):
+        found_loop[t] = found_robot[t] = found_vertex[t] = -1
     # faults: failure state, the messages that arrived (only with loss), the fixed point
     mode = np.zeros(m, np.int64)
-    failed_at = np.full(m, -1, np.int64)
+    failed_at = np.empty(m, np.int64)
     lossy = False
     lost = 0
     fixed = False
@@ -168,9 +170,25 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     hist = np.empty((cap, m), np.int64)
     # the summary's sums, kept as the run goes (RunResult.search_time, distances, visited)
     search_time = 0.0
-    dist = np.zeros(m)
-    stood = np.zeros(n, np.uint8)
+    dist = np.empty(m)
+    stood = np.empty(n, np.uint8)
+    for v in range(n):
+        stood[v] = 0
     nstood = 0
+    heading = np.zeros(m, np.int64)  # 0: the initial heading; 1 + d: lattice direction d
+    incomplete = np.empty(m, np.bool_)
+    row_of = np.empty(m, np.int64)  # the BFS row lent to each robot (-1: none)
+    row_sid = np.zeros(m, np.int64)  # the last search id of each row
+    rows_free = np.empty(m, np.int64)  # a stack of the rows not lent
+    nfree_rows = m
+    # element loops, not np.full, arange, copy or zeros of another dtype: each is one more
+    # numba implementation to compile (cold start)
+    for r in range(m):
+        pos[r] = starts[r]
+        flag[r] = incomplete[r] = False
+        dist[r] = 0.0
+        chosen[r] = failed_at[r] = row_of[r] = -1
+        rows_free[r] = m - 1 - r
     for r in range(m):
         _visit(r, pos[r], visited, bits, log, loglen, fcount, indptr, indices)
         if not stood[pos[r]]:
@@ -183,20 +201,15 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     mr = m if silent_loops is not None else 0
     nr = n if silent_loops is not None else 0
     silent = np.int64(0) if silent_loops is None else silent_loops  # _plan's L (0: off)
-    blocked = np.zeros((mr, nr), np.uint8)
     blog = np.empty((mr, nr), np.int32)
     blen = np.zeros(m, np.int64)
-    bsnap = np.zeros(m, np.int64)
-    scount = np.zeros((mr, nr), np.int64)
-    slast = np.full((mr, nr), -2, np.int64)
-    grew = np.zeros(m, np.bool_)
+    if silent_loops is not None:
+        blocked = np.zeros((mr, nr), np.uint8)
+        bsnap = np.zeros(m, np.int64)
+        scount = np.zeros((mr, nr), np.int64)
+        slast = np.full((mr, nr), -2, np.int64)
+        grew = np.zeros(m, np.bool_)
     pending = False
-    heading = np.zeros(m, np.int64)  # 0: the initial heading; 1 + d: lattice direction d
-    incomplete = np.zeros(m, np.bool_)
-    row_of = np.full(m, -1, np.int64)  # the BFS row lent to each robot (-1: none)
-    row_sid = np.zeros(m, np.int64)  # the last search id of each row
-    rows_free = np.arange(m)[::-1].copy()  # a stack of the rows not lent
-    nfree_rows = m
     # counters passed to calls start as np.int64: a plain 0 is typed Literal[int](0) in
     # numba's first inference pass and compiles every callee a second time (cold start)
     k = np.int64(0)
