@@ -152,7 +152,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.engine == "kernel":
         from trisearch.kernel import warm_up
 
-        warm_up()  # compiled (or loaded) once here; forked workers inherit it
+        # compiled (or loaded) once here, with and without faults: forked workers inherit it
+        warm_up(SCENARIOS["10 % of messages lost"], algorithms)
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
         rows = list(pool.map(_cell, jobs))
     wall = time.perf_counter() - t0

@@ -55,6 +55,24 @@ def test_the_compile_notice_shows_only_with_a_cold_cache(tmp_path) -> None:  # t
     assert compile_notice() is None
 
 
+def test_the_compile_notice_names_the_specialisation_a_run_takes() -> None:
+    """run_search is compiled without fault and s3-robust code for a plain run, with it for a
+    run that has them (kernel/_search.py): the notice asks for the run's own."""
+    from trisearch.kernel import _needed, _notice, _specialisation
+    from trisearch.kernel._search import run_search
+
+    simulate_kernel(load_builtin("paper-fig1"), robots=2, seed=0)
+    assert (False, False) in {_specialisation(sig) for sig in run_search.signatures}
+    lossy = Faults(message_loss=0.1)
+    assert _needed(None, ["s3"]) == {(False, False)}
+    assert _needed(lossy, ["s3-robust"]) == {(True, True)}
+    assert _needed(lossy, ["s1", "s3-robust", "r"]) == {(True, False), (True, True)}
+    assert _needed(Faults(), ["s3"]) == {(False, False)}  # no fault can happen
+    assert _notice({(False, False)}, {(False, False)}) is None
+    said = _notice({(False, False)}, {(True, False)})
+    assert said is not None and said.startswith("compiling the search kernel, once")
+
+
 def test_a_vanished_robots_left_behind_position_bounds_no_clearance() -> None:
     """Robots 0 and 1 stand 5 m apart; robot 2, vanished from the start, was left 1 m from
     robot 0.  The prefilter's attained distance must come from present pairs only (it was 1 m,

@@ -242,7 +242,7 @@ def _run_kernel(args: argparse.Namespace, search_map, params: Params,  # type: i
                                max_vertices=args.max_vertices)
     if said:  # --engine auto picked the kernel
         print(f"trisearch run: {said}", file=sys.stderr, flush=True)
-    notice = compile_notice()
+    notice = compile_notice(faults, args.algorithm)
     if notice:
         print(notice, file=sys.stderr, flush=True)
     result = simulate_kernel(None, kworld=kworld, algorithm=args.algorithm,

@@ -8,6 +8,11 @@ The baselines (R, RU, RW, LF, LFP) are :func:`simulate_baseline_kernel`, checked
 ``properties/test_differential_baselines.py``.
 """
 
+import inspect
+from collections.abc import Iterable
+
+from trisearch.algorithm.faults import Faults
+from trisearch.algorithm.variants import Variant
 from trisearch.kernel.baselines import simulate_baseline_kernel
 from trisearch.kernel.engine import KernelResult, simulate_kernel
 from trisearch.kernel.world import KernelWorld
@@ -15,11 +20,14 @@ from trisearch.kernel.world import KernelWorld
 __all__ = ["KernelResult", "KernelWorld", "simulate_baseline_kernel", "simulate_kernel"]
 
 
-def warm_up() -> None:
+def warm_up(faults: Faults | None = None, algorithms: Iterable[str | Variant] = ()) -> None:
     """Compile (or load from the cache) every kernel function once, on a tiny map, so that
-    worker processes forked afterwards start with them ready (sweeps call this first)."""
+    worker processes forked afterwards start with them ready (sweeps call this first): the
+    fault-free search, and the specialisations of run_search (kernel/_search.py) that runs with
+    ``faults`` or any of ``algorithms`` (s3-robust's code) take."""
     from shapely.geometry import box
 
+    from trisearch.algorithm.faults import RobotFailure
     from trisearch.kernel.baselines import simulate_baseline_kernel
     from trisearch.maps.model import SearchMap
     from trisearch.params import Params
@@ -29,6 +37,10 @@ def warm_up() -> None:
     for situation in (1, 2):
         r = simulate_kernel(None, kworld=kw, robots=2, situation=situation, seed=0)
         r.summary()
+    faulty = Faults((RobotFailure(0, 1),), message_loss=0.1)
+    for flags in sorted(_needed(faults, algorithms) - {(False, False)}):
+        simulate_kernel(None, kworld=kw, algorithm="s3-robust" if flags[1] else "s3", robots=2,
+                        situation=2, seed=0, faults=faulty if flags[0] else None).summary()
     from trisearch.algorithm.world import World
 
     world = World.build(tiny, Params(), robots=2)
@@ -36,20 +48,53 @@ def warm_up() -> None:
         simulate_baseline_kernel(world, alg, robots=2, situation=2, seed=0, paths=False)
 
 
-def compile_notice() -> str | None:
+def _needed(faults: Faults | None, algorithms: Iterable[str | Variant]) -> set[tuple[bool, bool]]:
+    """The (faults, s3-robust) specialisations of run_search that runs with ``faults`` and
+    ``algorithms`` take (the S1-S3 family; others do not run on run_search)."""
+    from trisearch.algorithm.variants import VARIANTS, get_variant
+
+    faulty = faults is not None and faults.active
+    robust = {get_variant(a).silent_loops > 0 for a in algorithms
+              if not isinstance(a, str) or a in VARIANTS}
+    return {(faulty, r) for r in robust or {False}}
+
+
+def _specialisation(signature: tuple) -> tuple[bool, bool]:
+    """(faults, s3-robust) of one of run_search's compiled signatures: which of its
+    ``faults`` and ``silent_loops`` arguments are not None."""
+    from numba.core import types
+
+    from trisearch.kernel._search import run_search
+
+    names = list(inspect.signature(run_search.py_func).parameters)
+    return tuple(not isinstance(signature[names.index(a)], types.NoneType)  # type: ignore
+                 for a in ("faults", "silent_loops"))
+
+
+def compile_notice(faults: Faults | None = None,
+                   algorithm: str | Variant = "s3") -> str | None:
     """The one line to show before a kernel run whose compiled search is not in numba's cache
-    yet (the first run after an install or a change of the kernel: about 30 s of CPU on a
-    2-core machine, benchmarks/kernel.py --jit-only), or None when it is cached or the cache
-    cannot be inspected."""
+    yet (the first run after an install or a change of the kernel; its specialisation with
+    faults or s3-robust's code is compiled the first time such a run comes:
+    benchmarks/kernel.py --jit-only), or None when it is cached or the cache cannot be
+    inspected."""
     from trisearch.kernel._search import run_search
 
     try:
-        cached = bool(run_search._cache._cache_file._load_index())
+        have = [key[0] for key in run_search._cache._cache_file._load_index()]
+        have += list(run_search.signatures)
+        ready = {_specialisation(sig) for sig in have}
     except Exception:  # a numba without these internals: say nothing rather than guess
         return None
-    if cached or run_search.signatures:
+    return _notice(ready, _needed(faults, [algorithm]))
+
+
+def _notice(ready: set[tuple[bool, bool]], want: set[tuple[bool, bool]]) -> str | None:
+    """compile_notice's line for the specialisations ``want`` when ``ready`` are compiled."""
+    if want <= ready:
         return None
-    return "compiling the search kernel, once (cached afterwards), ~30 s of CPU ..."
+    cost = "~15 s" if want == {(False, False)} else "~20 s"
+    return f"compiling the search kernel, once (cached afterwards), {cost} of CPU ..."
 
 
 __all__ += ["compile_notice", "warm_up"]

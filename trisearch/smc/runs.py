@@ -141,5 +141,5 @@ class RunSource:
         if self.engine == "kernel" and self.algorithm in ENGINE_ALGORITHMS:
             from trisearch.kernel import warm_up
 
-            warm_up()
+            warm_up(self.faults, [self.algorithm])
             kernel_world(self.ctx, self.robots)

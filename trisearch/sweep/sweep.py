@@ -112,7 +112,9 @@ def _run_shared(store: SweepStore, ctx: RunContext, specs: list[RunSpec], *, job
                 if engine == "kernel" and not warmed:
                     from trisearch.kernel import warm_up
 
-                    warm_up()  # compile once here: forked workers inherit the kernel
+                    # compile once here (the runs' specialisations): forked workers inherit it
+                    warm_up(Faults.from_dict(ctx.faults) if ctx.faults else None,
+                            {s.algorithm for s in todo})
                     warmed = True
                 execute(ctx, mine, on_result, jobs=jobs, scheduler=scheduler)
                 ran += len(mine)
