@@ -144,3 +144,36 @@ def test_the_interpreted_motion_and_collisions_of_small_runs_equal_the_compiled_
         want = ref.collisions
         assert counts == (want["same_vertex"], want["swap"], want["follow"])
         assert ker.collisions == want
+
+
+@pytest.mark.parametrize("algorithm, robots, r_c, faults", [
+    ("s1", 16, None, None),
+    ("s3", 9, 1000.0, None),
+    ("s3", 6, None, Faults((RobotFailure(0, 3, "vanish"), RobotFailure(2, 9, "stay")))),
+])
+def test_the_pairs_of_few_robots_are_the_binned_pairs(algorithm: str, robots: int,
+                                                      r_c: float | None,
+                                                      faults: Faults | None) -> None:
+    """kernel/_clearance: every pair in x order (up to FEW_ROBOTS robots) and the binned
+    pairs give the same candidates (loop, pair, bound), bit for bit, in some order."""
+    import numpy as np
+    from shapely.geometry import box
+
+    from trisearch.algorithm.clearance import _TOUCH
+    from trisearch.kernel._clearance import _binned_pairs, _few_pairs
+    from trisearch.maps.model import SearchMap
+
+    params = Params() if r_c is None else Params(r_c=r_c)
+    world = World.build(SearchMap(area=box(0.0, 0.0, 20.0, 20.0), name="open-20"), params,
+                        robots=robots)
+    for seed in range(3):
+        ker = simulate_kernel(None, world=world, algorithm=algorithm, robots=robots,
+                              situation=2, seed=seed, faults=faults, max_loops=300)
+        gone = ker._gone()
+        gone = (np.full(robots, ker.positions.shape[0] + 1, np.int64) if gone is None
+                else gone.astype(np.int64))
+        xs, ys = ker.kworld.coordinates()
+        got = [_f(xs, ys, ker.positions, 2.0 * params.r_rob, _TOUCH, gone)
+               for _f in (_few_pairs, _binned_pairs)]
+        few, binned = (sorted(zip(*(a.tolist() for a in g), strict=True)) for g in got)
+        assert few == binned and len(few) > 0

@@ -11,13 +11,15 @@ as the reference's, compiled here: ``nb_clearance_scan``).
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numba import njit
 from numba.extending import register_jitable
 
 from trisearch import segments
 
-__all__ = ["candidate_pairs", "nb_clearance_scan"]
+__all__ = ["FEW_ROBOTS", "candidate_pairs", "nb_clearance_scan", "pairs_kernel"]
 
 for _f in segments.JITABLE:  # the same code, compiled where a kernel function calls it
     register_jitable(_f)
@@ -111,12 +113,129 @@ def _lengths(xs, ys, P, k, m, length):
         length[i] = np.hypot(xs[P[k + 1, i]] - xs[P[k, i]], ys[P[k + 1, i]] - ys[P[k, i]])
 
 
-@njit(cache=True)
-def candidate_pairs(xs, ys, P, threshold, touch, gone):
+#: robots up to which candidate_pairs looks at every pair (below, binning costs more than it
+#: saves)
+FEW_ROBOTS = 32
+
+
+def candidate_pairs(xs: np.ndarray, ys: np.ndarray, P: np.ndarray, threshold: float,
+                    touch: float, gone: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(loops, pair indices in triu order, bounds) of the pairs worth an exact look, for
     the moves from P[k] to P[k + 1] (vertex ids; coordinates xs, ys); robot i is present in
     the loops k < gone[i] (a vanished robot's left-behind position bounds nothing, as in
-    clearance.candidate_pairs).
+    clearance.candidate_pairs): every (loop, pair) whose swept segments come closer than
+    max(attained distance, threshold) + touch, in an order of no consequence (nb_clearance_scan
+    sorts them).  :func:`_few_pairs` for up to FEW_ROBOTS robots, else :func:`_binned_pairs`."""
+    return pairs_kernel(P.shape[1])(xs, ys, P, threshold, touch, gone)
+
+
+def pairs_kernel(m: int) -> Any:
+    """The compiled function candidate_pairs takes for m robots."""
+    return _few_pairs if m <= FEW_ROBOTS else _binned_pairs
+
+
+@njit(cache=True)
+def _few_pairs(xs, ys, P, threshold, touch, gone):
+    """candidate_pairs over every pair, in one pass: each pair of each loop updates the
+    attained distance (the present pairs' smallest start distance so far) and is kept when its
+    segment distance is below the limit of that attained distance (never below the final
+    one), cut to the final limit at the end.  The robots of a loop are taken in increasing x
+    of their start, so that the pairs of a robot end where the x gap alone reaches the limit
+    plus both move lengths (nothing farther can lower the attained distance or be kept); a
+    pair whose start distance minus both move lengths is not below the limit is skipped, as
+    _collect does, and so is one whose segments' bounding boxes are that far apart (a lower
+    bound of the segment distance, with the same 1e-9 margin)."""
+    n_loops, m = P.shape[0] - 1, P.shape[1]
+    upper2 = np.inf
+    limit = np.inf
+    box2 = np.inf
+    x0 = np.empty(m)
+    y0 = np.empty(m)
+    x1 = np.empty(m)
+    y1 = np.empty(m)
+    length = np.empty(m)
+    box = np.empty((m, 4))  # x low, x high, y low, y high
+    order = np.empty(m, np.int64)
+    ks = np.empty(1024, np.int64)
+    ps = np.empty(1024, np.int64)
+    bs = np.empty(1024, np.float64)
+    n = 0
+    for k in range(n_loops):
+        longest = 0.0
+        for i in range(m):
+            x0[i] = xs[P[k, i]]
+            y0[i] = ys[P[k, i]]
+            x1[i] = xs[P[k + 1, i]]
+            y1[i] = ys[P[k + 1, i]]
+            length[i] = np.hypot(x1[i] - x0[i], y1[i] - y0[i])
+            longest = max(longest, length[i])
+            box[i, 0] = min(x0[i], x1[i])
+            box[i, 1] = max(x0[i], x1[i])
+            box[i, 2] = min(y0[i], y1[i])
+            box[i, 3] = max(y0[i], y1[i])
+            b = i - 1  # insertion sort by start x
+            while b >= 0 and x0[order[b]] > x0[i]:
+                order[b + 1] = order[b]
+                b -= 1
+            order[b + 1] = i
+        for a in range(m):
+            ia = order[a]
+            for c in range(a + 1, m):
+                ja = order[c]
+                if x0[ja] - x0[ia] >= limit + length[ia] + longest + 1e-9:
+                    break
+                i, j = min(ia, ja), max(ia, ja)
+                dx = x0[j] - x0[i]
+                dy = y0[j] - y0[i]
+                d2 = dx * dx + dy * dy
+                if d2 < upper2 and k < gone[i] and k < gone[j]:
+                    upper2 = d2
+                    limit = max(np.sqrt(upper2), threshold) + touch
+                    box2 = (limit + 1e-9) * (limit + 1e-9)
+                reach = limit + length[i] + length[j] + 1e-9
+                if d2 >= reach * reach:
+                    continue
+                gx = max(box[j, 0] - box[i, 1], box[i, 0] - box[j, 1], 0.0)
+                gy = max(box[j, 2] - box[i, 3], box[i, 2] - box[j, 3], 0.0)
+                if gx * gx + gy * gy >= box2:
+                    continue
+                bound = segments.segment_distance(x0[i], y0[i], x1[i], y1[i], x0[j], y0[j],
+                                                  x1[j], y1[j])
+                if bound < limit:
+                    if n == ks.shape[0]:
+                        ks, ps, bs = _grown(ks, ps, bs)
+                    ks[n] = k
+                    ps[n] = i * m - (i * (i + 1)) // 2 + (j - i - 1)
+                    bs[n] = bound
+                    n += 1
+    keep = 0
+    for q in range(n):
+        if bs[q] < limit:
+            ks[keep] = ks[q]
+            ps[keep] = ps[q]
+            bs[keep] = bs[q]
+            keep += 1
+    return ks[:keep].copy(), ps[:keep].copy(), bs[:keep].copy()
+
+
+@njit(cache=True)
+def _grown(ks, ps, bs):
+    """(ks, ps, bs) twice as long, their contents kept (element loops: a slice assignment
+    compiles numba's broadcasting)."""
+    n = ks.shape[0]
+    ks2 = np.empty(2 * n, np.int64)
+    ps2 = np.empty(2 * n, np.int64)
+    bs2 = np.empty(2 * n, np.float64)
+    for q in range(n):
+        ks2[q] = ks[q]
+        ps2[q] = ps[q]
+        bs2[q] = bs[q]
+    return ks2, ps2, bs2
+
+
+@njit(cache=True)
+def _binned_pairs(xs, ys, P, threshold, touch, gone):
+    """candidate_pairs for many robots.
 
     Robots are binned per loop in cells of side 3 a_max + threshold + 1 (a_max: the longest
     move), so only pairs in the same or adjacent cells are examined; when a run has no such

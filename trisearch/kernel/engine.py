@@ -165,7 +165,7 @@ class KernelResult:
         small run whose compiled clearance numba has not made yet (``compiled`` None), the
         reference's own (``compiled`` False): the same result without ~15 s of compiling."""
         from trisearch.algorithm.clearance import _TOUCH
-        from trisearch.kernel._clearance import candidate_pairs, nb_clearance_scan
+        from trisearch.kernel._clearance import candidate_pairs, nb_clearance_scan, pairs_kernel
 
         pos, params = self.positions, self.params
         threshold = 2.0 * params.r_rob
@@ -176,7 +176,7 @@ class KernelResult:
                 else gone.astype(np.int64))
         if compiled is None:
             compiled = (pos.shape[0] * self.robots * (self.robots - 1) > _INTERPRETED_PAIRS
-                        or _ready(candidate_pairs) and _ready(nb_clearance_scan))
+                        or _ready(pairs_kernel(self.robots)) and _ready(nb_clearance_scan))
         if not compiled:
             return self._clearance_interpreted(gone)
         xs, ys = self.kworld.coordinates()
