@@ -335,6 +335,26 @@ def _order(b, key):
 def nb_clearance_scan(ks, ps, bs, xs, ys, P, t_rot, t_trans, gone, t_c, v_max, acc,
                       threshold, touch):
     """algorithm/clearance.clearance on the candidates of :func:`candidate_pairs`, compiled:
+    :func:`_scan` first on the candidates whose bound is below the largest bound minus
+    ``touch`` (often most candidates tie at the largest, the attained distance), which is the
+    whole scan when the scan would stop at the first one left out (its bound is not below
+    the best distance found or the overlap threshold, minus ``touch``: scan_pairs' break);
+    else on all of them.  The same candidates are examined in the same order either way."""
+    cut = -np.inf
+    for q in range(bs.shape[0]):
+        cut = max(cut, bs[q] - touch)
+    res = _scan(ks, ps, bs, xs, ys, P, t_rot, t_trans, gone, t_c, v_max, acc, threshold,
+                touch, cut)
+    if cut >= max(res[0], threshold) - touch:
+        return res
+    return _scan(ks, ps, bs, xs, ys, P, t_rot, t_trans, gone, t_c, v_max, acc, threshold,
+                 touch, np.inf)
+
+
+@njit(cache=True)
+def _scan(ks, ps, bs, xs, ys, P, t_rot, t_trans, gone, t_c, v_max, acc, threshold, touch,
+          cut):
+    """The scan on the candidates with a bound below ``cut``:
     the present pairs only (k < gone[i], gone[j]), the loops with candidates renumbered in
     increasing order (np.unique), ordered by (bound, loop, pair) (np.lexsort), then
     segments.scan_pairs on those loops' starts, ends, translation starts (t_c + t_rot) and
@@ -355,7 +375,7 @@ def nb_clearance_scan(ks, ps, bs, xs, ys, P, t_rot, t_trans, gone, t_c, v_max, a
     keep = np.zeros(ks.shape[0], np.bool_)
     for q in range(ks.shape[0]):
         k = ks[q]
-        if k < gone[ii[ps[q]]] and k < gone[jj[ps[q]]]:
+        if bs[q] < cut and k < gone[ii[ps[q]]] and k < gone[jj[ps[q]]]:
             keep[q] = True
             local[k] = 0
     loops = np.empty(n_loops, np.int64)
