@@ -113,18 +113,18 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     robot's searches reach count)."""
     n = xs.shape[0]
     m = starts.shape[0]
-    pmark = np.zeros(n, np.int64)
-    loglen = np.zeros(m, np.int64)
-    fcount = np.zeros(m, np.int64)
-    cursor = np.zeros((m, m), np.int64)
-    snap = np.zeros(m, np.int64)
-    rs = np.zeros((m, _RS), np.int64)
+    pmark = np.empty(n, np.int64)
+    loglen = np.empty(m, np.int64)
+    fcount = np.empty(m, np.int64)
+    cursor = np.empty((m, m), np.int64)
+    snap = np.empty(m, np.int64)
+    rs = np.empty((m, _RS), np.int64)
     flag = np.empty(m, np.bool_)
     pos = np.empty(m, np.int64)
     comm = np.empty((m, m), np.int64)
-    ccnt = np.zeros(m, np.int64)
+    ccnt = np.empty(m, np.int64)
     sens = np.empty((m, m), np.int64)
-    scnt = np.zeros(m, np.int64)
+    scnt = np.empty(m, np.int64)
     order = np.empty(m, np.int64)
     chosen = np.empty(m, np.int64)
     free = np.empty(6, np.int64)
@@ -139,7 +139,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     for t in range(n_targets):
         found_loop[t] = found_robot[t] = found_vertex[t] = -1
     # faults: failure state, the messages that arrived (only with loss), the fixed point
-    mode = np.zeros(m, np.int64)
+    mode = np.empty(m, np.int64)
     failed_at = np.empty(m, np.int64)
     lossy = False
     lost = 0
@@ -174,21 +174,28 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     stood = np.empty(n, np.uint8)
     for v in range(n):
         stood[v] = 0
+        pmark[v] = 0
     nstood = 0
-    heading = np.zeros(m, np.int64)  # 0: the initial heading; 1 + d: lattice direction d
+    heading = np.empty(m, np.int64)  # 0: the initial heading; 1 + d: lattice direction d
     incomplete = np.empty(m, np.bool_)
     row_of = np.empty(m, np.int64)  # the BFS row lent to each robot (-1: none)
-    row_sid = np.zeros(m, np.int64)  # the last search id of each row
+    row_sid = np.empty(m, np.int64)  # the last search id of each row
     rows_free = np.empty(m, np.int64)  # a stack of the rows not lent
     nfree_rows = m
-    # element loops, not np.full, arange, copy or zeros of another dtype: each is one more
-    # numba implementation to compile (cold start)
+    # element loops, not np.zeros, full, arange or copy: each is one more numba
+    # implementation to compile (cold start)
     for r in range(m):
         pos[r] = starts[r]
         flag[r] = incomplete[r] = False
         dist[r] = 0.0
         chosen[r] = failed_at[r] = row_of[r] = -1
         rows_free[r] = m - 1 - r
+        loglen[r] = fcount[r] = snap[r] = ccnt[r] = scnt[r] = mode[r] = heading[r] = 0
+        row_sid[r] = 0
+        for c in range(m):
+            cursor[r, c] = 0
+        for c in range(_RS):
+            rs[r, c] = 0
     for r in range(m):
         _visit(r, pos[r], visited, bits, log, loglen, fcount, indptr, indices)
         if not stood[pos[r]]:
@@ -202,7 +209,9 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     nr = n if silent_loops is not None else 0
     silent = np.int64(0) if silent_loops is None else silent_loops  # _plan's L (0: off)
     blog = np.empty((mr, nr), np.int32)
-    blen = np.zeros(m, np.int64)
+    blen = np.empty(m, np.int64)
+    for r in range(m):
+        blen[r] = 0
     if silent_loops is not None:
         blocked = np.zeros((mr, nr), np.uint8)
         bsnap = np.zeros(m, np.int64)
