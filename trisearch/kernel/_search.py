@@ -89,8 +89,7 @@ def _lend(i, b, row_of, row_sid, rs):
 @njit(cache=True)
 def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx, n_targets,
                starts, situation, variant, budget, r_c, r_so, seed, max_loops, table, trans,
-               move_rate, fail_loop, fail_mode, fail_rate, rate_mode, loss, fixed_from, t_c,
-               silent_loops, visited, bits, log, bfs, route, ccount, comp):
+               move_rate, faults, t_c, silent_loops, visited, bits, log, bfs, route, ccount, comp):
     """loop.Engine.run: run one search; returns (positions per loop [loops+1, m], stop code,
     found_loop, found_robot, found_vertex, mode, failed_at, messages lost, search time,
     distance per robot, vertices stood on).  The search time is loop.Engine's ``time``: t_c
@@ -99,75 +98,109 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
     (repulsion, bfs, ordered, head_wait, ties_first, breadth_one_checks) as uint8; ``budget``
     < 0 = unbounded; ``move_rate``: checks per second in the movement phase (0: none;
     Params.move_checks), whose length comes from the rotation ``table`` and the edge times
-    ``trans`` (kernel/_motion.py).  Faults (algorithm/faults.py): robot r fails at the start of
-    loop ``fail_loop[r]`` (-1: never) in mode ``fail_mode[r]`` (FAIL_CODES), every working
+    ``trans`` (kernel/_motion.py).  ``faults`` (algorithm/faults.py): None, or
+    (fail_loop, fail_mode, fail_rate, rate_mode, loss, fixed_from): robot r fails at the start
+    of loop ``fail_loop[r]`` (-1: never) in mode ``fail_mode[r]`` (FAIL_CODES), every working
     robot with probability ``fail_rate`` per loop in mode ``rate_mode``, every ad-hoc message
     is lost with probability ``loss``; from loop ``fixed_from`` on (-1: never) a fixed point
-    of the loop stops the search as ``deadlock``.  ``silent_loops``: L of s3-robust
-    (Variant.silent_loops, kernel/_robust.py; 0: off).  ``visited``, ``bits`` (zeros),
-    ``log``, ``bfs`` (its marks zero) and ``route``: the per-robot arrays of the module
-    docstring, made by the caller (engine.workspace: numpy's zeros leave untouched pages
-    unallocated, numba's fill them, so at 10^6 vertices only the pages a robot's searches
-    reach count); ``ccount`` (every component untouched) and ``comp``: the frontier count
-    (kernel/_knowledge.py)."""
+    of the loop stops the search as ``deadlock``.  ``silent_loops``: None, or L of s3-robust
+    (Variant.silent_loops, kernel/_robust.py).  Every branch of these features tests the
+    argument itself (``faults is not None``): numba's dead-branch pruning drops such a branch
+    when the argument is None, so a run without them never types or compiles their code
+    (_fail_start, _receive, _signature, _silence, _share_blocked, _drop; a derived flag
+    would not be pruned) and a run with them compiles its own specialisation.  ``visited``,
+    ``bits`` (zeros), ``log``, ``bfs`` (its marks zero) and ``route``: the per-robot arrays
+    of the module docstring, made by the caller (engine.workspace: numpy's zeros leave
+    untouched pages unallocated, numba's fill them, so at 10^6 vertices only the pages a
+    robot's searches reach count); ``ccount`` (every component untouched) and ``comp``: the
+    frontier count (kernel/_knowledge.py)."""
     n = xs.shape[0]
     m = starts.shape[0]
-    pmark = np.zeros(n, np.int64)
-    cmark = np.zeros(n, np.int64)  # a vertex chosen by a neighbour of robot i: k * m + i + 1
-    loglen = np.zeros(m, np.int64)
-    fcount = np.zeros(m, np.int64)
-    cursor = np.zeros((m, m), np.int64)
-    snap = np.zeros(m, np.int64)
-    rs = np.zeros((m, _RS), np.int64)
-    flag = np.zeros(m, np.bool_)
-    pos = starts.copy()
+    pmark = np.empty(n, np.int64)
+    cmark = np.empty(n, np.int64)  # a vertex chosen by a neighbour of robot i: k * m + i + 1
+    loglen = np.empty(m, np.int64)
+    fcount = np.empty(m, np.int64)
+    cursor = np.empty((m, m), np.int64)
+    snap = np.empty(m, np.int64)
+    rs = np.empty((m, _RS), np.int64)
+    flag = np.empty(m, np.bool_)
+    pos = np.empty(m, np.int64)
     comm = np.empty((m, m), np.int64)
-    ccnt = np.zeros(m, np.int64)
+    ccnt = np.empty(m, np.int64)
     sens = np.empty((m, m), np.int64)
-    scnt = np.zeros(m, np.int64)
+    scnt = np.empty(m, np.int64)
     order = np.empty(m, np.int64)
-    chosen = np.full(m, -1, np.int64)
+    chosen = np.empty(m, np.int64)
     free = np.empty(6, np.int64)
     cand = np.empty(6, np.int64)
     vv = np.empty(6, np.int64)
     found_buf = np.empty(n, np.int64)
     points_i = np.empty(m, np.int64)
     points_j = np.empty(m, np.int64)
-    found_loop = np.full(max(n_targets, 1), -1, np.int64)[:n_targets]
-    found_robot = np.full(max(n_targets, 1), -1, np.int64)[:n_targets]
-    found_vertex = np.full(max(n_targets, 1), -1, np.int64)[:n_targets]
+    found_loop = np.empty(n_targets, np.int64)
+    found_robot = np.empty(n_targets, np.int64)
+    found_vertex = np.empty(n_targets, np.int64)
+    for t in range(n_targets):
+        found_loop[t] = found_robot[t] = found_vertex[t] = -1
     # faults: failure state, the messages that arrived (only with loss), the fixed point
-    mode = np.zeros(m, np.int64)
-    failed_at = np.full(m, -1, np.int64)
-    faulty = fail_rate > 0 or loss > 0
-    for r in range(m):
-        if fail_loop[r] >= 0:
-            faulty = True
-    lossy = loss > 0
-    mm = m if lossy else 0
-    h_ok = np.zeros((mm, mm), np.uint8)
-    heard = np.empty((mm, mm), np.int64)
-    hcnt = np.zeros(mm, np.int64)
-    m_ok = np.zeros((mm, mm), np.uint8)
-    mapped = np.empty((mm, mm), np.int64)
-    mcnt = np.zeros(mm, np.int64)
-    t_ok = np.zeros((mm, mm), np.uint8)
-    told = np.empty((mm, mm), np.int64)
-    tcnt = np.zeros(mm, np.int64)
+    mode = np.empty(m, np.int64)
+    failed_at = np.empty(m, np.int64)
+    lossy = False
     lost = 0
-    ms = m if fixed_from >= 0 else 0
-    sig = np.zeros((ms, 11), np.int64)
-    sfound = np.empty((ms, n if ms > 0 else 0), np.int64)
-    have_sig = np.bool_(False)  # not False: a Literal[bool] compiles _signature twice
     fixed = False
+    if faults is not None:  # pruned without faults, as every ``faults is not None`` below
+        fail_loop, fail_mode, fail_rate, rate_mode, loss, fixed_from = faults
+        failing = fail_rate > 0
+        for r in range(m):
+            if fail_loop[r] >= 0:
+                failing = True
+        lossy = loss > 0
+        mm = m if lossy else 0
+        h_ok = np.zeros((mm, mm), np.uint8)
+        heard = np.empty((mm, mm), np.int64)
+        hcnt = np.zeros(mm, np.int64)
+        m_ok = np.zeros((mm, mm), np.uint8)
+        mapped = np.empty((mm, mm), np.int64)
+        mcnt = np.zeros(mm, np.int64)
+        t_ok = np.zeros((mm, mm), np.uint8)
+        told = np.empty((mm, mm), np.int64)
+        tcnt = np.zeros(mm, np.int64)
+        ms = m if fixed_from >= 0 else 0
+        sig = np.zeros((ms, 11), np.int64)
+        sfound = np.empty((ms, n if ms > 0 else 0), np.int64)
+        have_sig = np.bool_(False)  # not False: a Literal[bool] compiles _signature twice
     forced = True
     cap = 1024
     hist = np.empty((cap, m), np.int64)
     # the summary's sums, kept as the run goes (RunResult.search_time, distances, visited)
     search_time = 0.0
-    dist = np.zeros(m)
-    stood = np.zeros(n, np.uint8)
+    dist = np.empty(m)
+    stood = np.empty(n, np.uint8)
+    for v in range(n):
+        stood[v] = 0
+        pmark[v] = 0
+        cmark[v] = 0
     nstood = 0
+    heading = np.empty(m, np.int64)  # 0: the initial heading; 1 + d: lattice direction d
+    incomplete = np.empty(m, np.bool_)
+    row_of = np.empty(m, np.int64)  # the BFS row lent to each robot (-1: none)
+    row_sid = np.empty(m, np.int64)  # the last search id of each row
+    rows_free = np.empty(m, np.int64)  # a stack of the rows not lent
+    nfree_rows = m
+    # element loops, not np.zeros, full, arange or copy: each is one more numba
+    # implementation to compile (cold start)
+    for r in range(m):
+        pos[r] = starts[r]
+        flag[r] = incomplete[r] = False
+        dist[r] = 0.0
+        chosen[r] = failed_at[r] = row_of[r] = -1
+        rows_free[r] = m - 1 - r
+        loglen[r] = fcount[r] = snap[r] = ccnt[r] = scnt[r] = mode[r] = heading[r] = 0
+        row_sid[r] = 0
+        for c in range(m):
+            cursor[r, c] = 0
+        for c in range(_RS):
+            rs[r, c] = 0
     for r in range(m):
         _visit(r, pos[r], visited, bits, log, loglen, fcount, comp, ccount)
         if not stood[pos[r]]:
@@ -175,24 +208,22 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
             nstood += 1
     repulsion, use_bfs, ordered = variant[0], variant[1], variant[2]
     head_wait, ties_first, count_first = variant[3], variant[4], variant[5]
-    # s3-robust (kernel/_robust.py): blocked vertices, silence counts; sized 0 when off
-    robust = silent_loops > 0
-    mr = m if robust else 0
-    nr = n if robust else 0
-    blocked = np.zeros((mr, nr), np.uint8)
+    # s3-robust (kernel/_robust.py): blocked vertices, silence counts; sized 0 when off, its
+    # branches pruned (``silent_loops is not None``)
+    mr = m if silent_loops is not None else 0
+    nr = n if silent_loops is not None else 0
+    silent = np.int64(0) if silent_loops is None else silent_loops  # _plan's L (0: off)
     blog = np.empty((mr, nr), np.int32)
-    blen = np.zeros(m, np.int64)
-    bsnap = np.zeros(m, np.int64)
-    scount = np.zeros((mr, nr), np.int64)
-    slast = np.full((mr, nr), -2, np.int64)
-    grew = np.zeros(m, np.bool_)
+    blen = np.empty(m, np.int64)
+    for r in range(m):
+        blen[r] = 0
+    if silent_loops is not None:
+        blocked = np.zeros((mr, nr), np.uint8)
+        bsnap = np.zeros(m, np.int64)
+        scount = np.zeros((mr, nr), np.int64)
+        slast = np.full((mr, nr), -2, np.int64)
+        grew = np.zeros(m, np.bool_)
     pending = False
-    heading = np.zeros(m, np.int64)  # 0: the initial heading; 1 + d: lattice direction d
-    incomplete = np.zeros(m, np.bool_)
-    row_of = np.full(m, -1, np.int64)  # the BFS row lent to each robot (-1: none)
-    row_sid = np.zeros(m, np.int64)  # the last search id of each row
-    rows_free = np.arange(m)[::-1].copy()  # a stack of the rows not lent
-    nfree_rows = m
     # counters passed to calls start as np.int64: a plain 0 is typed Literal[int](0) in
     # numba's first inference pass and compiles every callee a second time (cold start)
     k = np.int64(0)
@@ -208,20 +239,20 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
             cap *= 2
         for r in range(m):
             hist[k, r] = pos[r]
-        if faulty:
+        if faults is not None and failing:
             _fail_start(k, m, seed, fail_loop, fail_mode, fail_rate, rate_mode, mode,
                         failed_at)
         # step 1: positions to communication neighbours; robots sensed; choosing order
         _within(xs, ys, pos, m, r_c, r_so, mode, comm, ccnt, sens, scnt)
-        if lossy:
+        if faults is not None and lossy:
             lost += _receive(k, seed, _LOSS_POSITION, loss, m, comm, ccnt, h_ok, heard, hcnt)
             _learn_positions(m, pos, heard, hcnt, visited, bits, log, loglen, fcount, comp,
                              ccount)
         elif m > 1:
             _learn_positions(m, pos, comm, ccnt, visited, bits, log, loglen, fcount, comp,
                              ccount)
-        if robust:  # s3-robust rule 1: silent obstacles (loop.Engine._silence)
-            if lossy:
+        if silent_loops is not None:  # s3-robust rule 1: silent obstacles (Engine._silence)
+            if faults is not None and lossy:
                 pending = _silence(k, m, silent_loops, pos, mode, sens, scnt, heard, hcnt,
                                    scount, slast, blocked, blog, blen, grew, visited, bits,
                                    log, loglen, fcount, comp, ccount)
@@ -239,21 +270,21 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
             stop = 1
         # step 3: explored maps; eq. (3)
         if stop == 0:
-            if lossy:
+            if faults is not None and lossy:
                 lost += _receive(k, seed, _LOSS_MAP, loss, m, comm, ccnt, m_ok, mapped, mcnt)
                 _share(m, mapped, mcnt, visited, bits, log, loglen, cursor, snap, fcount,
                        comp, ccount, pmark, k * m)
-                if robust:
+                if silent_loops is not None:
                     _share_blocked(m, mapped, mcnt, blocked, blog, blen, bsnap, grew, visited,
                                    bits, log, loglen, fcount, comp, ccount)
             else:
                 if m > 1:  # one robot: nothing to exchange, and a call costs refcounts
                     _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount,
                            comp, ccount, pmark, k * m)
-                if robust:
+                if silent_loops is not None:
                     _share_blocked(m, comm, ccnt, blocked, blog, blen, bsnap, grew, visited,
                                    bits, log, loglen, fcount, comp, ccount)
-            if robust:
+            if silent_loops is not None:
                 _drop(m, grew, rs)
             complete = False
             for i in range(m):
@@ -268,7 +299,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
         if stop != 0:
             break
         # steps 4-6: choose in priority order
-        if lossy:
+        if faults is not None and lossy:
             lost += _receive(k, seed, _LOSS_CHOICE, loss, m, comm, ccnt, t_ok, told, tcnt)
         for i in range(m):
             chosen[i] = -1
@@ -277,12 +308,13 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
         for a in range(nw):
             i = order[a]
             p = pos[i]
-            nfree = np.int64(0)
             stamp = k * m + i + 1
             if ordered:  # the choices of i's neighbours that i has heard, marked
                 for b in range(ccnt[i]):
-                    if chosen[comm[i, b]] >= 0 and (not lossy or t_ok[i, b]):
+                    if chosen[comm[i, b]] >= 0 and (faults is None or not lossy
+                                                    or t_ok[i, b]):
                         cmark[chosen[comm[i, b]]] = stamp
+            nfree = np.int64(0)
             for e in range(indptr[p], indptr[p + 1]):
                 w = indices[e]
                 ok = True
@@ -290,7 +322,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     if pos[sens[i, b]] == w:
                         ok = False
                         break
-                if ok and robust and blocked[i, w]:  # s3-robust: like a blocked neighbour
+                if ok and silent_loops is not None and blocked[i, w]:  # s3-robust: blocked
                     ok = False
                 if ok and ordered and cmark[w] == stamp:
                     ok = False
@@ -298,7 +330,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     free[nfree] = w
                     nfree += 1
             npts = 0
-            if not lossy:
+            if faults is None or not lossy:
                 npts = ccnt[i]
                 for b in range(npts):
                     j = comm[i, b]
@@ -341,9 +373,10 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                     rs[i, _SUPP] = 1
                     c = _plan(i, p, free, nfree, nopt, budget, head_wait, ties_first,
                               count_first, seed, k, visited, indptr, indices, flag, route, rs,
-                              bfs, found_buf, vv, incomplete, silent_loops, waited, blog, blen)
+                              bfs, found_buf, vv, incomplete, silent, waited, blog,
+                              blen)
                     forced = forced and rs[i, _SUPP] <= 1
-                    if robust and rs[i, _WAIT] > 0:  # a wait being counted
+                    if silent_loops is not None and rs[i, _WAIT] > 0:  # a wait counted
                         pending = True
             chosen[i] = c
         if nw < m:  # failed robots stand still (loop.Engine._choose)
@@ -374,7 +407,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
                 nfree_rows += 1
                 row_sid[row_of[i]] = rs[i, _SID]
                 row_of[i] = -1
-        if fixed_from >= 0 and k >= fixed_from:  # loop.Engine._check_fixed_point
+        if faults is not None and fixed_from >= 0 and k >= fixed_from:  # _check_fixed_point
             same = _signature(m, pos, flag, loglen, known, rs, bfs, sig, sfound, have_sig)
             have_sig = True
             fixed = forced and same and not pending

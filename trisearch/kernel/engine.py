@@ -121,13 +121,15 @@ class KernelResult:
         return [self.kworld.vertex(int(s)) for s in self.positions[0]]
 
     def _motion(self) -> tuple[np.ndarray, np.ndarray]:
-        """(t_rot, t_trans) of every move (kernel/_motion.py)."""
+        """(t_rot, t_trans) of every move (kernel/_motion.py): numba's, or for a small run
+        whose compiled one numba has not made yet, numpy's (the same floats)."""
         if "motion" not in self._cache:
-            from trisearch.kernel._motion import nb_move_times
+            from trisearch.kernel._motion import move_times, nb_move_times
 
             table, trans = self.kworld.motion_tables()
-            self._cache["motion"] = nb_move_times(self.positions, self.kworld.lattice, table,
-                                                  trans)
+            small = self.positions.size <= _INTERPRETED_MOVES and not _ready(nb_move_times)
+            self._cache["motion"] = (move_times if small else nb_move_times)(
+                self.positions, self.kworld.lattice, table, trans)
         return self._cache["motion"]
 
     @property
@@ -164,7 +166,7 @@ class KernelResult:
         small run whose compiled clearance numba has not made yet (``compiled`` None), the
         reference's own (``compiled`` False): the same result without ~15 s of compiling."""
         from trisearch.algorithm.clearance import _TOUCH
-        from trisearch.kernel._clearance import candidate_pairs, nb_clearance_scan
+        from trisearch.kernel._clearance import candidate_pairs, nb_clearance_scan, pairs_kernel
 
         pos, params = self.positions, self.params
         threshold = 2.0 * params.r_rob
@@ -175,7 +177,7 @@ class KernelResult:
                 else gone.astype(np.int64))
         if compiled is None:
             compiled = (pos.shape[0] * self.robots * (self.robots - 1) > _INTERPRETED_PAIRS
-                        or _ready(candidate_pairs) and _ready(nb_clearance_scan))
+                        or _ready(pairs_kernel(self.robots)) and _ready(nb_clearance_scan))
         if not compiled:
             return self._clearance_interpreted(gone)
         xs, ys = self.kworld.coordinates()
@@ -227,16 +229,33 @@ class KernelResult:
     def collisions(self) -> dict[str, int]:
         """Discrete collisions of the paths plus continuous-time overlaps (vanished robots
         leave them: loop.Engine.presence)."""
-        from trisearch.kernel._checks import nb_discrete_collisions
-
-        gone = self._gone()
-        if gone is None:
-            gone = np.full(self.robots, self.positions.shape[0] + 1, np.int64)
-        d = nb_discrete_collisions(self.positions, max(self.kworld.n, 1),
-                                   gone.astype(np.int64))
+        d = self._discrete_collisions()
         over = self.clearance.overlaps
         return {"same_vertex": d[0], "swap": d[1], "follow": d[2], "overlap": over,
                 "total": d[0] + d[1] + over}
+
+    def _discrete_collisions(self, compiled: bool | None = None) -> tuple[int, int, int]:
+        """(same_vertex, swap, follow): kernel/_checks.nb_discrete_collisions, or for a small
+        run whose compiled one numba has not made yet (``compiled`` None), the reference's
+        checks.discrete_collisions itself (``compiled`` False)."""
+        from trisearch.kernel._checks import nb_discrete_collisions
+
+        pos = self.positions
+        gone = self._gone()
+        if compiled is None:
+            compiled = pos.size > _INTERPRETED_MOVES or _ready(nb_discrete_collisions)
+        if not compiled:
+            from trisearch.algorithm.checks import discrete_collisions
+
+            present = None if gone is None else \
+                (np.arange(pos.shape[0])[None, :] <= gone[:, None]).tolist()
+            d = discrete_collisions(pos.T.tolist(), present=present)
+            return d["same_vertex"], d["swap"], d["follow"]
+        if gone is None:
+            gone = np.full(self.robots, pos.shape[0] + 1, np.int64)
+        same, swap, follow = nb_discrete_collisions(pos, max(self.kworld.n, 1),
+                                                    gone.astype(np.int64))
+        return int(same), int(swap), int(follow)
 
     @property
     def targets_found(self) -> list[dict[str, Any]]:
@@ -271,19 +290,24 @@ def _variant_code(v: Variant) -> np.ndarray:
 _MODE_CODES = {name: code for code, name in FAIL_CODES.items()}
 
 
-def _fault_arrays(faults: Faults, robots: int) -> tuple[np.ndarray, np.ndarray, int]:
-    """(fail_loop, fail_mode, fixed_from) of run_search for ``faults``: the explicit
-    failures per robot, and the loop from which loop.Engine._check_fixed_point runs (only
-    with explicit failures and nothing random: after the last failure; -1: never)."""
+def _fault_arrays(faults: Faults, robots: int) -> tuple[Any, ...] | None:
+    """run_search's ``faults`` for ``faults``: None without faults (their code is not compiled
+    then), else (fail_loop, fail_mode, fail_rate, rate_mode, loss, fixed_from): the explicit
+    failures per robot, the fail rate and its mode, the message loss, and the loop from which
+    loop.Engine._check_fixed_point runs (only with explicit failures and nothing random: after
+    the last failure; -1: never)."""
+    if not faults.active:
+        return None
     fail_loop = np.full(robots, -1, np.int64)
     fail_mode = np.zeros(robots, np.int64)
     for f in faults.failures:
         fail_loop[f.robot] = f.loop
         fail_mode[f.robot] = _MODE_CODES[f.mode]
     fixed_from = -1
-    if faults.active and faults.fail_rate <= 0 and faults.message_loss <= 0:
+    if faults.fail_rate <= 0 and faults.message_loss <= 0:
         fixed_from = max(f.loop for f in faults.failures)
-    return fail_loop, fail_mode, fixed_from
+    return (fail_loop, fail_mode, float(faults.fail_rate), _MODE_CODES[faults.rate_mode],
+            float(faults.message_loss), fixed_from)
 
 
 def _move_rate(p: Params, v: Variant) -> float:
@@ -294,6 +318,9 @@ def _move_rate(p: Params, v: Variant) -> float:
 
 #: loops x ordered robot pairs up to which a run's clearance may be the interpreted one
 _INTERPRETED_PAIRS = 20_000
+#: positions (loops x robots) up to which a run's motion times and discrete collisions may
+#: be the interpreted ones
+_INTERPRETED_MOVES = 20_000
 
 
 def _ready(dispatcher: Any) -> bool:
@@ -401,7 +428,6 @@ def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, 
     if kworld.world is not None and max_loops is None:
         cap = default_max_loops(kworld.world, robots)
     budget = p.bfs_budget
-    fail_loop, fail_mode, fixed_from = _fault_arrays(faults, robots)
     table, trans = kworld.motion_tables()
     xs, ys = kworld.coordinates()
     comp, _csize = kworld.components()
@@ -411,9 +437,8 @@ def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, 
         kworld.indices, kworld.key_x, kworld.key_y, kworld.det_ptr, kworld.det_idx,
         kworld.n_targets, np.asarray(start_ids, np.int64), situation, _variant_code(variant),
         -1 if budget is None else int(budget), float(p.r_c), float(p.r_so), seed, cap,
-        table, trans, _move_rate(p, variant), fail_loop, fail_mode, float(faults.fail_rate),
-        _MODE_CODES[faults.rate_mode], float(faults.message_loss), fixed_from, float(p.t_c),
-        int(variant.silent_loops), *ws, comp)
+        table, trans, _move_rate(p, variant), _fault_arrays(faults, robots), float(p.t_c),
+        int(variant.silent_loops) if variant.silent_loops > 0 else None, *ws, comp)
     _give_workspace(kworld, robots, ws)
     found = np.stack([f_loop, f_robot, f_vertex], axis=1) if kworld.n_targets else \
         np.zeros((0, 3), np.int64)
