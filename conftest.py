@@ -1,7 +1,8 @@
 """Hypothesis profiles: ``ci`` (default, keeps the suite fast) and ``thorough`` (opt-in).
 
 Choose with ``--hypothesis-profile=thorough`` or ``HYPOTHESIS_PROFILE=thorough``.  Also the
-``installed_wheel`` fixture of the tests that run trisearch from a non-editable install.
+``installed_wheel`` fixture of the tests that run trisearch from a non-editable install, and
+``speckled_yaml``, a small ROS map with 15 % speckle.
 """
 
 from __future__ import annotations
@@ -35,3 +36,20 @@ def installed_wheel(tmp_path: Path) -> tuple[Path, Path]:
     subprocess.run([*pip, "install", "-q", "--no-deps", "--ignore-installed", "--prefix",
                     str(prefix), str(wheel)], check=True, capture_output=True, timeout=600)
     return prefix, next(prefix.glob("lib/python*/site-packages"))
+
+
+@pytest.fixture
+def speckled_yaml(tmp_path: Path) -> Path:
+    """A 40 x 40 px ROS map (0.05 m/px) in ``tmp_path``: a black border and 15 % of the pixels
+    inside black at random (seed 0), the small cousin of issue 23's speckle map."""
+    import numpy as np
+    from PIL import Image
+
+    rng = np.random.default_rng(0)
+    img = np.full((40, 40), 254, dtype=np.uint8)
+    img[0, :] = img[-1, :] = img[:, 0] = img[:, -1] = 0
+    img[1:-1, 1:-1][rng.random((38, 38)) < 0.15] = 0
+    Image.fromarray(img).save(tmp_path / "s.pgm")
+    (tmp_path / "s.yaml").write_text("image: s.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\n"
+                                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    return tmp_path / "s.yaml"

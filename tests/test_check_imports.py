@@ -12,8 +12,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
-
 
 def test_check_does_not_import_the_engines() -> None:
     code = ("import io, sys, contextlib\n"
@@ -37,20 +35,11 @@ def test_the_full_parser_still_knows_every_command() -> None:
     assert set(sub.choices) == {"check"}
 
 
-def test_check_of_a_speckled_map_does_not_import_scipy(tmp_path: Path) -> None:
-    from PIL import Image
-
-    rng = np.random.default_rng(0)
-    img = np.full((40, 40), 254, dtype=np.uint8)
-    img[0, :] = img[-1, :] = img[:, 0] = img[:, -1] = 0
-    img[1:-1, 1:-1][rng.random((38, 38)) < 0.15] = 0
-    Image.fromarray(img).save(tmp_path / "s.pgm")
-    (tmp_path / "s.yaml").write_text("image: s.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\n"
-                                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+def test_check_of_a_speckled_map_does_not_import_scipy(speckled_yaml: Path) -> None:
     code = ("import io, sys, contextlib\n"
             "from trisearch.cli.main import main\n"
             "with contextlib.redirect_stdout(io.StringIO()) as out:\n"
-            f"    status = main(['check', {str(tmp_path / 's.yaml')!r}, '--json', '--quiet'])\n"
+            f"    status = main(['check', {str(speckled_yaml)!r}, '--json', '--quiet'])\n"
             "print(status, 'scipy' in sys.modules, '\"2.4\"' in out.getvalue())\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.split()

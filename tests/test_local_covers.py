@@ -8,6 +8,8 @@ rounding error outside A_d.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import shapely
@@ -70,24 +72,15 @@ def test_islands_in_holes_and_few_holes() -> None:
     assert len(lc.covers(np.array([], dtype=object))) == 0
 
 
-def test_a_segment_through_a_shell_vertex(tmp_path) -> None:
+def test_a_segment_through_a_shell_vertex(speckled_yaml: Path) -> None:
     """On this 40 px speckled raster map a chord passes exactly through a corner of the outer
     ring: GEOS's prepared test of the shell says it leaves the shell, its full test (and the
     prepared test of the whole polygon) says it does not.  LocalCovers gives the whole
     polygon's answer."""
-    from PIL import Image
-
     from trisearch.assumptions.geometry import free_space
     from trisearch.maps import load_map
 
-    rng = np.random.default_rng(0)
-    img = np.full((40, 40), 254, dtype=np.uint8)
-    img[0, :] = img[-1, :] = img[:, 0] = img[:, -1] = 0
-    img[1:-1, 1:-1][rng.random((38, 38)) < 0.15] = 0
-    Image.fromarray(img).save(tmp_path / "s.pgm")
-    (tmp_path / "s.yaml").write_text("image: s.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\n"
-                                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
-    fs = free_space(load_map(tmp_path / "s.yaml"))
+    fs = free_space(load_map(speckled_yaml))
     line = shapely.from_wkt("LINESTRING (0.6000000000000001 1.9500000000000002, 0.4 1.75)")
     lines = np.array([line])
     want = shapely.covers(fs, lines)

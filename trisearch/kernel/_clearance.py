@@ -208,6 +208,12 @@ def _few_pairs(xs, ys, P, threshold, touch, gone):
                     ps[n] = i * m - (i * (i + 1)) // 2 + (j - i - 1)
                     bs[n] = bound
                     n += 1
+    return _below(ks, ps, bs, n, limit)
+
+
+@njit(cache=True)
+def _below(ks, ps, bs, n, limit):
+    """The first n candidates (loop, pair, bound) whose bound is below ``limit``, in order."""
     keep = 0
     for q in range(n):
         if bs[q] < limit:
@@ -286,14 +292,7 @@ def _binned_pairs(xs, ys, P, threshold, touch, gone):
             _lengths(xs, ys, P, k, m, length)
             ks, ps, bs, n = _collect(xs, ys, P, k, m, c, pi, pj, limit, length, ks, ps, bs, n)
     limit = max(upper, threshold) + touch
-    keep = 0
-    for q in range(n):
-        if bs[q] < limit:
-            ks[keep] = ks[q]
-            ps[keep] = ps[q]
-            bs[keep] = bs[q]
-            keep += 1
-    return ks[:keep].copy(), ps[:keep].copy(), bs[:keep].copy()
+    return _below(ks, ps, bs, n, limit)
 
 
 @njit(cache=True)
