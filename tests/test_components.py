@@ -12,7 +12,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 from trisearch.assumptions import gaps
-from trisearch.maps.components import min_labels
+from trisearch.maps.components import component_labels, min_labels
 
 
 @pytest.mark.parametrize("seed", range(6))
@@ -28,6 +28,7 @@ def test_min_labels_are_scipys_components(seed: int) -> None:
     for k, c in enumerate(comp):
         first.setdefault(int(c), k)
     assert got.tolist() == [first[int(c)] for c in comp]
+    assert component_labels(n, u, v).tolist() == comp.tolist()  # kernel/world.py's labels
     assert min_labels(3, np.zeros(0, int), np.zeros(0, int)).tolist() == [0, 1, 2]
 
 
@@ -65,3 +66,19 @@ def test_random_chords_group_as_the_explicit_form(seed: int) -> None:
     rings = rng.integers(0, 3, (n, 2))
     w = 0.3
     assert _grouping(p, q, rings, w) == _reference(p, q, rings, w)
+
+
+def test_the_kernel_worlds_components_are_scipys() -> None:
+    """KernelWorld.components (the frontier count of kernel/_knowledge.py): scipy's labels of
+    the accessible graph and their sizes, on a built-in map."""
+    from trisearch.kernel.world import KernelWorld
+    from trisearch.maps import load_builtin
+    from trisearch.params import Params
+
+    kw = KernelWorld.build(load_builtin("tb3-sandbox"), Params(), robots=1)
+    n = kw.n
+    graph = coo_matrix((np.ones(kw.indices.shape[0]),
+                        (np.repeat(np.arange(n), np.diff(kw.indptr)), kw.indices)), shape=(n, n))
+    _count, comp = connected_components(graph, directed=False)
+    got, sizes = kw.components()
+    assert got.tolist() == comp.tolist() and sizes.tolist() == np.bincount(comp).tolist()

@@ -31,13 +31,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
-from scipy.sparse import coo_matrix, csr_matrix
-from scipy.sparse.csgraph import connected_components
 
 from trisearch.accessibility import DEFAULT_MAX_VERTICES, start_refusal
 from trisearch.algorithm.world import World
 from trisearch.errors import InputError, TooLargeError
 from trisearch.grid import NEIGHBOUR_OFFSETS, TriGrid, Vertex
+from trisearch.maps.components import component_labels
 from trisearch.maps.model import SearchMap
 from trisearch.params import Params
 
@@ -94,12 +93,9 @@ class KernelWorld:
         frontier count of kernel/_knowledge.py)."""
         if "components" not in self._derived:
             n = self.n
-            graph = csr_matrix((np.ones(self.indices.shape[0]), self.indices, self.indptr),
-                               shape=(n, n))
-            _count, comp = connected_components(graph, directed=False)
-            comp = comp.astype(np.int64)
-            self._derived["components"] = (comp, np.bincount(comp, minlength=_count)
-                                           .astype(np.int64))
+            comp = component_labels(n, np.repeat(np.arange(n), np.diff(self.indptr)),
+                                    self.indices)
+            self._derived["components"] = (comp, np.bincount(comp).astype(np.int64))
         return self._derived["components"]
 
     @classmethod
@@ -238,8 +234,7 @@ def _component(n: int, edges: np.ndarray, starts: list[int]) -> np.ndarray:
     """V_a as a mask: the components of the start vertices, else the largest component."""
     if n == 0:
         return np.zeros(0, dtype=bool)
-    graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n))
-    _count, labels = connected_components(graph, directed=False)
+    labels = component_labels(n, edges[:, 0], edges[:, 1])
     if starts:
         return np.isin(labels, np.unique(labels[starts]))
     sizes = np.bincount(labels)

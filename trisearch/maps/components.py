@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["min_labels"]
+__all__ = ["component_labels", "min_labels"]
 
 
 def min_labels(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -31,3 +31,13 @@ def min_labels(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:
             if np.array_equal(nxt, parent):
                 break
             parent = nxt
+
+
+def component_labels(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Every node's component numbered 0, 1, ... in the order of the components' smallest
+    nodes (the labels ``scipy.sparse.csgraph.connected_components`` gives).
+
+    >>> component_labels(5, np.array([3, 1]), np.array([1, 4])).tolist()
+    [0, 1, 2, 1, 1]
+    """
+    return np.unique(min_labels(n, u, v), return_inverse=True)[1].astype(np.int64)
