@@ -103,9 +103,7 @@ def _simplified(poly: Polygon, tol_px: float, start_px: Point | None) -> Polygon
     Tries ``tol_px``, then halves it twice, then 0 (only collinear vertices dropped), and
     falls back to the exact outline.
     """
-    for tol in (tol_px, tol_px / 2, tol_px / 4, 0.0):
-        if tol < 0:
-            continue
+    for tol in (tol_px, tol_px / 2, tol_px / 4, 0.0):  # tol_px >= 0 (rosmap validates it)
         cand = shapely.simplify(poly, tol, preserve_topology=True)
         if (isinstance(cand, Polygon) and not cand.is_empty and cand.is_valid
                 and (start_px is None or cand.covers(start_px))):
