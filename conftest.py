@@ -2,7 +2,8 @@
 
 Choose with ``--hypothesis-profile=thorough`` or ``HYPOTHESIS_PROFILE=thorough``.  Also the
 ``installed_wheel`` fixture of the tests that run trisearch from a non-editable install, and
-``speckled_yaml``, a small ROS map with 15 % speckle.
+``speckled_yaml``, a small ROS map with 15 % speckle.  With ``-n 2`` or more, the compiled
+kernel is put into numba's cache once before the workers start (tests/warm_kernel.py).
 """
 
 from __future__ import annotations
@@ -20,6 +21,31 @@ settings.register_profile("ci", max_examples=50, deadline=None,
 settings.register_profile("thorough", max_examples=2000, deadline=None,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+
+def pytest_sessionstart(session: pytest.Session) -> None:
+    """Under pytest-xdist (the controller, before xdist's own sessionstart brings the workers
+    up): compile the kernel into numba's cache once, its two halves side by side, so the
+    workers load it instead of each compiling it (tests/warm_kernel.py)."""
+    config = session.config
+    workers = config.getoption("numprocesses", None)
+    if hasattr(config, "workerinput") or not isinstance(workers, int) or workers < 2:
+        return
+    import time
+
+    script = Path(__file__).resolve().parent / "tests" / "warm_kernel.py"
+    start = time.perf_counter()
+    procs = [(part, subprocess.Popen([sys.executable, str(script), part],
+                                     stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True))
+             for part in ("search", "others")]
+    for part, proc in procs:
+        out, _ = proc.communicate(timeout=900)
+        if proc.returncode != 0:
+            pytest.exit(f"tests/warm_kernel.py {part} failed (exit {proc.returncode}):\n{out}",
+                        returncode=1)
+    tw = config.get_terminal_writer()
+    tw.line(f"kernel compiled into numba's cache in {time.perf_counter() - start:.0f} s "
+            "(tests/warm_kernel.py)")
 
 
 @pytest.fixture

@@ -1,0 +1,61 @@
+"""Fill numba's on-disk cache with the kernel's compiled functions before the test workers start.
+
+    python tests/warm_kernel.py search|others
+
+With pytest-xdist every worker is a fresh process: on a clean clone each one compiled the
+same kernel functions (run_search's four specialisations, the baselines' loop, the chain
+explorer, the summary's clearance) on its own, a minute or more of CPU per worker.  The root
+conftest.py runs the two halves of this script side by side, once, before the workers come up
+(``-n 2`` or more only); the workers then load the functions from the cache.  Nothing is
+measured here: the tests that need a cold cache make their own (``NUMBA_CACHE_DIR``).
+"""
+
+from __future__ import annotations
+
+import sys
+
+
+def _search() -> None:
+    """run_search in its four forms (plain, faults, s3-robust, both) and the compiled summary
+    (motion times, clearance, discrete collisions) on a run long enough to use them."""
+    from trisearch.algorithm.faults import Faults, RobotFailure
+    from trisearch.kernel import KernelWorld, simulate_kernel, warm_up
+    from trisearch.maps.builtin import load_builtin
+    from trisearch.params import Params
+
+    warm_up(Faults((RobotFailure(0, 1),), message_loss=0.1), ["s3", "s3-robust"])
+    warm_up(None, ["s3", "s3-robust"])
+    kw = KernelWorld.build(load_builtin("paper-fig1"), Params(), robots=4)
+    result = simulate_kernel(None, kworld=kw, robots=4, situation=2, seed=0)
+    result._clearance(compiled=True)
+    result._discrete_collisions(compiled=True)
+    from trisearch.kernel._motion import nb_move_times
+
+    table, trans = kw.motion_tables()
+    nb_move_times(result.positions, kw.lattice, table, trans)
+
+
+def _others() -> None:
+    """The baselines' compiled loop (R, RU, RW, LF, LFP) and the compiled chain explorer."""
+    from shapely.geometry import box
+
+    from trisearch.algorithm.world import World
+    from trisearch.kernel.baselines import simulate_baseline_kernel
+    from trisearch.kernel.chain import build_chain_compiled
+    from trisearch.maps.model import SearchMap
+    from trisearch.markov import example
+    from trisearch.params import Params
+
+    tiny = SearchMap(area=box(0.0, 0.0, 4.0, 3.0), targets=((3.5, 2.5),), name="warm-up")
+    world = World.build(tiny, Params(), robots=2)
+    for alg in ("r", "ru", "rw", "lf", "lfp"):
+        simulate_baseline_kernel(world, alg, robots=2, situation=2, seed=0, paths=False)
+    build_chain_compiled(*example("path-4"), robots=1, algorithm="s3", situation=2)
+
+
+PARTS = {"search": _search, "others": _others}
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2 or sys.argv[1] not in PARTS:
+        sys.exit(f"usage: python tests/warm_kernel.py {'|'.join(PARTS)}")
+    PARTS[sys.argv[1]]()
