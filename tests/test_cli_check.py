@@ -30,6 +30,33 @@ def test_paper_fig1_json_has_all_ten_results(capsys: pytest.CaptureFixture[str])
     assert code == (0 if all(r["holds"] for r in results) else 1)
 
 
+class _CountingOut:
+    """A stdout that counts its write calls (each one a system call when unbuffered)."""
+
+    def __init__(self) -> None:
+        self.parts: list[str] = []
+
+    def write(self, text: str) -> int:
+        self.parts.append(text)
+        return len(text)
+
+    def flush(self) -> None:
+        pass
+
+
+@pytest.mark.parametrize("extra", [[], ["--suggest"]])
+def test_json_is_written_in_one_piece(extra: list[str], monkeypatch: pytest.MonkeyPatch
+                                      ) -> None:
+    """``check --json`` writes its text at once, not piece by piece as json.dump does (10^6
+    writes on the speckle map, each a system call under PYTHONUNBUFFERED: issue 23)."""
+    out = _CountingOut()
+    monkeypatch.setattr(sys, "stdout", out)
+    main(["check", "--builtin", "corridor", "--json", "--quiet", *extra])
+    text = "".join(out.parts)
+    assert text.endswith("\n") and json.loads(text)
+    assert len(out.parts) <= 2  # the text and its newline
+
+
 def test_violation_exits_1_and_plot_is_written(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:

@@ -170,8 +170,7 @@ def run(args: argparse.Namespace) -> int:
 
         advice = suggest(search_map, params)
         if args.json:
-            json.dump(advice.to_json(), sys.stdout, indent=1, allow_nan=False)
-            print()
+            print(json.dumps(advice.to_json(), indent=1, allow_nan=False))
         else:
             print(f"grid origin {_origin_text(search_map, acc)}")
             print(advice.text())
@@ -184,8 +183,9 @@ def run(args: argparse.Namespace) -> int:
             plot_check(search_map, acc, results, tmp)
     ok = all(r.holds for r in results)
     if args.json:
-        json.dump([r.to_json() for r in results], sys.stdout, indent=1, allow_nan=False)
-        print()
+        # one write, as the other commands print JSON: json.dump writes each of its ~10^6
+        # pieces on its own, a system call each where stdout is unbuffered (PYTHONUNBUFFERED)
+        print(json.dumps([r.to_json() for r in results], indent=1, allow_nan=False))
     else:
         print(f"map {search_map.name} ({search_map.source or 'in memory'})")
         if search_map.description:
