@@ -58,3 +58,62 @@ def test_a_last_chunk_of_one_two_or_three_centres(tail: int, monkeypatch) -> Non
     pts = _staircase(np.random.default_rng(tail), 100 + tail)
     np.testing.assert_array_equal(_fit_curvature(pts, 16, 0.5),
                                   _fit_curvature_einsum(pts, 16, 0.5))
+
+
+def _turns_left_reference(ring: np.ndarray) -> bool:
+    """The one-ring form before (the oracle of _turning_left)."""
+    d = np.diff(ring, axis=0)
+    d = d[np.hypot(d[:, 0], d[:, 1]) > 0]
+    if len(d) < 3:
+        return False
+    nxt = np.roll(d, -1, axis=0)
+    cross = d[:, 0] * nxt[:, 1] - d[:, 1] * nxt[:, 0]
+    return bool((cross > 1e-12 * np.einsum("ij,ij->i", d, d)).any())
+
+
+def _rings(rng: np.random.Generator, count: int) -> list[np.ndarray]:
+    """Closed staircase rings of 16-300 points, and a few squares (convex from inside)."""
+    out = []
+    for _ in range(count):
+        ring = _staircase(rng, int(rng.integers(16, 300))) * rng.uniform(0.05, 1.0)
+        out.append(np.vstack([ring, ring[:1]]))
+    return out
+
+
+@pytest.mark.parametrize("chunk", [50_000, 40, 97])
+def test_many_rings_at_once_are_each_ring_alone(chunk: int, monkeypatch) -> None:
+    """_fit_curvatures of many rings (issue 23: one pass for the speckle map's thousand) gives
+    each ring's curvatures bit for bit, also when rings span chunks, chunks join in one batch,
+    or a ring's last chunk holds one centre."""
+    monkeypatch.setattr(curvature, "_CHUNK", chunk)
+    rng = np.random.default_rng(chunk)
+    rings = [_staircase(rng, int(n)) for n in rng.integers(16, 200, 40)]
+    if chunk < 1000:  # rings whose last chunk holds one centre
+        rings += [_staircase(np.random.default_rng(j), j * chunk + 1) for j in (1, 2, 3, 4)]
+    scales = [float(s) for s in rng.uniform(0.1, 2.0, len(rings))]
+    got = curvature._fit_curvatures(rings, 16, scales)
+    for pts, scale, kap in zip(rings, scales, got, strict=True):
+        np.testing.assert_array_equal(kap, _fit_curvature_einsum(pts, 16, scale))
+
+
+def test_radius_profiles_are_each_ring_alone() -> None:
+    rng = np.random.default_rng(5)
+    rings = _rings(rng, 30)
+    together = curvature.radius_profiles(rings, 0.4, noise=0.1)
+    for ring, (pts, radius, dl) in zip(rings, together, strict=True):
+        p1, r1, dl1 = curvature.radius_profile(ring, 0.4, noise=0.1)
+        np.testing.assert_array_equal(pts, p1)
+        np.testing.assert_array_equal(radius, r1)
+        assert dl == dl1
+
+
+def test_turning_left_is_each_ring_alone() -> None:
+    rng = np.random.default_rng(7)
+    rings = _rings(rng, 20)
+    square = np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]], dtype=float)
+    rings += [square, square[::-1].copy(), np.repeat(square, 2, axis=0),  # repeated points
+              np.array([[0, 0], [1, 0], [0, 0]], dtype=float),  # fewer than 3 edges
+              np.array([[0, 0], [1, 0], [2, 0], [0, 0]], dtype=float)]  # flat
+    want = [_turns_left_reference(r) for r in rings]
+    assert curvature._turning_left(rings).tolist() == want
+    assert True in want and False in want

@@ -828,14 +828,15 @@ def test_radius_profile_refines_up_to_32_s0(s0: float, monkeypatch) -> None:
 
     seen: list[float] = []
     windows: list[tuple[int, int, float]] = []
-    fit = curvature._fit_curvature
+    fit = curvature._fit_curvatures  # every fit, the base scale's and the refinements'
 
-    def spy(pts, k, scale):  # noqa: ANN001, ANN202
-        seen.append(scale)
-        windows.append((len(pts), k, scale))
-        return fit(pts, k, scale)
+    def spy(rings, k, scales):  # noqa: ANN001, ANN202
+        for pts, scale in zip(rings, scales, strict=True):
+            seen.append(scale)
+            windows.append((len(pts), k, scale))
+        return fit(rings, k, scales)
 
-    monkeypatch.setattr(curvature, "_fit_curvature", spy)
+    monkeypatch.setattr(curvature, "_fit_curvatures", spy)
     t = np.linspace(0, 2 * np.pi, 4097)
     ring = np.c_[100 * np.cos(t), 100 * np.sin(t)]
     _, r, _ = curvature.radius_profile(ring, s0)

@@ -59,6 +59,7 @@ __all__ = [
     "curvature_scale",
     "max_r_st_2_8",
     "radius_profile",
+    "radius_profiles",
 ]
 
 #: Relative tolerance on the radius for vector maps.
@@ -71,7 +72,9 @@ RASTER_SMOOTHING = 1.5
 SMOOTH_RATIO = 3.0
 #: Samples per scale length.
 SAMPLES_PER_SCALE = 16
-_CHUNK = 50_000
+#: Centres fitted per pass (arrays of (2k+1) x _CHUNK: small enough to stay in the cache;
+#: the curvatures do not depend on it).
+_CHUNK = 4096
 
 
 def curvature_scale(params: Params, raster_resolution: float | None) -> float:
@@ -133,31 +136,56 @@ def _resample(ring: np.ndarray, delta: float) -> tuple[np.ndarray, float, np.nda
 
 
 def _fit_curvature(pts: np.ndarray, k: int, scale: float) -> np.ndarray:
-    """Signed curvature (positive = turning left) of the circle fitted to each window of 2k+1.
+    """Signed curvature (positive = turning left) of the circle fitted to each window of 2k+1
+    (:func:`_fit_curvatures` of one ring)."""
+    return _fit_curvatures([pts], k, [scale])[0]
+
+
+def _fit_curvatures(rings: list[np.ndarray], k: int, scales: list[float]) -> list[np.ndarray]:
+    """Signed curvature (positive = turning left) of the circle fitted to each window of 2k+1
+    samples of each closed ring (``rings[r]`` at scale ``scales[r]``), all rings at once.
 
     The least-squares system of each window, ``sum over the window of x x^T`` with
     ``x = (u^2 + v^2, u, 1)``, is summed term by term in window order, window position by
-    position over all centres at once (``(2k+1, m)`` arrays): the sums ``einsum("nki,nkj->nij")``
+    position over many centres at once (``(2k+1, m)`` arrays): the sums ``einsum("nki,nkj->nij")``
     forms, in its order, bit for bit (``tests/test_curvature_sums.py``), without the
-    ``(m, 2k+1, 3)`` array and the nine products per term."""
-    n = len(pts)
-    out = np.empty(n)
+    ``(m, 2k+1, 3)`` array and the nine products per term.  Every operation is per centre, so a
+    centre's curvature is the same whichever centres share its arrays: the speckle map's
+    thousand rings of ~100 samples each are fitted in one pass instead of a thousand
+    (issue 23), in chunks of ``_CHUNK`` centres; a chunk of one centre is summed by einsum,
+    in the same order (numpy would sum a ``(2k+1, 1)`` array pairwise)."""
+    sizes = np.array([len(p) for p in rings], dtype=np.int64)
+    first = np.cumsum(np.r_[0, sizes])
+    allp = np.concatenate(rings) if rings else np.zeros((0, 2))
+    ring = np.repeat(np.arange(len(rings)), sizes)
+    out = np.empty(len(allp))
+    for lo in range(0, len(allp), _CHUNK):
+        r = ring[lo:lo + _CHUNK]
+        base = first[r]
+        centre = np.arange(lo, lo + len(r)) - base
+        scale = np.asarray(scales, dtype=float)[r]
+        out[lo:lo + len(r)] = _fit_windows(allp, k, scale, centre, sizes[r], base) / scale
+    return [out[first[i]:first[i + 1]] for i in range(len(rings))]
+
+
+def _fit_windows(pts: np.ndarray, k: int, scale: np.ndarray, centre: np.ndarray, n: np.ndarray,
+                 base: np.ndarray) -> np.ndarray:
+    """``2 A / sqrt(B^2 + 1 - 4 A D)`` of the circle fitted at each centre (sample ``centre``
+    of the ring of ``n`` samples starting at row ``base`` of ``pts``), coordinates divided by
+    the centre's ``scale``."""
     offsets = np.arange(-k, k + 1)
-    for lo in range(0, n, _CHUNK):
-        centre = np.arange(lo, min(n, lo + _CHUNK))
-        win = pts[(offsets[:, None] + centre[None, :]) % n]  # (2k+1, m, 2)
-        d = (win - pts[centre][None, :, :]) / scale
-        chord = win[-1] - win[0]
-        norm = np.hypot(chord[:, 0], chord[:, 1])
-        fallback = pts[(centre + 1) % n] - pts[(centre - 1) % n]
-        chord = np.where(norm[:, None] > 1e-12, chord, fallback)
-        chord /= np.maximum(np.hypot(chord[:, 0], chord[:, 1]), 1e-300)[:, None]
-        u = d[..., 0] * chord[:, 0] + d[..., 1] * chord[:, 1]
-        v = -d[..., 0] * chord[:, 1] + d[..., 1] * chord[:, 0]
-        m, rhs = _normal_equations(u, v)
-        a, b, c = np.linalg.solve(m + 1e-12 * np.eye(3), rhs[..., None])[..., 0].T
-        out[centre] = 2.0 * a / np.sqrt(np.maximum(b * b + 1.0 - 4.0 * a * c, 1e-300))
-    return out / scale
+    win = pts[base + (offsets[:, None] + centre[None, :]) % n]  # (2k+1, m, 2)
+    d = (win - pts[base + centre][None, :, :]) / scale[None, :, None]
+    chord = win[-1] - win[0]
+    norm = np.hypot(chord[:, 0], chord[:, 1])
+    fallback = pts[base + (centre + 1) % n] - pts[base + (centre - 1) % n]
+    chord = np.where(norm[:, None] > 1e-12, chord, fallback)
+    chord /= np.maximum(np.hypot(chord[:, 0], chord[:, 1]), 1e-300)[:, None]
+    u = d[..., 0] * chord[:, 0] + d[..., 1] * chord[:, 1]
+    v = -d[..., 0] * chord[:, 1] + d[..., 1] * chord[:, 0]
+    m, rhs = _normal_equations(u, v)
+    a, b, c = np.linalg.solve(m + 1e-12 * np.eye(3), rhs[..., None])[..., 0].T
+    return 2.0 * a / np.sqrt(np.maximum(b * b + 1.0 - 4.0 * a * c, 1e-300))
 
 
 def _normal_equations(u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -191,12 +219,36 @@ def radius_profile(
     keeps the radius at least 3 times the scale.  Returns ``(points, radius, spacing)``: samples
     every ``s0/16``, the radius at each (``inf`` where straight or concave), the sample spacing.
     """
-    seg = np.hypot(*np.diff(ring, axis=0).T)
-    length = float(seg.sum())
-    s0 = min(s0, length / 6.0)
-    pts, dl, _ = _resample(ring, s0 / SAMPLES_PER_SCALE)
-    k = max(1, int(round(s0 / dl)))
-    kap = _fit_curvature(pts, k, s0)
+    return radius_profiles([ring], s0, noise=noise, refine=refine)[0]
+
+
+def radius_profiles(
+    rings: list[np.ndarray], s0: float, *, noise: float = 0.0, refine: bool = True
+) -> list[tuple[np.ndarray, np.ndarray, float]]:
+    """:func:`radius_profile` of each ring; the readings at the base scale are fitted for all
+    rings at once (:func:`_fit_curvatures`, each ring's the same as alone)."""
+    reads = []
+    for ring in rings:
+        seg = np.hypot(*np.diff(ring, axis=0).T)
+        length = float(seg.sum())
+        s = min(s0, length / 6.0)
+        pts, dl, _ = _resample(ring, s / SAMPLES_PER_SCALE)
+        reads.append((pts, dl, s, length, max(1, int(round(s / dl)))))
+    kaps: list[np.ndarray] = [np.zeros(0)] * len(rings)
+    for k in sorted({r[4] for r in reads}):
+        which = [i for i, r in enumerate(reads) if r[4] == k]
+        fits = _fit_curvatures([reads[i][0] for i in which], k, [reads[i][2] for i in which])
+        for i, kap in zip(which, fits, strict=True):
+            kaps[i] = kap
+    return [_refined(ring, pts, dl, s, length, kap, noise, refine)
+            for ring, (pts, dl, s, length, _), kap in zip(rings, reads, kaps, strict=True)]
+
+
+def _refined(ring: np.ndarray, pts: np.ndarray, dl: float, s0: float, length: float,
+             kap: np.ndarray, noise: float, refine: bool
+             ) -> tuple[np.ndarray, np.ndarray, float]:
+    """The profile of :func:`radius_profile` from the reading ``kap`` at the ring's scale
+    ``s0`` (samples ``pts`` every ``dl``), refined at larger scales where smooth."""
 
     def radius_of(kappa: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray]:
         raw = np.where(kappa > 0, 1.0 / np.maximum(kappa, 1e-300), np.inf)
@@ -222,13 +274,30 @@ def radius_profile(
 
 
 def _turns_left_somewhere(ring: np.ndarray) -> bool:
-    d = np.diff(ring, axis=0)
-    d = d[np.hypot(d[:, 0], d[:, 1]) > 0]
-    if len(d) < 3:
-        return False
-    nxt = np.roll(d, -1, axis=0)
-    cross = d[:, 0] * nxt[:, 1] - d[:, 1] * nxt[:, 0]
-    return bool((cross > 1e-12 * np.einsum("ij,ij->i", d, d)).any())
+    """Whether the closed ring turns left at some vertex (:func:`_turning_left` of one)."""
+    return bool(_turning_left([ring])[0])
+
+
+def _turning_left(rings: list[np.ndarray]) -> np.ndarray:
+    """For each closed ring: whether it turns left somewhere (a cross product of two
+    consecutive non-zero edges above 1e-12 of the first's squared length), all rings at once,
+    edge by edge as each ring alone; a ring of fewer than 3 such edges does not."""
+    if not rings:
+        return np.zeros(0, dtype=bool)
+    d = np.diff(np.concatenate(rings), axis=0)
+    ring = np.repeat(np.arange(len(rings)), [len(r) for r in rings])[:-1]
+    keep = np.ones(len(d), dtype=bool)
+    keep[np.cumsum([len(r) for r in rings])[:-1] - 1] = False  # the step from ring to ring
+    keep &= np.hypot(d[:, 0], d[:, 1]) > 0
+    d, ring = d[keep], ring[keep]
+    count = np.bincount(ring, minlength=len(rings))
+    start = np.cumsum(count) - count
+    nxt = np.arange(len(d)) + 1
+    last = start + count - 1
+    nxt[last[count > 0]] = start[count > 0]  # each ring's last edge is followed by its first
+    cross = d[:, 0] * d[nxt, 1] - d[:, 1] * d[nxt, 0]
+    left = cross > 1e-12 * np.einsum("ij,ij->i", d, d)
+    return (np.bincount(ring[left], minlength=len(rings)) > 0) & (count >= 3)
 
 
 def _runs(mask: np.ndarray) -> list[np.ndarray]:
@@ -261,17 +330,25 @@ class _Convex:
 
     def __init__(self, fs: object, res: float | None) -> None:
         self.res = res
-        self.rings = [r for r in rings_left_inside(fs) if _turns_left_somewhere(r)]
+        rings = rings_left_inside(fs)
+        self.rings = [r for r, left in zip(rings, _turning_left(rings), strict=True) if left]
         self.lines = self.rings if res is None else smooth_rings(
             self.rings, RASTER_SMOOTHING * float(res))
         self._profiles: dict[tuple[int, float], tuple[np.ndarray, np.ndarray, float]] = {}
 
     def profile(self, k: int, s0: float) -> tuple[np.ndarray, np.ndarray, float]:
         """:func:`radius_profile` of line ``k`` at scale ``s0`` (computed once)."""
-        if (k, s0) not in self._profiles:
+        return self.profiles([k], s0)[0]
+
+    def profiles(self, ks: list[int], s0: float) -> list[tuple[np.ndarray, np.ndarray, float]]:
+        """:meth:`profile` of each line of ``ks``; those not yet read are read together
+        (:func:`radius_profiles`: the same profiles as one by one)."""
+        todo = [k for k in dict.fromkeys(ks) if (k, s0) not in self._profiles]
+        if todo:
             noise = RASTER_TOLERANCE * float(self.res) if self.res is not None else 0.0
-            self._profiles[(k, s0)] = radius_profile(self.lines[k], s0, noise=noise)
-        return self._profiles[(k, s0)]
+            got = radius_profiles([self.lines[k] for k in todo], s0, noise=noise)
+            self._profiles.update({(k, s0): g for k, g in zip(todo, got, strict=True)})
+        return [self._profiles[(k, s0)] for k in ks]
 
 
 def _fails(convex: _Convex, params: Params, first: list[int]) -> bool:
@@ -298,8 +375,8 @@ def _measure(fs: object, params: Params, res: float | None, convex: _Convex | No
     threshold = _threshold(params, res, s0)
     smallest, where = math.inf, None
     places: list[tuple[float, float, float]] = []
-    for k, ring in enumerate(convex.rings):
-        pts, radius, dl = convex.profile(k, s0)
+    for ring, (pts, radius, dl) in zip(convex.rings, convex.profiles(
+            list(range(len(convex.rings))), s0), strict=True):
         if len(radius) and float(radius.min()) < smallest:
             smallest = float(radius.min())
             where = (float(pts[int(np.argmin(radius))][0]), float(pts[int(np.argmin(radius))][1]))
