@@ -499,27 +499,31 @@ def check_2_4(
     groups = passages(p[bad], q[bad], rings[bad], w)
     ks, chords, spans = _narrowest(p, q, d, bad, groups)
     centres = shapely.get_coordinates(shapely.centroid(np.asarray(chords, dtype=object)))
-    for k, chord, span, (cx, cy) in zip(ks, chords, spans, centres.tolist(), strict=True):
-        parts = sorted({names[r] for r in rings[k]})  # one ring pair per passage
-        found.append((float(d[k]), chord, {
-            "kind": "passage", "width": float(d[k]), "centre": [cx, cy],
-            "chord": [list(map(float, p[k])), list(map(float, q[k]))], "length": float(span),
-            "between": parts, "passable": bool(d[k] >= 2.0 * params.r_safe),
-            "text": f"{fmt_len(d[k])} m at {fmt_xy(cx, cy)} between {' and '.join(parts)}"
-                    + ("" if d[k] >= 2.0 * params.r_safe else " (a robot cannot pass at all)"),
+    # the passages' numbers as Python floats at once (the same values, without numpy scalars)
+    for dk, pk, qk, rk, chord, span, (cx, cy) in zip(
+            d[ks].tolist(), p[ks].tolist(), q[ks].tolist(), rings[ks].tolist(), chords,
+            spans.tolist(), centres.tolist(), strict=True):
+        parts = sorted({names[r] for r in rk})  # one ring pair per passage
+        found.append((dk, chord, {
+            "kind": "passage", "width": dk, "centre": [cx, cy], "chord": [pk, qk],
+            "length": span, "between": parts, "passable": dk >= 2.0 * params.r_safe,
+            "text": f"{fmt_len(dk)} m at {fmt_xy(cx, cy)} between {' and '.join(parts)}"
+                    + ("" if dk >= 2.0 * params.r_safe else " (a robot cannot pass at all)"),
         }))
     found.sort(key=lambda t: -t[0])  # widest first: the real passages before the artefacts
     witnesses: list[BaseGeometry] = [f[1] for f in found]
     places = [f[2] for f in found]
     necks = _erosion_necks(fs, w)
     if necks:  # a neck at a narrow chord is that passage; one neck is listed once
-        chords = shapely.linestrings(np.stack([p[bad], q[bad]], axis=1)) if len(bad) else []
-        tree = shapely.STRtree(chords) if len(chords) else None
+        geoms = np.asarray([geom for geom, _ in necks], dtype=object)
+        near = np.zeros(len(necks), dtype=bool)  # within w of a narrow chord: all asked at once
+        if len(bad):
+            chords = shapely.linestrings(np.stack([p[bad], q[bad]], axis=1))
+            near[shapely.STRtree(chords).query(geoms, predicate="dwithin", distance=w)[0]] = True
+        keys = shapely.to_wkb(shapely.normalize(geoms[~near]))
         seen: set[bytes] = set()
-        for geom, why in necks:
-            if tree is not None and len(tree.query(geom, predicate="dwithin", distance=w)):
-                continue
-            key = shapely.to_wkb(shapely.normalize(geom))
+        for (geom, why), key in zip([n for n, c in zip(necks, near, strict=True) if not c], keys,
+                                    strict=True):
             if key in seen:
                 continue
             seen.add(key)
