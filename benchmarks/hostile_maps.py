@@ -19,7 +19,9 @@
 Each map is checked by ``trisearch check MAP --json --quiet`` in a fresh subprocess; the figures
 are the child's wall time, CPU time (user + system) and peak resident memory (``ru_maxrss`` of
 ``RUSAGE_CHILDREN``, which is the child's own peak because only one child runs at a time), and
-the machine's 1-minute load average just before the run (a loaded machine inflates CPU time).  The
+the machine's 1-minute load average just before the run (a loaded machine inflates CPU time).  A
+first line names the environment variables that change the child's CPU time (an unbuffered stdout
+makes every write a system call; without byte-code caches every run compiles).  The
 verdicts (which checks hold) are printed too, so a faster run that changes them shows at once.
 """
 
@@ -117,6 +119,10 @@ ARGS = {"png4000": ["--a", "10", "--r-rob", "2.5", "--e", "0.5", "--r-safe", "3"
                         "--r-st", "0.13", "--r-so", "0.13", "--r-c", "0.205"]}
 
 
+#: Environment variables that change the child's CPU time, printed before the figures.
+_ENV_SHOWN = ("PYTHONUNBUFFERED", "PYTHONDONTWRITEBYTECODE", "PYTHONPYCACHEPREFIX")
+
+
 def measure(path: Path, extra: list[str] | None = None) -> dict[str, object]:
     """Run ``trisearch check`` on ``path`` in a subprocess; wall, CPU, peak RSS, verdicts."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -140,6 +146,9 @@ def main(argv: list[str]) -> int:
     if unknown:
         print(f"unknown map {unknown[0]!r}; choose from {', '.join(MAPS)}", file=sys.stderr)
         return 2
+    # the child inherits these; PYTHONUNBUFFERED makes every write to stdout a system call
+    flags = " ".join(f"{k}={os.environ.get(k, '')!r}" for k in _ENV_SHOWN)
+    print(f"# python {sys.version.split()[0]}, {flags}", flush=True)
     with tempfile.TemporaryDirectory() as tmp:
         for name in names:
             path = MAPS[name](Path(tmp))
