@@ -191,8 +191,8 @@ def _fit_windows(pts: np.ndarray, k: int, scale: np.ndarray, centre: np.ndarray,
 def _normal_equations(u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``sum x x^T`` and ``sum x v`` over axis 0 of ``(K, m)`` window coordinates, with
     ``x = (u^2 + v^2, u, 1)``; summed in window order (a reduction over the outer axis of a
-    C-ordered array adds term after term).  One centre alone is left to einsum, which then
-    sums otherwise."""
+    C-ordered array adds term after term).  One centre alone is left to einsum, which adds
+    term after term there too, where numpy's sum of a ``(K, 1)`` array would add pairwise."""
     w = u * u + v * v
     if u.shape[1] == 1:
         x = np.ascontiguousarray(np.stack([w, u, np.ones_like(u)], axis=2).transpose(1, 0, 2))
