@@ -18,21 +18,26 @@ import sys
 def _search() -> None:
     """run_search in its four forms (plain, faults, s3-robust, both) and the compiled summary
     (motion times, clearance, discrete collisions) on a run long enough to use them."""
+    from shapely.geometry import box
+
     from trisearch.algorithm.faults import Faults, RobotFailure
     from trisearch.kernel import KernelWorld, simulate_kernel, warm_up
-    from trisearch.maps.builtin import load_builtin
+    from trisearch.kernel._clearance import FEW_ROBOTS
+    from trisearch.kernel._motion import nb_move_lengths, nb_move_times
+    from trisearch.maps.model import SearchMap
     from trisearch.params import Params
 
     warm_up(Faults((RobotFailure(0, 1),), message_loss=0.1), ["s3", "s3-robust"])
     warm_up(None, ["s3", "s3-robust"])
-    kw = KernelWorld.build(load_builtin("paper-fig1"), Params(), robots=4)
-    result = simulate_kernel(None, kworld=kw, robots=4, situation=2, seed=0)
-    result._clearance(compiled=True)
+    room = SearchMap(area=box(0.0, 0.0, 12.0, 12.0), targets=((11.5, 11.5),), name="warm-up")
+    for robots in (4, FEW_ROBOTS + 1):  # the clearance's few-robot and binned candidate pairs
+        kw = KernelWorld.build(room, Params(), robots=robots)
+        result = simulate_kernel(None, kworld=kw, robots=robots, situation=2, seed=0)
+        result._clearance(compiled=True)
     result._discrete_collisions(compiled=True)
-    from trisearch.kernel._motion import nb_move_times
-
     table, trans = kw.motion_tables()
     nb_move_times(result.positions, kw.lattice, table, trans)
+    nb_move_lengths(result.positions, *kw.coordinates())
 
 
 def _others() -> None:
