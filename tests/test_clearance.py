@@ -25,17 +25,28 @@ P = Params()
 
 
 def sampled_min(s_i, e_i, h_i, s_j, e_j, h_j, params: Params, dt: float = 2e-4) -> float:
-    """Closest approach by dense sampling of Move.pose (motion.py), an independent path."""
+    """Closest approach by dense sampling of Move.pose (motion.py), an independent path: the
+    least distance over the n sample times.  A sample whose distance exceeds the best so far by
+    d skips the next d / (2 v_max dt) - 1 samples: the distance changes by at most 2 v_max per
+    second (each robot's speed is at most v_max), so none of them can be lower; and the samples
+    while both robots still turn on the spot have the first one's distance.  The result is the
+    minimum over every sample."""
     mi = plan_move(s_i, e_i, h_i, params)
     mj = plan_move(s_j, e_j, h_j, params)
     horizon = max(mi.duration, mj.duration)
     n = max(2, int(horizon / dt) + 2)
-    best = math.inf
-    for k in range(n):
+    per_sample = 2.0 * params.v_max * horizon / (n - 1) * (1 + 1e-9)
+    best, k = math.inf, 0
+    turning = min(mi.t_rot, mj.t_rot)  # both robots at their start until then
+    while k < n:
         t = horizon * k / (n - 1)
         xi, yi, _ = mi.pose(t)
         xj, yj, _ = mj.pose(t)
-        best = min(best, math.hypot(xi - xj, yi - yj))
+        d = math.hypot(xi - xj, yi - yj)
+        best = min(best, d)
+        k += max(1, int((d - best) / per_sample)) if per_sample > 0 else 1
+        if 0 < k and horizon * k / (n - 1) < turning:
+            k = max(k, math.ceil(turning * (n - 1) / horizon) - 1)
     return best
 
 
