@@ -140,11 +140,13 @@ def _few_pairs(xs, ys, P, threshold, touch, gone):
     attained distance (the present pairs' smallest start distance so far) and is kept when its
     segment distance is below the limit of that attained distance (never below the final
     one), cut to the final limit at the end.  The robots of a loop are taken in increasing x
-    of their start, so that the pairs of a robot end where the x gap alone reaches the limit
-    plus both move lengths (nothing farther can lower the attained distance or be kept); a
-    pair whose start distance minus both move lengths is not below the limit is skipped, as
-    _collect does, and so is one whose segments' bounding boxes are that far apart (a lower
-    bound of the segment distance, with the same 1e-9 margin)."""
+    of their start (the last loop's order, insertion-sorted: robots move one edge a loop), so
+    that the pairs of a robot end where the x gap alone reaches the limit plus both move
+    lengths (nothing farther can lower the attained distance or be kept); a pair whose start
+    distance minus both move lengths is not below the limit is skipped, as _collect does, and
+    so is one whose segments' bounding boxes are that far apart (a lower bound of the segment
+    distance, with the same 1e-9 margin; a move's length is only a bound here, so its square
+    root needs not be hypot's)."""
     n_loops, m = P.shape[0] - 1, P.shape[1]
     upper2 = np.inf
     limit = np.inf
@@ -154,8 +156,13 @@ def _few_pairs(xs, ys, P, threshold, touch, gone):
     x1 = np.empty(m)
     y1 = np.empty(m)
     length = np.empty(m)
-    box = np.empty((m, 4))  # x low, x high, y low, y high
+    lox = np.empty(m)  # the move's bounding box: x low, x high, y low, y high
+    hix = np.empty(m)
+    loy = np.empty(m)
+    hiy = np.empty(m)
     order = np.empty(m, np.int64)
+    for i in range(m):
+        order[i] = i
     ks = np.empty(1024, np.int64)
     ps = np.empty(1024, np.int64)
     bs = np.empty(1024, np.float64)
@@ -163,26 +170,25 @@ def _few_pairs(xs, ys, P, threshold, touch, gone):
     for k in range(n_loops):
         longest = 0.0
         for i in range(m):
-            x0[i] = xs[P[k, i]]
-            y0[i] = ys[P[k, i]]
-            x1[i] = xs[P[k + 1, i]]
-            y1[i] = ys[P[k + 1, i]]
-            length[i] = np.hypot(x1[i] - x0[i], y1[i] - y0[i])
+            ax, ay, bx, by = xs[P[k, i]], ys[P[k, i]], xs[P[k + 1, i]], ys[P[k + 1, i]]
+            x0[i], y0[i], x1[i], y1[i] = ax, ay, bx, by
+            length[i] = np.sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay))
             longest = max(longest, length[i])
-            box[i, 0] = min(x0[i], x1[i])
-            box[i, 1] = max(x0[i], x1[i])
-            box[i, 2] = min(y0[i], y1[i])
-            box[i, 3] = max(y0[i], y1[i])
-            b = i - 1  # insertion sort by start x
-            while b >= 0 and x0[order[b]] > x0[i]:
+            lox[i], hix[i] = min(ax, bx), max(ax, bx)
+            loy[i], hiy[i] = min(ay, by), max(ay, by)
+        for a in range(1, m):  # insertion sort by start x, from the last loop's order
+            x = order[a]
+            b = a - 1
+            while b >= 0 and x0[order[b]] > x0[x]:
                 order[b + 1] = order[b]
                 b -= 1
-            order[b + 1] = i
+            order[b + 1] = x
         for a in range(m):
             ia = order[a]
+            far = limit + length[ia] + longest + 1e-9
             for c in range(a + 1, m):
                 ja = order[c]
-                if x0[ja] - x0[ia] >= limit + length[ia] + longest + 1e-9:
+                if x0[ja] - x0[ia] >= far:
                     break
                 i, j = min(ia, ja), max(ia, ja)
                 dx = x0[j] - x0[i]
@@ -192,11 +198,12 @@ def _few_pairs(xs, ys, P, threshold, touch, gone):
                     upper2 = d2
                     limit = max(np.sqrt(upper2), threshold) + touch
                     box2 = (limit + 1e-9) * (limit + 1e-9)
+                    far = limit + length[ia] + longest + 1e-9
                 reach = limit + length[i] + length[j] + 1e-9
                 if d2 >= reach * reach:
                     continue
-                gx = max(box[j, 0] - box[i, 1], box[i, 0] - box[j, 1], 0.0)
-                gy = max(box[j, 2] - box[i, 3], box[i, 2] - box[j, 3], 0.0)
+                gx = max(lox[j] - hix[i], lox[i] - hix[j], 0.0)
+                gy = max(loy[j] - hiy[i], loy[i] - hiy[j], 0.0)
                 if gx * gx + gy * gy >= box2:
                     continue
                 bound = segments.segment_distance(x0[i], y0[i], x1[i], y1[i], x0[j], y0[j],
@@ -333,33 +340,42 @@ def _order(b, key):
 @njit(cache=True)
 def nb_clearance_scan(ks, ps, bs, xs, ys, P, t_rot, t_trans, gone, t_c, v_max, acc,
                       threshold, touch):
-    """algorithm/clearance.clearance on the candidates of :func:`candidate_pairs`, compiled:
-    :func:`_scan` first on the candidates whose bound is below the largest bound minus
-    ``touch`` (often most candidates tie at the largest, the attained distance), which is the
-    whole scan when the scan would stop at the first one left out (its bound is not below
-    the best distance found or the overlap threshold, minus ``touch``: scan_pairs' break);
-    else on all of them.  The same candidates are examined in the same order either way."""
-    cut = -np.inf
-    for q in range(bs.shape[0]):
-        cut = max(cut, bs[q] - touch)
-    res = _scan(ks, ps, bs, xs, ys, P, t_rot, t_trans, gone, t_c, v_max, acc, threshold,
-                touch, cut)
-    if cut >= max(res[0], threshold) - touch:
-        return res
-    return _scan(ks, ps, bs, xs, ys, P, t_rot, t_trans, gone, t_c, v_max, acc, threshold,
-                 touch, np.inf)
+    """algorithm/clearance.clearance on the candidates of :func:`candidate_pairs`, compiled,
+    without sorting them all.  The scan (segments.scan_pairs) takes the present candidates
+    (k < gone[i], gone[j]) in increasing (bound, loop, pair) and stops at the first whose bound
+    is not below max(best, threshold) - touch.  The first one, c0, is always examined, and its
+    closest approach d0 bounds the best from above; so every candidate examined is c0 or has
+    a bound below max(d0, threshold) - touch, and those come before all others in that order.
+    :func:`_scan` on them alone examines the same candidates in the same order (on a lattice
+    most candidates tie at one or two bounds, and this is often c0 alone)."""
+    ii, jj = _pair_tables(P.shape[1])
+    first = -1
+    for q in range(ks.shape[0]):
+        if ks[q] < gone[ii[ps[q]]] and ks[q] < gone[jj[ps[q]]]:
+            if first < 0 or bs[q] < bs[first] or (bs[q] == bs[first] and (
+                    ks[q] < ks[first] or (ks[q] == ks[first] and ps[q] < ps[first]))):
+                first = q
+    if first < 0:
+        return np.inf, -1, -1, -1, 0.0, 0
+    k = ks[first]
+    i = ii[ps[first]]
+    j = jj[ps[first]]
+    d0 = segments.closest_approach(xs[P[k, i]], ys[P[k, i]], xs[P[k + 1, i]], ys[P[k + 1, i]],
+                                   t_c + t_rot[k, i], xs[P[k, j]], ys[P[k, j]], xs[P[k + 1, j]],
+                                   ys[P[k + 1, j]], t_c + t_rot[k, j], v_max, acc,
+                                   _duration(t_rot, t_trans, k, t_c), touch)[0]
+    cut = max(d0, threshold) - touch
+    keep = np.zeros(ks.shape[0], np.bool_)
+    for q in range(ks.shape[0]):
+        if q == first or (bs[q] < cut and ks[q] < gone[ii[ps[q]]] and ks[q] < gone[jj[ps[q]]]):
+            keep[q] = True
+    return _scan(ks, ps, bs, keep, ii, jj, xs, ys, P, t_rot, t_trans, t_c, v_max, acc,
+                 threshold, touch)
 
 
 @njit(cache=True)
-def _scan(ks, ps, bs, xs, ys, P, t_rot, t_trans, gone, t_c, v_max, acc, threshold, touch,
-          cut):
-    """The scan on the candidates with a bound below ``cut``:
-    the present pairs only (k < gone[i], gone[j]), the loops with candidates renumbered in
-    increasing order (np.unique), ordered by (bound, loop, pair) (np.lexsort), then
-    segments.scan_pairs on those loops' starts, ends, translation starts (t_c + t_rot) and
-    durations (t_c + the slowest move).  Returns scan_pairs' tuple with the loop's own
-    number."""
-    m = P.shape[1]
+def _pair_tables(m):
+    """(ii, jj): robots i < j of every pair of m robots, by triu index."""
     npairs = m * (m - 1) // 2
     ii = np.empty(npairs, np.int64)
     jj = np.empty(npairs, np.int64)
@@ -369,14 +385,45 @@ def _scan(ks, ps, bs, xs, ys, P, t_rot, t_trans, gone, t_c, v_max, acc, threshol
             ii[c] = i
             jj[c] = j
             c += 1
+    return ii, jj
+
+
+@njit(cache=True)
+def _duration(t_rot, t_trans, k, t_c):
+    """Loop k's duration: t_c + the slowest robot's rotation and translation."""
+    longest = -np.inf
+    for i in range(t_rot.shape[1]):
+        t = t_rot[k, i] + t_trans[k, i]
+        if t > longest:
+            longest = t
+    return t_c + longest
+
+
+@njit(cache=True)
+def _scan(ks, ps, bs, keep, ii, jj, xs, ys, P, t_rot, t_trans, t_c, v_max, acc, threshold,
+          touch):
+    """The scan on the candidates ``keep`` marks (pair p: robots ii[p] < jj[p]): the loops
+    with candidates renumbered in increasing order (np.unique), ordered by (bound, loop,
+    pair) (np.lexsort), then
+    segments.scan_pairs on those loops' starts, ends, translation starts (t_c + t_rot) and
+    durations (t_c + the slowest move).  Returns scan_pairs' tuple with the loop's own
+    number."""
+    m = P.shape[1]
+    npairs = ii.shape[0]
+    ns = 0
+    for q in range(ks.shape[0]):
+        if keep[q]:
+            ns += 1
+    sel = np.empty(ns, np.int64)
+    ns = 0
+    for q in range(ks.shape[0]):
+        if keep[q]:
+            sel[ns] = q
+            ns += 1
     n_loops = P.shape[0] - 1
     local = np.full(n_loops, -1, np.int64)
-    keep = np.zeros(ks.shape[0], np.bool_)
-    for q in range(ks.shape[0]):
-        k = ks[q]
-        if bs[q] < cut and k < gone[ii[ps[q]]] and k < gone[jj[ps[q]]]:
-            keep[q] = True
-            local[k] = 0
+    for q in range(ns):
+        local[ks[sel[q]]] = 0
     loops = np.empty(n_loops, np.int64)
     nl = 0
     for k in range(n_loops):
@@ -384,13 +431,14 @@ def _scan(ks, ps, bs, xs, ys, P, t_rot, t_trans, gone, t_c, v_max, acc, threshol
             local[k] = nl
             loops[nl] = k
             nl += 1
-    sel = np.nonzero(keep)[0]
-    kk = np.empty(sel.shape[0], np.int64)
-    pp = ps[sel]
-    bb = bs[sel]
-    key = np.empty(sel.shape[0], np.int64)
-    for q in range(sel.shape[0]):
+    kk = np.empty(ns, np.int64)
+    pp = np.empty(ns, np.int64)
+    bb = np.empty(ns, np.float64)
+    key = np.empty(ns, np.int64)
+    for q in range(ns):
         kk[q] = local[ks[sel[q]]]
+        pp[q] = ps[sel[q]]
+        bb[q] = bs[sel[q]]
         key[q] = kk[q] * npairs + pp[q]
     order = _order(bb, key)
     sx = np.empty((nl, m))
@@ -401,17 +449,13 @@ def _scan(ks, ps, bs, xs, ys, P, t_rot, t_trans, gone, t_c, v_max, acc, threshol
     durations = np.empty(nl)
     for a in range(nl):
         k = loops[a]
-        longest = -np.inf
         for i in range(m):
             sx[a, i] = xs[P[k, i]]
             sy[a, i] = ys[P[k, i]]
             ex[a, i] = xs[P[k + 1, i]]
             ey[a, i] = ys[P[k + 1, i]]
             t0[a, i] = t_c + t_rot[k, i]
-            t = t_rot[k, i] + t_trans[k, i]
-            if t > longest:
-                longest = t
-        durations[a] = t_c + longest
+        durations[a] = _duration(t_rot, t_trans, k, t_c)
     best, k, i, j, tau, overlaps = segments.scan_pairs(order, kk, pp, bb, ii, jj, sx, sy, ex,
                                                        ey, t0, durations, v_max, acc,
                                                        threshold, touch)

@@ -62,9 +62,17 @@ def nb_move_step(u, v, state, lattice, table, trans):
     return t_rot, trans[d], 1 + d if (t_rot > 0 or state == 0) else state
 
 
+#: _direction as a table: the direction of the lattice step (di, dj) at (di + 1) * 3 + dj + 1
+#: (-1: not a step)
+_DIRECTIONS = np.full(9, -1, np.int64)
+for _d, (_di, _dj) in enumerate(((1, 0), (0, 1), (-1, 1), (-1, 0), (0, -1), (1, -1))):
+    _DIRECTIONS[(_di + 1) * 3 + _dj + 1] = _d
+
+
 @njit(cache=True)
 def nb_move_times(positions, lattice, table, trans):
-    """(t_rot, t_trans), shape (loops, robots), of every move of positions[k, i]."""
+    """(t_rot, t_trans), shape (loops, robots), of every move of positions[k, i]:
+    nb_move_step's look-ups, with the direction from :data:`_DIRECTIONS`."""
     loops = positions.shape[0] - 1
     m = positions.shape[1]
     t_rot = np.zeros((max(loops, 0), m))
@@ -76,8 +84,13 @@ def nb_move_times(positions, lattice, table, trans):
             v = positions[k + 1, i]
             if u == v:
                 continue
-            t_rot[k, i], t_trans[k, i], state[i] = nb_move_step(u, v, state[i], lattice,
-                                                                table, trans)
+            d = _DIRECTIONS[(lattice[v, 0] - lattice[u, 0] + 1) * 3
+                            + lattice[v, 1] - lattice[u, 1] + 1]
+            s = state[i]
+            t_rot[k, i] = table[s, d]
+            t_trans[k, i] = trans[d]
+            if table[s, d] > 0 or s == 0:
+                state[i] = 1 + d
     return t_rot, t_trans
 
 

@@ -166,22 +166,21 @@ class KernelResult:
         small run whose compiled clearance numba has not made yet (``compiled`` None), the
         reference's own (``compiled`` False): the same result without ~15 s of compiling."""
         from trisearch.algorithm.clearance import _TOUCH
-        from trisearch.kernel._clearance import candidate_pairs, nb_clearance_scan, pairs_kernel
+        from trisearch.kernel._clearance import nb_clearance_scan, pairs_kernel
 
         pos, params = self.positions, self.params
         threshold = 2.0 * params.r_rob
         if self.robots < 2 or pos.shape[0] < 2:
             return Clearance(math.inf, -1, 0.0, (-1, -1), 0, threshold)
-        gone = self._gone()  # a robot that vanishes at the start of loop k is absent from k on
-        gone = (np.full(self.robots, pos.shape[0] + 1, np.int64) if gone is None
-                else gone.astype(np.int64))
+        gone = self._until()  # a robot that vanishes at the start of loop k is absent from k on
+        pairs = pairs_kernel(self.robots)  # kernel/_clearance.candidate_pairs
         if compiled is None:
             compiled = (pos.shape[0] * self.robots * (self.robots - 1) > _INTERPRETED_PAIRS
-                        or _ready(pairs_kernel(self.robots)) and _ready(nb_clearance_scan))
+                        or _ready(pairs) and _ready(nb_clearance_scan))
         if not compiled:
             return self._clearance_interpreted(gone)
         xs, ys = self.kworld.coordinates()
-        ks, ps, bs = candidate_pairs(xs, ys, pos, threshold, _TOUCH, gone)
+        ks, ps, bs = pairs(xs, ys, pos, threshold, _TOUCH, gone)
         if len(ks) == 0:
             return Clearance(math.inf, -1, 0.0, (-1, -1), 0, threshold)
         t_rot, t_trans = self._motion()
@@ -202,6 +201,15 @@ class KernelResult:
         present = np.arange(pos.shape[0] - 1)[:, None] < gone[None, :]
         return clearance(xy[pos[:-1]], xy[pos[1:]], self.params, t_rot=t_rot, t_trans=t_trans,
                          present=None if present.all() else present)
+
+    def _until(self) -> np.ndarray:
+        """:meth:`_gone` as int64, a number past every loop for every robot when none
+        vanished (the ``gone`` of the compiled collisions and clearance), made once."""
+        if "until" not in self._cache:
+            gone = self._gone()
+            self._cache["until"] = (np.full(self.robots, self.positions.shape[0] + 1, np.int64)
+                                    if gone is None else gone.astype(np.int64))
+        return self._cache["until"]
 
     def _gone(self) -> np.ndarray | None:
         """loop.Engine._vanished: the loop at whose start each robot vanished (a number past
@@ -241,6 +249,8 @@ class KernelResult:
         from trisearch.kernel._checks import nb_discrete_collisions
 
         pos = self.positions
+        if self.robots == 1:  # no pair: nothing can collide
+            return 0, 0, 0
         gone = self._gone()
         if compiled is None:
             compiled = pos.size > _INTERPRETED_MOVES or _ready(nb_discrete_collisions)
@@ -251,10 +261,7 @@ class KernelResult:
                 (np.arange(pos.shape[0])[None, :] <= gone[:, None]).tolist()
             d = discrete_collisions(pos.T.tolist(), present=present)
             return d["same_vertex"], d["swap"], d["follow"]
-        if gone is None:
-            gone = np.full(self.robots, pos.shape[0] + 1, np.int64)
-        same, swap, follow = nb_discrete_collisions(pos, max(self.kworld.n, 1),
-                                                    gone.astype(np.int64))
+        same, swap, follow = nb_discrete_collisions(pos, max(self.kworld.n, 1), self._until())
         return int(same), int(swap), int(follow)
 
     @property
@@ -324,13 +331,21 @@ _INTERPRETED_MOVES = 20_000
 
 
 def _ready(dispatcher: Any) -> bool:
-    """Whether numba has ``dispatcher`` compiled in this process or in its cache."""
+    """Whether numba has ``dispatcher`` compiled in this process or in its cache (remembered
+    once true: asking costs more than a small run's summary)."""
+    if dispatcher in _READY:
+        return True
     if getattr(dispatcher, "signatures", True):
+        _READY.add(dispatcher)
         return True
     try:
         return bool(dispatcher._cache._cache_file._load_index())
     except Exception:  # a numba without these internals: take the compiled one
         return True
+
+
+#: dispatchers :func:`_ready` found compiled
+_READY: set[Any] = set()
 
 
 def _lazy_zeros(shape: tuple[int, ...], dtype: type) -> np.ndarray:
