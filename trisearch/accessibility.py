@@ -16,9 +16,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import networkx as nx
 import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
@@ -27,6 +26,9 @@ from trisearch.errors import InputError, TooLargeError
 from trisearch.grid import TriGrid, Vertex
 from trisearch.maps.model import SearchMap
 from trisearch.params import Params
+
+if TYPE_CHECKING:  # networkx only where a graph is made (not in a kernel run)
+    import networkx as nx
 
 __all__ = ["Accessibility", "Component", "DEFAULT_MAX_VERTICES", "accessibility", "components",
            "components_text", "pick_component", "start_refusal", "start_vertices"]
@@ -93,6 +95,8 @@ def accessibility(
     Raises :class:`TooLargeError` when the map's bounding box would hold more than
     ``max_vertices`` grid vertices.
     """
+    import networkx as nx
+
     grid = search_map.grid(params.a)
     estimate = grid.count_vertices_in_bounds(search_map.area.bounds)
     if estimate > max_vertices:
@@ -222,6 +226,8 @@ class Component:
 
 def components(acc: Accessibility) -> list[Component]:
     """The accessible graph's connected components, largest first (see :class:`Component`)."""
+    import networkx as nx
+
     cell = math.sqrt(3.0) / 2.0 * acc.grid.a ** 2
     comps = sorted((frozenset(c) for c in nx.connected_components(acc.graph)),
                    key=lambda c: (-len(c), min((v[1], v[0]) for v in c)))

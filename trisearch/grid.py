@@ -25,11 +25,14 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import networkx as nx
 import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
+
+if TYPE_CHECKING:  # networkx only where a graph is made (0.5 s of a kernel run's start)
+    import networkx as nx
 
 __all__ = ["NEIGHBOUR_OFFSETS", "SQRT3", "TriGrid", "Vertex"]
 
@@ -173,6 +176,8 @@ class TriGrid:
     # -- export -----------------------------------------------------------------------------
     def graph(self, vertices: Iterable[Vertex]) -> nx.Graph:
         """The grid graph induced on ``vertices``; nodes carry ``pos`` (world coordinates)."""
+        import networkx as nx
+
         vs = list(dict.fromkeys(vertices))
         g = nx.Graph()
         pts = self.points(vs) if vs else np.zeros((0, 2))

@@ -10,14 +10,24 @@ The baselines (R, RU, RW, LF, LFP) are :func:`simulate_baseline_kernel`, checked
 
 import inspect
 from collections.abc import Iterable
+from typing import Any
 
 from trisearch.algorithm.faults import Faults
 from trisearch.algorithm.variants import Variant
-from trisearch.kernel.baselines import simulate_baseline_kernel
 from trisearch.kernel.engine import KernelResult, simulate_kernel
 from trisearch.kernel.world import KernelWorld
 
 __all__ = ["KernelResult", "KernelWorld", "simulate_baseline_kernel", "simulate_kernel"]
+
+
+def __getattr__(name: str) -> Any:
+    """``simulate_baseline_kernel`` on first use: a search run does not import the baselines
+    (trisearch.baselines and their compiled loop, ~0.2 s of a start)."""
+    if name == "simulate_baseline_kernel":
+        from trisearch.kernel.baselines import simulate_baseline_kernel
+
+        return simulate_baseline_kernel
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def warm_up(faults: Faults | None = None, algorithms: Iterable[str | Variant] = ()) -> None:
