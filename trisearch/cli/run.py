@@ -6,10 +6,9 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from trisearch.algorithm import VARIANTS, World, simulate
-from trisearch.algorithm.loop import RunResult
-from trisearch.algorithm.trace import trace_lines
+from trisearch.algorithm.variants import VARIANTS
 from trisearch.cli.common import (
     PLOT_SUFFIXES,
     add_map_arguments,
@@ -38,6 +37,9 @@ from trisearch.cli.progress import Progress, add_quiet_argument, show_progress
 from trisearch.errors import InputError
 from trisearch.io import atomic_path, atomic_write, check_scale
 from trisearch.params import Params
+
+if TYPE_CHECKING:  # the reference engine is imported by a run that takes it
+    from trisearch.algorithm.loop import RunResult
 
 __all__ = ["register", "run", "format_summary"]
 
@@ -199,6 +201,9 @@ def run(args: argparse.Namespace) -> int:
     engine, said = choose_engine(args.engine, search_map, params, args.robots)
     if engine == "kernel":
         return _run_kernel(args, search_map, params, robot_plot, faults, zoom, said)
+    from trisearch.algorithm import World, simulate
+    from trisearch.algorithm.trace import trace_lines
+
     world = World.build(search_map, params, robots=args.robots,
                         acc=_accessibility(search_map, params, args))
     if not world.starts_generated and args.robots > len(world.starts):
@@ -236,7 +241,6 @@ def _run_kernel(args: argparse.Namespace, search_map, params: Params,  # type: i
     """``--engine kernel``: the compiled engine on the array world (no networkx graph); its
     pictures are drawn from its positions (a kernel trace: no branch is marked)."""
     from trisearch.kernel import KernelWorld, compile_notice, simulate_kernel
-    from trisearch.kernel.trace import kernel_trace_lines, write_kernel_trace
 
     kworld = KernelWorld.build(search_map, params, robots=args.robots,
                                max_vertices=args.max_vertices)
@@ -249,10 +253,13 @@ def _run_kernel(args: argparse.Namespace, search_map, params: Params,  # type: i
                              robots=args.robots, situation=args.situation, seed=args.seed,
                              max_loops=args.max_loops, faults=faults)
     if args.trace:
+        from trisearch.kernel.trace import write_kernel_trace
+
         write_kernel_trace(result, args.trace)
     if args.plot or robot_plot:
         with _drawing(args, robot_plot) as bar:
             bar.stage("loading matplotlib")
+            from trisearch.kernel.trace import kernel_trace_lines
             from trisearch.plotting.movie import movie_from_trace
             from trisearch.plotting.routes import plot_movie_routes
 

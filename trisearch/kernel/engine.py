@@ -27,7 +27,7 @@ import numpy as np
 
 from trisearch.algorithm.clearance import Clearance
 from trisearch.algorithm.faults import NO_FAULTS, Faults
-from trisearch.algorithm.loop import STOP_REASONS, default_max_loops, run_summary
+from trisearch.algorithm.result import STOP_REASONS, default_max_loops, run_summary
 from trisearch.algorithm.variants import Variant, get_variant
 from trisearch.algorithm.world import World, resolve_starts
 from trisearch.draws import check_seed
