@@ -13,10 +13,14 @@ __all__ = ["nb_discrete_collisions"]
 @njit(cache=True)
 def nb_discrete_collisions(positions, n, gone):
     """checks.discrete_collisions: (same_vertex, swap, follow) of paths positions[k, i]
-    (vertex ids < n); robot i is present at loop k iff k <= gone[i]."""
+    (vertex ids < n); robot i is present at loop k iff k <= gone[i].  Two passes a loop: the
+    present robots' vertices of loop k (stamped, to count the distinct ones) and of loop k - 1
+    (linked lists by vertex, stamped k: no reset; the counts do not depend on the lists'
+    order), then every present robot that moved looks up who stood on its new vertex."""
     loops, m = positions.shape[0], positions.shape[1]
-    head = np.full(n, -1, np.int64)  # robots standing on v before the move: a linked list
-    nxt = np.full(m, -1, np.int64)
+    head = np.empty(n, np.int64)  # robots standing on v before the move: a linked list
+    stamp = np.zeros(n, np.int64)  # head[v] holds loop k's list iff stamp[v] == k + 1
+    nxt = np.empty(m, np.int64)
     seen = np.zeros(n, np.int64)
     same = swaps = follows = 0
     for k in range(loops):
@@ -30,21 +34,22 @@ def nb_discrete_collisions(positions, n, gone):
             if seen[v] != k + 1:
                 seen[v] = k + 1
                 distinct += 1
+            if k > 0:
+                u = positions[k - 1, i]
+                if stamp[u] != k + 1:
+                    stamp[u] = k + 1
+                    head[u] = -1
+                nxt[i] = head[u]
+                head[u] = i
         same += here - distinct
         if k == 0:
             continue
-        for i in range(m - 1, -1, -1):  # lists in increasing robot index
-            if k > gone[i]:
-                continue
-            v = positions[k - 1, i]
-            nxt[i] = head[v]
-            head[v] = i
         for i in range(m):
             if k > gone[i]:
                 continue
             before_i = positions[k - 1, i]
             now_i = positions[k, i]
-            if now_i == before_i:
+            if now_i == before_i or stamp[now_i] != k + 1:
                 continue
             j = head[now_i]
             while j >= 0:
@@ -55,6 +60,4 @@ def nb_discrete_collisions(positions, n, gone):
                     elif positions[k, j] != positions[k - 1, j]:
                         follows += 1
                 j = nxt[j]
-        for i in range(m):
-            head[positions[k - 1, i]] = -1
     return same, swaps, follows
