@@ -177,3 +177,25 @@ def test_the_pairs_of_few_robots_are_the_binned_pairs(algorithm: str, robots: in
                for _f in (_few_pairs, _binned_pairs)]
         few, binned = (sorted(zip(*(a.tolist() for a in g), strict=True)) for g in got)
         assert few == binned and len(few) > 0
+
+
+def test_the_compiled_scan_of_overlapping_runs_equals_the_reference() -> None:
+    """With 2 r_rob above sqrt(3)/2 a (M.1 fails) every candidate whose bound is below 2 r_rob
+    is examined (overlaps): the compiled scan, which sorts only the candidates it can examine
+    (kernel/_clearance.nb_clearance_scan), gives the reference's Clearance."""
+    from shapely.geometry import box
+
+    from trisearch.maps.model import SearchMap
+
+    params = Params(a=1.0, r_rob=0.45, e=0.05, r_safe=0.5, r_st=1.5, r_so=1.5)
+    world = World.build(SearchMap(area=box(0.0, 0.0, 12.0, 12.0), name="open-12"), params,
+                        robots=6)
+    overlaps = 0
+    for seed in range(2):
+        ker = simulate_kernel(None, world=world, algorithm="s1", robots=6, situation=2,
+                              seed=seed, max_loops=200)
+        ref = simulate(None, world=world, algorithm="s1", robots=6, situation=2, seed=seed,
+                       max_loops=200)
+        assert ker._clearance(compiled=True) == ref.clearance
+        overlaps += ref.clearance.overlaps
+    assert overlaps > 0
