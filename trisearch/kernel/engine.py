@@ -118,7 +118,7 @@ class KernelResult:
 
     @property
     def starts(self) -> list[Vertex]:
-        return [self.kworld.vertex(int(s)) for s in self.positions[0]]
+        return [(a, b) for a, b in self.kworld.lattice[self.positions[0]].tolist()]
 
     def _motion(self) -> tuple[np.ndarray, np.ndarray]:
         """(t_rot, t_trans) of every move (kernel/_motion.py): numba's, or for a small run
@@ -214,7 +214,8 @@ class KernelResult:
     def _gone(self) -> np.ndarray | None:
         """loop.Engine._vanished: the loop at whose start each robot vanished (a number past
         every loop for the others), or None when no robot vanished."""
-        if self.fail_mode is None or self.failed_at is None or not np.any(self.fail_mode == 2):
+        if (not self.faults.active or self.fail_mode is None or self.failed_at is None
+                or not np.any(self.fail_mode == 2)):  # without faults no robot fails
             return None
         return np.where(self.fail_mode == 2, self.failed_at, self.positions.shape[0] + 1)
 
@@ -251,12 +252,12 @@ class KernelResult:
         pos = self.positions
         if self.robots == 1:  # no pair: nothing can collide
             return 0, 0, 0
-        gone = self._gone()
         if compiled is None:
             compiled = pos.size > _INTERPRETED_MOVES or _ready(nb_discrete_collisions)
         if not compiled:
             from trisearch.algorithm.checks import discrete_collisions
 
+            gone = self._gone()
             present = None if gone is None else \
                 (np.arange(pos.shape[0])[None, :] <= gone[:, None]).tolist()
             d = discrete_collisions(pos.T.tolist(), present=present)
