@@ -34,7 +34,9 @@ def warm_up(faults: Faults | None = None, algorithms: Iterable[str | Variant] = 
     """Compile (or load from the cache) every kernel function once, on a tiny map, so that
     worker processes forked afterwards start with them ready (sweeps call this first): the
     fault-free search, and the specialisations of run_search (kernel/_search.py) that runs with
-    ``faults`` or any of ``algorithms`` (s3-robust's code) take."""
+    ``faults`` or any of ``algorithms`` (s3-robust's code) take; and the summary's compiled
+    motion times, collisions and clearance (up to FEW_ROBOTS robots), which a single small run
+    leaves interpreted (KernelResult) but many runs repay."""
     from shapely.geometry import box
 
     from trisearch.algorithm.faults import RobotFailure
@@ -47,6 +49,7 @@ def warm_up(faults: Faults | None = None, algorithms: Iterable[str | Variant] = 
     for situation in (1, 2):
         r = simulate_kernel(None, kworld=kw, robots=2, situation=situation, seed=0)
         r.summary()
+    _warm_summary(r)
     faulty = Faults((RobotFailure(0, 1),), message_loss=0.1)
     for flags in sorted(_needed(faults, algorithms) - {(False, False)}):
         simulate_kernel(None, kworld=kw, algorithm="s3-robust" if flags[1] else "s3", robots=2,
@@ -56,6 +59,16 @@ def warm_up(faults: Faults | None = None, algorithms: Iterable[str | Variant] = 
     world = World.build(tiny, Params(), robots=2)
     for alg in ("r", "ru", "rw", "lf", "lfp"):
         simulate_baseline_kernel(world, alg, robots=2, situation=2, seed=0, paths=False)
+
+
+def _warm_summary(r: KernelResult) -> None:
+    """The summary's compiled functions, compiled (or loaded) on run ``r`` of two robots."""
+    from trisearch.kernel._motion import nb_move_times
+
+    table, trans = r.kworld.motion_tables()
+    nb_move_times(r.positions, r.kworld.lattice, table, trans)
+    r._discrete_collisions(compiled=True)
+    r._clearance(compiled=True)
 
 
 def _needed(faults: Faults | None, algorithms: Iterable[str | Variant]) -> set[tuple[bool, bool]]:
