@@ -33,6 +33,12 @@ _FATHER, _DEPTH, _MARK, _QUEUE = range(4)
 
 
 @njit(cache=True, inline="always")
+def _u(i):
+    """A non-negative index as unsigned: numba does not wrap an unsigned index around."""
+    return np.uint64(i)
+
+
+@njit(cache=True, inline="always")
 def _is_free(v, free, nfree):
     for a in range(nfree):
         if free[a] == v:
@@ -80,15 +86,18 @@ def _bfs_start(r, p, free, nfree, rs, bfs, blog, blen):
 
 @njit(cache=True, inline="always")
 def _expand(w, sid, father, depth, mark, queue, tail, indptr, indices):
-    """bfs._expand: discover w's accessible neighbours; returns the new queue tail."""
-    dw = depth[w] & (_FOUND - 1)
-    for e in range(indptr[w], indptr[w + 1]):
-        x = indices[e]
-        if mark[x] != sid:
-            mark[x] = sid
-            father[x] = w
-            depth[x] = dw + 1
-            queue[tail] = x
+    """bfs._expand: discover w's accessible neighbours; returns the new queue tail.
+    Indices are cast to unsigned (``_u``; free): numba wraps a signed index around
+    (a[-1]), which costs a shift, a mask and an add per access and half of the BFS's time."""
+    dw = depth[_u(w)] & (_FOUND - 1)
+    for e in range(indptr[_u(w)], indptr[_u(w + 1)]):
+        x = indices[_u(e)]
+        ux = _u(x)
+        if mark[ux] != sid:
+            mark[ux] = sid
+            father[ux] = w
+            depth[ux] = dw + 1
+            queue[_u(tail)] = x
             tail += 1
     return tail
 
@@ -111,20 +120,20 @@ def _bfs_run(r, left, count_first, ties_first, visited, indptr, indices, rs, bfs
     if qfound >= 0:  # a resumed search drops found vertices that became visited
         first = -1
         for q in range(qfound, head):
-            w = queue[q]
-            if depth[w] & _FOUND:
-                if visited[r, w]:
-                    depth[w] &= _FOUND - 1
+            w = queue[_u(q)]
+            if depth[_u(w)] & _FOUND:
+                if visited[_u(r), _u(w)]:
+                    depth[_u(w)] &= _FOUND - 1
                     tail = _expand(w, sid, father, depth, mark, queue, tail, indptr, indices)
                 elif first < 0:
                     first = q
         qfound = first
-        dfound = -1 if first < 0 else depth[queue[first]] & (_FOUND - 1)
+        dfound = -1 if first < 0 else depth[_u(queue[_u(first)])] & (_FOUND - 1)
     status = 0
     u = 0
     while head < tail:
-        w = queue[head]
-        dw = depth[w] & (_FOUND - 1)
+        w = queue[_u(head)]
+        dw = depth[_u(w)] & (_FOUND - 1)
         if qfound >= 0 and (ties_first or dw > dfound):
             break
         free_check = dw == 0 or (dw == 1 and not count_first)
@@ -134,10 +143,10 @@ def _bfs_run(r, left, count_first, ties_first, visited, indptr, indices, rs, bfs
         head += 1
         if not free_check:
             u += 1
-        if free_check or visited[r, w]:
+        if free_check or visited[_u(r), _u(w)]:
             tail = _expand(w, sid, father, depth, mark, queue, tail, indptr, indices)
             continue
-        depth[w] |= _FOUND
+        depth[_u(w)] |= _FOUND
         if qfound < 0:
             qfound = head - 1
             dfound = dw
