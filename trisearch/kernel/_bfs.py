@@ -9,10 +9,15 @@ Scalar per-robot state is one row ``rs[r]``.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from numba import njit
 
 from trisearch.kernel._draws import nb_draw_index
+
+if TYPE_CHECKING:
+    from trisearch.kernel.world import KernelWorld
 
 __all__: list[str] = []
 
@@ -30,6 +35,20 @@ _SLOT = 20  # robot r's BFS row is bfs[r + rs[r, _SLOT]] (0, the default: row r)
 _RS = 21
 # BFS arrays of a row, bfs[b, :, v]
 _FATHER, _DEPTH, _MARK, _QUEUE = range(4)
+
+
+def adjacency32(kworld: KernelWorld) -> tuple[np.ndarray, np.ndarray]:
+    """``kworld``'s CSR adjacency (indptr, indices) as int32, made once per world: the BFS
+    reads a vertex's neighbours for every vertex it expands, and half the bytes is half the
+    cache lines (at 10^6 vertices its time is mostly cache misses).  run_search and the chain
+    explorer take this form, so that their callees compile once."""
+    got = kworld._derived.get("adjacency32")
+    if got is None:
+        if kworld.indices.shape[0] >= 1 << 31:
+            raise ValueError(f"{kworld.indices.shape[0]} edges: more than int32 holds")
+        got = (kworld.indptr.astype(np.int32), kworld.indices.astype(np.int32))
+        kworld._derived["adjacency32"] = got
+    return got
 
 
 @njit(cache=True, inline="always")

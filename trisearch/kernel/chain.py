@@ -39,6 +39,7 @@ from trisearch.algorithm.variants import Variant, get_variant
 from trisearch.algorithm.world import World
 from trisearch.errors import InputError
 from trisearch.grid import Vertex
+from trisearch.kernel._bfs import adjacency32
 from trisearch.kernel._chain_loop import expand
 from trisearch.kernel.engine import _move_rate, _ready, _variant_code
 from trisearch.kernel.world import KernelWorld
@@ -101,7 +102,7 @@ class CompiledSpace:
         budget = p.bfs_budget
         xs, ys = kw.coordinates()
         self._args = (self.symmetry, self.headings, self.hcanon, self.rank, xs, ys,
-                      kw.lattice, kw.indptr, kw.indices, *kw.components(), kw.key_x,
+                      kw.lattice, *adjacency32(kw), *kw.components(), kw.key_x,
                       kw.key_y, kw.det_ptr, kw.det_idx, self.n_targets, eng.situation,
                       _variant_code(eng.variant),
                       -1 if budget is None else int(budget), float(p.r_c), float(p.r_so),

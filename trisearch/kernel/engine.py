@@ -432,12 +432,15 @@ def simulate_kernel(search_map: SearchMap | None, params: Params | None = None, 
     xs, ys = kworld.coordinates()
     comp, _csize = kworld.components()
     ws = _take_workspace(kworld, robots)
+    from trisearch.kernel._bfs import adjacency32  # here: the imports are another branch's
+
+    indptr, indices = adjacency32(kworld)
     hist, stop, f_loop, f_robot, f_vertex, mode, failed_at, lost, t, dist, stood = run_search(
-        xs, ys, kworld.lattice, kworld.indptr,
-        kworld.indices, kworld.key_x, kworld.key_y, kworld.det_ptr, kworld.det_idx,
-        kworld.n_targets, np.asarray(start_ids, np.int64), situation, _variant_code(variant),
-        -1 if budget is None else int(budget), float(p.r_c), float(p.r_so), seed, cap,
-        table, trans, _move_rate(p, variant), _fault_arrays(faults, robots), float(p.t_c),
+        xs, ys, kworld.lattice, indptr, indices, kworld.key_x, kworld.key_y, kworld.det_ptr,
+        kworld.det_idx, kworld.n_targets, np.asarray(start_ids, np.int64), situation,
+        _variant_code(variant), -1 if budget is None else int(budget), float(p.r_c),
+        float(p.r_so), seed, cap, table, trans, _move_rate(p, variant),
+        _fault_arrays(faults, robots), float(p.t_c),
         int(variant.silent_loops) if variant.silent_loops > 0 else None, *ws, comp)
     _give_workspace(kworld, robots, ws)
     found = np.stack([f_loop, f_robot, f_vertex], axis=1) if kworld.n_targets else \
