@@ -65,6 +65,17 @@ def test_native_array_world_equals_the_reference_world(make, params: Params) -> 
     assert a.n == len(world.V_a) and a.n_targets == len(world.targets)
 
 
+def test_the_bfs_adjacency_is_the_worlds_as_int32_made_once() -> None:
+    """run_search and the chain explorer read the adjacency as int32 (kernel/_bfs.py)."""
+    from trisearch.kernel._bfs import adjacency32
+
+    kw = KernelWorld.build(_pillars(), Params(), robots=3)
+    indptr, indices = adjacency32(kw)
+    assert indptr.dtype == indices.dtype == np.int32
+    assert np.array_equal(indptr, kw.indptr) and np.array_equal(indices, kw.indices)
+    assert adjacency32(kw)[1] is indices
+
+
 @pytest.mark.parametrize("algorithm", ["s1", "s2", "s3"])
 @pytest.mark.parametrize("robots", [1, 3, 13])
 @pytest.mark.parametrize("situation", [1, 2])
