@@ -17,6 +17,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from trisearch.kernel._bfs import _u
+
 __all__: list[str] = []
 
 
@@ -26,19 +28,20 @@ def _settle(r, lo, hi, visited, bits, log, fcount, comp, ccount):
     its bitset and the open-component count (Knowledge.visit; module docstring).  One call
     settles many: a call passing arrays costs a refcount pair per array (numba keeps them
     even when inlined), so callers batch."""
+    ur = _u(r)  # unsigned indices: no wrap-around code (kernel/_bfs._u)
     for q in range(lo, hi):
-        v = np.int64(log[r, q])
-        visited[r, v] = 1
-        bits[r, v >> 6] |= np.uint64(1) << np.uint64(v & 63)
-        c = comp[v]
-        x = ccount[r, c]
+        v = _u(log[ur, _u(q)])
+        visited[ur, v] = 1
+        bits[ur, v >> _u(6)] |= np.uint64(1) << (v & _u(63))
+        c = _u(comp[v])
+        x = ccount[ur, c]
         if x > 0:  # the first visit in component c: it opens
             x = -x
-            fcount[r] += 1
+            fcount[ur] += 1
         x += 1
         if x == 0:  # every vertex of c visited: it closes
-            fcount[r] -= 1
-        ccount[r, c] = x
+            fcount[ur] -= 1
+        ccount[ur, c] = x
 
 
 @njit(cache=True)
@@ -119,11 +122,11 @@ def _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount, comp
                             end += 1
                         x ^= low
             else:
-                for q in range(cursor[i, j], snap[j]):
-                    v = log[j, q]
-                    if not visited[i, v] and pmark[v] != stamp:
+                for q in range(cursor[i, j], snap[j]):  # unsigned indices (kernel/_bfs._u)
+                    v = _u(log[_u(j), _u(q)])
+                    if not visited[_u(i), v] and pmark[v] != stamp:
                         pmark[v] = stamp
-                        log[i, end] = v
+                        log[_u(i), _u(end)] = v
                         end += 1
             cursor[i, j] = snap[j]
         loglen[i] = end
