@@ -88,7 +88,11 @@ def steps_table(reps: int, robots_list: list[int]) -> list[dict]:
 
 
 def summary_table(reps: int, robots_list: list[int]) -> list[dict]:
-    """Part 0: the kernel with its summary (module docstring)."""
+    """Part 0: the kernel with its summary (module docstring), compiled as a sweep has it
+    (kernel.warm_up: a single small run in a fresh cache would take the interpreted summary)."""
+    from trisearch.kernel import warm_up
+
+    warm_up()
     rows = []
     for r_c in (1000.0, Params().r_c):
         params = Params(r_c=r_c)

@@ -48,3 +48,18 @@ def test_the_lazy_names_are_still_there() -> None:
             assert getattr(package, name) is not None
     assert algorithm.simulate is simulate and assumptions.CHECKS is CHECKS
     assert kernel.simulate_baseline_kernel is simulate_baseline_kernel
+
+
+def test_the_lazy_packages_resolve_every_public_name_and_refuse_others() -> None:
+    """Each name of ``__all__`` comes from its module on first use (a wrong home would fail
+    only there); a name the package does not have is an AttributeError, as for any module."""
+    import importlib
+
+    import pytest
+
+    for package in ("trisearch.algorithm", "trisearch.assumptions", "trisearch.kernel"):
+        mod = importlib.import_module(package)
+        for name in mod.__all__:
+            assert getattr(mod, name) is not None, (package, name)
+        with pytest.raises(AttributeError, match="no attribute 'no_such_name'"):
+            mod.no_such_name  # noqa: B018
