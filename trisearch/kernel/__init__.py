@@ -116,8 +116,8 @@ def _notice(ready: set[tuple[bool, bool]], want: set[tuple[bool, bool]]) -> str 
     """compile_notice's line for the specialisations ``want`` when ``ready`` are compiled."""
     if want <= ready:
         return None
-    # measured on a 2-core machine whose speed moves by half (benchmarks/README.md)
-    cost = "~20-30 s" if want == {(False, False)} else "~20-35 s"
+    # measured on a 2-core machine: 10-11 s quiet, 20-35 s under load (benchmarks/README.md)
+    cost = "~10-30 s" if want == {(False, False)} else "~10-35 s"
     return f"compiling the search kernel, once (cached afterwards), {cost} of CPU ..."
 
 
