@@ -144,9 +144,9 @@ def _advance(i, p, step, free, nfree, direction, remaining, has_force, fx, fy, u
             direction[i] = -1
             remaining[i] = 0
             return -1, -1
-        d = cand[draw_index(seed, k, i, ncand, _STREAM_CHOICE)]
+        d = cand[draw_index(seed, k, i, ncand, np.int64(_STREAM_CHOICE))]
         direction[i] = d
-        remaining[i] = _levy(draw_uniform(seed, k, i, _STREAM_LENGTH), mu, l_min, l_max)
+        remaining[i] = _levy(draw_uniform(seed, k, i, np.int64(_STREAM_LENGTH)), mu, l_min, l_max)
     remaining[i] -= 1
     return step[p, d], d
 
@@ -166,7 +166,7 @@ def _step_lfp(P, step, xy, rank, unit, r_c, senses, seed, k, mu, l_min, l_max, d
     for oi in range(m):
         i = order[oi]
         p = P[i]
-        nfree = 0
+        nfree = np.int64(0)  # not Literal[int](0): one typing of the callees
         for d in range(6):
             w = step[p, d]
             if w < 0:
@@ -209,11 +209,12 @@ def _step_walk(alg, P, step, seed, k, mu, l_min, l_max, rho, direction, remainin
         p = P[i]
         if alg == ALG_RW:
             d = direction[i]
-            if d >= 0 and step[p, d] >= 0 and draw_uniform(seed, k, i, _STREAM_KEEP) < rho:
-                new[i] = step[p, d]
-                dirs[i] = d
-                continue
-        nfree = 0
+            if d >= 0 and step[p, d] >= 0:
+                if draw_uniform(seed, k, i, np.int64(_STREAM_KEEP)) < rho:
+                    new[i] = step[p, d]
+                    dirs[i] = d
+                    continue
+        nfree = np.int64(0)
         for e in range(6):
             if step[p, e] >= 0:
                 free[nfree] = e
@@ -224,13 +225,13 @@ def _step_walk(alg, P, step, seed, k, mu, l_min, l_max, rho, direction, remainin
                 new[i] = p
                 dirs[i] = -1
                 continue
-            d = free[draw_index(seed, k, i, nfree, _STREAM_CHOICE)]
+            d = free[draw_index(seed, k, i, nfree, np.int64(_STREAM_CHOICE))]
             direction[i] = d
             new[i] = step[p, d]
             dirs[i] = d
             continue
-        w, d = _advance(i, p, step, free, nfree, direction, remaining, False, 0.0, 0.0, unit,
-                        seed, k, mu, l_min, l_max, cand, score)
+        w, d = _advance(i, p, step, free, nfree, direction, remaining, np.bool_(False), 0.0,
+                        0.0, unit, seed, k, mu, l_min, l_max, cand, score)
         new[i] = w if d >= 0 else p
         dirs[i] = d
 
@@ -246,18 +247,18 @@ def _step_choice(ru, P, known, nb_ptr, nb_w, nb_d, seed, k, new, dirs, cand) -> 
             dirs[i] = -1
             continue
         if ru:
-            nu = 0
+            nu = np.int64(0)
             for q in range(s, e):
                 w = nb_w[q]
                 if not (known[i, w >> 6] >> np.uint64(w & 63)) & _ONE:
                     cand[nu] = q
                     nu += 1
             if nu > 0:
-                q = cand[draw_index(seed, k, i, nu, _STREAM_CHOICE)]
+                q = cand[draw_index(seed, k, i, nu, np.int64(_STREAM_CHOICE))]
                 new[i] = nb_w[q]
                 dirs[i] = nb_d[q]
                 continue
-        q = s + draw_index(seed, k, i, e - s, _STREAM_CHOICE)
+        q = s + draw_index(seed, k, i, e - s, np.int64(_STREAM_CHOICE))
         new[i] = nb_w[q]
         dirs[i] = nb_d[q]
 
@@ -348,7 +349,7 @@ def run_baseline(alg, situation, seed, cap, starts, nb_ptr, nb_w, nb_d, step, de
     hstamp = np.full(n, -1, dtype=np.int64)
     head = np.full(n, -1, dtype=np.int64)
     nxt = np.full(m, -1, dtype=np.int64)
-    k = 0
+    k = np.int64(0)  # not Literal[int](0): callees typed once, for int64 (numba)
     loops = 0
     same_total = 0
     swap_total = 0

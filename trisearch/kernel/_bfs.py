@@ -192,7 +192,7 @@ def _take_route(r, seed, k, flag, route, rs, bfs, found_buf):
         if depth[w] & _FOUND:
             found_buf[c] = w
             c += 1
-    target = found_buf[nb_draw_index(seed, k, r, c, 0)]
+    target = found_buf[nb_draw_index(seed, k, r, c, np.int64(0))]
     rs[r, _SUPP] = c
     rs[r, _RVER] += 1
     first = _route_to(r, target, route, rs, bfs)

@@ -244,14 +244,16 @@ def _loop(script, nscript, taken, sizes, xs, ys, lattice, indptr, indices, comp,
                 _visit(i, v, visited, bits, log, loglen, fcount, comp, ccount)
     nw = _choosing_order(flag, pos, key_x, key_y, m, mode, order)
     # step 2: detection, broadcast; eq. (2)
-    known = _detect(pos, m, 0, mode, det_ptr, det_idx, found_loop, found_robot, found_vertex)
+    zero = np.int64(0)  # loop 0, seed 0 (no draws here): int64, not Literal[int](0), so the
+    # search's callees are typed once for both (numba compiles a literal's form apart)
+    known = _detect(pos, m, zero, mode, det_ptr, det_idx, found_loop, found_robot, found_vertex)
     if situation == 1 and known >= found_loop.shape[0]:
         return 1, 0, 0.0
     # step 3: explored maps; eq. (3)
     cursor[:, :] = 0
     pmark[:] = 0
     _share(m, comm, ccnt, visited, bits, log, loglen, cursor, snap, fcount, comp, ccount,
-           pmark, 0)
+           pmark, zero)
     for i in range(m):
         if fcount[i] == 0:
             return (2 if situation == 2 else 3), 0, 0.0
@@ -263,7 +265,7 @@ def _loop(script, nscript, taken, sizes, xs, ys, lattice, indptr, indices, comp,
     for a in range(nw):
         i = order[a]
         p = pos[i]
-        nfree = 0
+        nfree = np.int64(0)  # not Literal[int](0): one typing of the callees
         for e in range(indptr[p], indptr[p + 1]):
             w = indices[e]
             ok = True
@@ -302,8 +304,8 @@ def _loop(script, nscript, taken, sizes, xs, ys, lattice, indptr, indices, comp,
             else:
                 rs[i, _SUPP] = 1
                 c = _plan(i, p, free, nfree, nopt, budget, head_wait, ties_first, count_first,
-                          0, 0, visited, indptr, indices, flag, route, rs, bfs, found_buf, vv,
-                          incomplete, 0, 0, blog, blen)
+                          zero, zero, visited, indptr, indices, flag, route, rs, bfs, found_buf,
+                          vv, incomplete, zero, zero, blog, blen)
                 n_opt = rs[i, _SUPP]
                 if n_opt > 1:
                     v = _pick(n_opt, script, nscript, taken, sizes, d)
@@ -371,7 +373,7 @@ def expand(flat, soff, nst, m, n, W, Wt, symmetric, keep_heading, hcanon, rank, 
     taken = np.zeros(m, np.int64)
     sizes = np.ones(m, np.int64)
     leaves = 0
-    o = 0
+    o = np.int64(0)  # not Literal[int](0): _pack typed once
     offsets[0] = 0
     for b in range(nst):
         st = flat[soff[b]:soff[b + 1]]

@@ -164,4 +164,4 @@ def _plan(r, p, free, nfree, nvv, budget, head_wait, ties_first, count_first, se
     if head_wait or nvv == 0:
         return p  # "no_route"
     rs[r, _SUPP] = nvv
-    return vv[nb_draw_index(seed, k, r, nvv, 0)]  # "v_no_route" (s3-replan)
+    return vv[nb_draw_index(seed, k, r, nvv, np.int64(0))]  # "v_no_route" (s3-replan)

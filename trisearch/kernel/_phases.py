@@ -155,7 +155,7 @@ def _fail_start(k, m, seed, fail_loop, fail_mode, fail_rate, rate_mode, mode, fa
             md = 0
             if fail_loop[i] == k:
                 md = fail_mode[i]
-            elif fail_rate > 0 and nb_draw_uniform(seed, k, i, _FAIL_STREAM) < fail_rate:
+            elif fail_rate > 0 and nb_draw_uniform(seed, k, i, np.int64(_FAIL_STREAM)) < fail_rate:
                 md = rate_mode
             if md != 0:
                 mode[i] = md

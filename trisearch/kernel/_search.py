@@ -357,7 +357,7 @@ def run_search(xs, ys, lattice, indptr, indices, key_x, key_y, det_ptr, det_idx,
             c = p  # kind _STAY: |N_s| = 0, stay, keep flag, route and search
             if kind != _STAY:
                 if kind != _PLAN:  # branches u, umax, v: one of cand[:nopt], uniformly
-                    c = cand[nb_draw_index(seed, k, i, nopt, 0)]
+                    c = cand[nb_draw_index(seed, k, i, nopt, np.int64(0))]
                     forced = forced and nopt <= 1
                 elif (flag[i] and rs[i, _RHEAD] < rs[i, _RLEN]
                       and not visited[i, route[i, rs[i, _RLEN] - 1]]
