@@ -246,6 +246,7 @@ def _loop(script, nscript, taken, sizes, xs, ys, lattice, indptr, indices, comp,
     # step 2: detection, broadcast; eq. (2)
     zero = np.int64(0)  # loop 0, seed 0 (no draws here): int64, not Literal[int](0), so the
     # search's callees are typed once for both (numba compiles a literal's form apart)
+    seed0 = np.uint64(0)  # the search's seed type
     known = _detect(pos, m, zero, mode, det_ptr, det_idx, found_loop, found_robot, found_vertex)
     if situation == 1 and known >= found_loop.shape[0]:
         return 1, 0, 0.0
@@ -304,7 +305,7 @@ def _loop(script, nscript, taken, sizes, xs, ys, lattice, indptr, indices, comp,
             else:
                 rs[i, _SUPP] = 1
                 c = _plan(i, p, free, nfree, nopt, budget, head_wait, ties_first, count_first,
-                          zero, zero, visited, indptr, indices, flag, route, rs, bfs, found_buf,
+                          seed0, zero, visited, indptr, indices, flag, route, rs, bfs, found_buf,
                           vv, incomplete, zero, zero, blog, blen)
                 n_opt = rs[i, _SUPP]
                 if n_opt > 1:

@@ -166,7 +166,7 @@ def _few_pairs(xs, ys, P, threshold, touch, gone):
     ks = np.empty(1024, np.int64)
     ps = np.empty(1024, np.int64)
     bs = np.empty(1024, np.float64)
-    n = 0
+    n = np.int64(0)  # not 0: a Literal[int](0) argument compiles _below twice
     for k in range(n_loops):
         longest = 0.0
         for i in range(m):
