@@ -1,6 +1,7 @@
 """kernel.warm_up, which sweeps, SMC sources and benchmarks/faults.py call before they fork:
 it runs the specialisations of run_search the runs will take and the summary's compiled
-functions (a single small run leaves those interpreted)."""
+functions (a single small run leaves those interpreted), and the baselines' loop only when a
+baseline is among the runs' algorithms."""
 
 from __future__ import annotations
 
@@ -40,7 +41,11 @@ def test_warm_up_runs_each_specialisation_and_the_compiled_summary(
     monkeypatch.setattr(kmotion, "nb_move_times", times)
     monkeypatch.setattr(KernelResult, "_clearance", clear)
     monkeypatch.setattr(KernelResult, "_discrete_collisions", coll)
+    monkeypatch.setattr(kernel, "warm_baselines", lambda: seen.append(("baselines",)))
     kernel.warm_up(Faults((RobotFailure(0, 3),)), ["s3", "s3-robust"])
     runs = {s[1:] for s in seen if s[0] == "run"}
     assert runs == {("s3", False), ("s3", True), ("s3-robust", True)}
     assert ("motion",) in seen and ("clearance", True) in seen and ("collisions", True) in seen
+    assert ("baselines",) not in seen  # no baseline asked for: their loop is not compiled
+    kernel.warm_up(None, ["s3", "lf"])
+    assert ("baselines",) in seen

@@ -17,44 +17,34 @@ import sys
 
 def _search() -> None:
     """run_search in its four forms (plain, faults, s3-robust, both) and the compiled summary
-    (motion times, clearance, discrete collisions) on a run long enough to use them."""
+    (kernel.warm_up), the clearance's binned pairs (more than FEW_ROBOTS robots) and the move
+    lengths."""
     from shapely.geometry import box
 
     from trisearch.algorithm.faults import Faults, RobotFailure
     from trisearch.kernel import KernelWorld, simulate_kernel, warm_up
     from trisearch.kernel._clearance import FEW_ROBOTS
-    from trisearch.kernel._motion import nb_move_lengths, nb_move_times
+    from trisearch.kernel._motion import nb_move_lengths
     from trisearch.maps.model import SearchMap
     from trisearch.params import Params
 
     warm_up(Faults((RobotFailure(0, 1),), message_loss=0.1), ["s3", "s3-robust"])
     warm_up(None, ["s3", "s3-robust"])
     room = SearchMap(area=box(0.0, 0.0, 12.0, 12.0), targets=((11.5, 11.5),), name="warm-up")
-    for robots in (4, FEW_ROBOTS + 1):  # the clearance's few-robot and binned candidate pairs
-        kw = KernelWorld.build(room, Params(), robots=robots)
-        result = simulate_kernel(None, kworld=kw, robots=robots, situation=2, seed=0)
-        result._clearance(compiled=True)
-    result._discrete_collisions(compiled=True)
-    table, trans = kw.motion_tables()
-    nb_move_times(result.positions, kw.lattice, table, trans)
+    robots = FEW_ROBOTS + 1
+    kw = KernelWorld.build(room, Params(), robots=robots)
+    result = simulate_kernel(None, kworld=kw, robots=robots, situation=2, seed=0)
+    result._clearance(compiled=True)
     nb_move_lengths(result.positions, *kw.coordinates())
 
 
 def _others() -> None:
-    """The baselines' compiled loop (R, RU, RW, LF, LFP) and the compiled chain explorer."""
-    from shapely.geometry import box
-
-    from trisearch.algorithm.world import World
-    from trisearch.kernel.baselines import simulate_baseline_kernel
+    """The baselines' compiled loop (kernel.warm_baselines) and the compiled chain explorer."""
+    from trisearch.kernel import warm_baselines
     from trisearch.kernel.chain import build_chain_compiled
-    from trisearch.maps.model import SearchMap
     from trisearch.markov import example
-    from trisearch.params import Params
 
-    tiny = SearchMap(area=box(0.0, 0.0, 4.0, 3.0), targets=((3.5, 2.5),), name="warm-up")
-    world = World.build(tiny, Params(), robots=2)
-    for alg in ("r", "ru", "rw", "lf", "lfp"):
-        simulate_baseline_kernel(world, alg, robots=2, situation=2, seed=0, paths=False)
+    warm_baselines()
     build_chain_compiled(*example("path-4"), robots=1, algorithm="s3", situation=2)
 
 

@@ -31,19 +31,20 @@ def __getattr__(name: str) -> Any:
 
 
 def warm_up(faults: Faults | None = None, algorithms: Iterable[str | Variant] = ()) -> None:
-    """Compile (or load from the cache) every kernel function once, on a tiny map, so that
-    worker processes forked afterwards start with them ready (sweeps call this first): the
-    fault-free search, and the specialisations of run_search (kernel/_search.py) that runs with
-    ``faults`` or any of ``algorithms`` (s3-robust's code) take; and the summary's compiled
+    """Compile (or load from the cache) the kernel functions that runs with ``faults`` and
+    ``algorithms`` take, once, on a tiny map, so that worker processes forked afterwards start
+    with them ready (sweeps call this first): the fault-free search and the specialisations of
+    run_search (kernel/_search.py) for ``faults`` or s3-robust's code; the summary's compiled
     motion times, collisions and clearance (up to FEW_ROBOTS robots), which a single small run
-    leaves interpreted (KernelResult) but many runs repay."""
+    leaves interpreted (KernelResult) but many runs repay; and the baselines' loop when one of
+    ``algorithms`` is a baseline (:func:`warm_baselines`)."""
     from shapely.geometry import box
 
     from trisearch.algorithm.faults import RobotFailure
-    from trisearch.kernel.baselines import simulate_baseline_kernel
     from trisearch.maps.model import SearchMap
     from trisearch.params import Params
 
+    algorithms = list(algorithms)
     tiny = SearchMap(area=box(0.0, 0.0, 4.0, 3.0), targets=((3.5, 2.5),), name="warm-up")
     kw = KernelWorld.build(tiny, Params(), robots=2)
     for situation in (1, 2):
@@ -54,10 +55,25 @@ def warm_up(faults: Faults | None = None, algorithms: Iterable[str | Variant] = 
     for flags in sorted(_needed(faults, algorithms) - {(False, False)}):
         simulate_kernel(None, kworld=kw, algorithm="s3-robust" if flags[1] else "s3", robots=2,
                         situation=2, seed=0, faults=faulty if flags[0] else None).summary()
-    from trisearch.algorithm.world import World
+    from trisearch.kernel.baselines import _ALG
 
+    if any(isinstance(a, str) and a in _ALG for a in algorithms):
+        warm_baselines()
+
+
+def warm_baselines() -> None:
+    """The baselines' compiled loop (one function for R, RU, RW, LF, LFP), compiled or loaded
+    on a tiny map."""
+    from shapely.geometry import box
+
+    from trisearch.algorithm.world import World
+    from trisearch.kernel.baselines import _ALG, simulate_baseline_kernel
+    from trisearch.maps.model import SearchMap
+    from trisearch.params import Params
+
+    tiny = SearchMap(area=box(0.0, 0.0, 4.0, 3.0), targets=((3.5, 2.5),), name="warm-up")
     world = World.build(tiny, Params(), robots=2)
-    for alg in ("r", "ru", "rw", "lf", "lfp"):
+    for alg in _ALG:
         simulate_baseline_kernel(world, alg, robots=2, situation=2, seed=0, paths=False)
 
 
@@ -121,4 +137,4 @@ def _notice(ready: set[tuple[bool, bool]], want: set[tuple[bool, bool]]) -> str 
     return f"compiling the search kernel, once (cached afterwards), {cost} of CPU ..."
 
 
-__all__ += ["compile_notice", "warm_up"]
+__all__ += ["compile_notice", "warm_baselines", "warm_up"]
